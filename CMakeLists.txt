@@ -1,0 +1,59 @@
+# SPDX-License-Identifier: Apache-2.0
+cmake_minimum_required(VERSION 3.20)
+project(Obscura VERSION 0.3.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(OBSCURA_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(OBSCURA_BUILD_BENCHMARKS "Build the Google Benchmark micro-benchmarks" ON)
+
+find_program(CCACHE_PROGRAM ccache)
+if(CCACHE_PROGRAM)
+  set(CMAKE_CXX_COMPILER_LAUNCHER "${CCACHE_PROGRAM}")
+endif()
+
+# Order matters: TBB's own config first, then OpenVDB's find module (else TBB::tbb is defined twice).
+find_package(TBB CONFIG REQUIRED)
+list(APPEND CMAKE_MODULE_PATH "/usr/lib/x86_64-linux-gnu/cmake/OpenVDB")
+find_package(OpenVDB REQUIRED)
+find_package(Eigen3 REQUIRED NO_MODULE)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio calib3d ml)
+find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(octomap REQUIRED)
+find_package(Threads REQUIRED)
+
+include(cmake/ObscuraHelpers.cmake)
+
+add_subdirectory(src)
+add_subdirectory(apps)
+
+if(OBSCURA_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()
+if(OBSCURA_BUILD_BENCHMARKS)
+  find_package(benchmark QUIET)
+  if(benchmark_FOUND AND EXISTS ${PROJECT_SOURCE_DIR}/bench/CMakeLists.txt)
+    add_subdirectory(bench)
+  endif()
+endif()
+
+# Installed package: find_package(Obscura) gives Obscura::core, Obscura::synth, ...
+include(CMakePackageConfigHelpers)
+install(DIRECTORY include/ DESTINATION include)
+install(EXPORT ObscuraTargets NAMESPACE Obscura:: DESTINATION lib/cmake/Obscura)
+configure_package_config_file(cmake/ObscuraConfig.cmake.in
+  "${CMAKE_CURRENT_BINARY_DIR}/ObscuraConfig.cmake" INSTALL_DESTINATION lib/cmake/Obscura)
+write_basic_package_version_file("${CMAKE_CURRENT_BINARY_DIR}/ObscuraConfigVersion.cmake"
+  COMPATIBILITY SameMajorVersion)
+install(FILES "${CMAKE_CURRENT_BINARY_DIR}/ObscuraConfig.cmake"
+  "${CMAKE_CURRENT_BINARY_DIR}/ObscuraConfigVersion.cmake" DESTINATION lib/cmake/Obscura)

@@ -1,0 +1,11 @@
+# The `obscura` binary: one thin file per subcommand, registered at static-init time.
+file(GLOB OBSCURA_COMMAND_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/obscura/cmd_*.cc)
+add_executable(obscura obscura/main.cc obscura/command_registry.cc ${OBSCURA_COMMAND_SOURCES})
+target_link_libraries(obscura PRIVATE CLI11::CLI11 spdlog::spdlog)
+foreach(module core appearance volume occluder synth eval pipeline)
+  if(TARGET obscura_${module})
+    target_link_libraries(obscura PRIVATE obscura_${module})
+  endif()
+endforeach()
+target_compile_definitions(obscura PRIVATE OBSCURA_VERSION="${PROJECT_VERSION}")
+install(TARGETS obscura RUNTIME DESTINATION bin)

@@ -1,0 +1,5 @@
+foreach(module core cli appearance volume occluder synth eval pipeline)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
+    add_subdirectory(${module})
+  endif()
+endforeach()
