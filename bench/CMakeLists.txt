@@ -1,0 +1,15 @@
+# Each bench/<name>_benchmark.cc is one Google Benchmark binary (bench_<name>), linked to every
+# module library that exists. Benchmarks are not tests: run them by hand or via `obscura bench`.
+file(GLOB OBSCURA_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_benchmark.cc)
+foreach(src ${OBSCURA_BENCH_SOURCES})
+  get_filename_component(name ${src} NAME_WE)
+  string(REPLACE "_benchmark" "" name ${name})
+  add_executable(bench_${name} ${src})
+  target_include_directories(bench_${name} PRIVATE ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}/bench)
+  target_link_libraries(bench_${name} PRIVATE benchmark::benchmark)
+  foreach(module core appearance volume occluder synth eval pipeline)
+    if(TARGET obscura_${module})
+      target_link_libraries(bench_${name} PRIVATE obscura_${module})
+    endif()
+  endforeach()
+endforeach()
