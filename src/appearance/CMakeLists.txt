@@ -1,5 +1,13 @@
 obscura_add_library(appearance
   SOURCES
     silhouette_sensor.cc
+    background_model.cc
+    color_compensation.cc
+    shadow_model.cc
+    color_gmm.cc
+    pixel_likelihoods.cc
+    foreground_evidence.cc
+    appearance_store.cc
   DEPS
-    PUBLIC obscura_core opencv_core opencv_imgproc opencv_ml)
+    PUBLIC obscura_core opencv_core opencv_imgproc opencv_ml
+    PRIVATE opencv_imgcodecs spdlog::spdlog)

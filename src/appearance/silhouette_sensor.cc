@@ -1,7 +1,12 @@
 // SPDX-License-Identifier: Apache-2.0
+/// @file silhouette_sensor.cc
+/// @brief Evidence maps log 𝒫_1 - log 𝒫_∅ from masks and from colour log-likelihoods.
 #include "obscura/appearance/silhouette_sensor.h"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
+#include <opencv2/core/utility.hpp>
 
 namespace obscura {
 
@@ -20,20 +25,16 @@ bool SilhouetteSensorOptions::Check(std::string* error) const {
 cv::Mat EvidenceFromMask(const cv::Mat& mask8u, const SilhouetteSensorOptions& options) {
   CV_Assert(mask8u.type() == CV_8UC1);
   // A lookup table over the 256 mask values: 𝒫_1 / 𝒫_∅ with the mixed pixel term (method part A).
-  float lut[256];
+  cv::Mat lut(1, 256, CV_32FC1);
   const double pd = options.p_detect;
   for (int v = 0; v < 256; ++v) {
     const double m = v / 255.0;
-    const double p1 = pd * m + (1.0 - pd) * (1.0 - m);
-    const double p0 = (1.0 - pd) * m + pd * (1.0 - m);
-    lut[v] = static_cast<float>(std::log(p1) - std::log(p0));
+    const double p1 = pd * m + (1.0 - pd) * (1.0 - m);  // 𝒫_1 = Σ_S L_S d_1(S)
+    const double p0 = (1.0 - pd) * m + pd * (1.0 - m);  // 𝒫_∅ = Σ_S L_S d_∅(S)
+    lut.at<float>(v) = static_cast<float>(std::log(p1) - std::log(p0));
   }
-  cv::Mat out(mask8u.size(), CV_32FC1);
-  for (int y = 0; y < mask8u.rows; ++y) {
-    const uint8_t* src = mask8u.ptr<uint8_t>(y);
-    float* dst = out.ptr<float>(y);
-    for (int x = 0; x < mask8u.cols; ++x) dst[x] = lut[src[x]];
-  }
+  cv::Mat out;
+  cv::LUT(mask8u, lut, out);
   return out;
 }
 
@@ -41,20 +42,38 @@ cv::Mat EvidenceFromLogLikelihoods(const cv::Mat& log_l_background, const cv::Ma
                                    const SilhouetteSensorOptions& options) {
   CV_Assert(log_l_background.type() == CV_32FC1 && log_l_object.type() == CV_32FC1 &&
             log_l_background.size() == log_l_object.size());
-  const double log_pd = std::log(options.p_detect), log_pm = std::log(1.0 - options.p_detect);
+  // 𝒫_1 = P_d L_1 + (1-P_d) L_∅ and 𝒫_∅ = (1-P_d) L_1 + P_d L_∅ (two labels, method part A).
+  // Dividing both by L_1, the log ratio depends on t = log L_∅ - log L_1 only:
+  //   log 𝒫_1 - log 𝒫_∅ = log(P_d + (1-P_d) e^t) - log((1-P_d) + P_d e^t),
+  // which tends to ±log(P_d / (1-P_d)) for t -> ∓∞ (reached within 1e-6 beyond |t| = 20).
+  const float pd = static_cast<float>(options.p_detect), pm = static_cast<float>(1.0 - options.p_detect);
+  const float saturation = static_cast<float>(std::log(options.p_detect / (1.0 - options.p_detect)));
+  constexpr float kTMax = 20.0f;
   cv::Mat out(log_l_background.size(), CV_32FC1);
-  // log(a e^x + b e^y) computed stably; 𝒫_1 = P_d L_1 + (1-P_d) L_∅, 𝒫_∅ = (1-P_d) L_1 + P_d L_∅.
-  auto log_sum = [](double a, double b) { return a > b ? a + std::log1p(std::exp(b - a)) : b + std::log1p(std::exp(a - b)); };
-  for (int y = 0; y < out.rows; ++y) {
-    const float* lb = log_l_background.ptr<float>(y);
-    const float* lo = log_l_object.ptr<float>(y);
-    float* dst = out.ptr<float>(y);
-    for (int x = 0; x < out.cols; ++x) {
-      const double p1 = log_sum(log_pd + lo[x], log_pm + lb[x]);
-      const double p0 = log_sum(log_pm + lo[x], log_pd + lb[x]);
-      dst[x] = static_cast<float>(p1 - p0);
+  cv::parallel_for_(cv::Range(0, out.rows), [&](const cv::Range& rows) {
+    for (int y = rows.start; y < rows.end; ++y) {
+      const float* lb = log_l_background.ptr<float>(y);
+      const float* lo = log_l_object.ptr<float>(y);
+      float* dst = out.ptr<float>(y);
+      for (int x = 0; x < out.cols; ++x) {
+        const bool b_finite = lb[x] > -std::numeric_limits<float>::max();  // false for -inf, NaN
+        const bool o_finite = lo[x] > -std::numeric_limits<float>::max();
+        if (!b_finite || !o_finite) {  // both impossible: no evidence; one impossible: saturated
+          dst[x] = b_finite == o_finite ? 0.0f : (o_finite ? saturation : -saturation);
+          continue;
+        }
+        const float t = lb[x] - lo[x];
+        if (t > kTMax) {
+          dst[x] = -saturation;
+        } else if (t < -kTMax) {
+          dst[x] = saturation;
+        } else {
+          const float et = std::exp(t);
+          dst[x] = std::log((pd + pm * et) / (pm + pd * et));
+        }
+      }
     }
-  }
+  });
   return out;
 }
 

@@ -2,6 +2,7 @@ obscura_add_library(core
   SOURCES
     atomic_file.cc
     camera.cc
+    calibration_formats.cc
     calibration_opencv.cc
     coverage.cc
     frame_source.cc

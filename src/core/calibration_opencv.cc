@@ -75,14 +75,14 @@ std::vector<Camera> ReadCamerasOpenCv(const fs::path& path) {
   for (const cv::FileNode& node : list) {
     std::string where = path.string() + ": cameras[" + std::to_string(index) + "]";
     if (!node.isMap()) throw InputError(where + ": expected a map with keys name, K, dist, R, t, ...");
-    for (const std::string& key : node.keys())
-      if (!kCameraKeys.count(key))
-        throw InputError(where + ": unknown key '" + key +
-                         "' (expected name, image_width, image_height, K, dist, R, t)");
     Camera cam;
     if (!node["name"].isString()) throw InputError(where + ": missing key 'name' (a string)");
     cam.name = static_cast<std::string>(node["name"]);
     where += " ('" + cam.name + "')";
+    for (const std::string& key : node.keys())
+      if (!kCameraKeys.count(key))
+        throw InputError(where + ": unknown key '" + key +
+                         "' (expected name, image_width, image_height, K, dist, R, t)");
     if (!names.insert(cam.name).second) throw InputError(where + ": duplicate camera name");
     cam.image_width = ReadPositiveInt(node, "image_width", where);
     cam.image_height = ReadPositiveInt(node, "image_height", where);

@@ -8,13 +8,26 @@
 /// FloatGrid with background 0 and the lattice of shared/spec/outputs.md (voxel (i,j,k) centred at
 /// (i,j,k) * voxel_size_m).
 ///
-/// Coarse-to-fine design: a coarse voxel (e.g. 16 cm) is evaluated conservatively over its pixel
-/// footprint in every view (lower and upper bounds of the evidence over the footprint, from
-/// summed-area tables / min-max pyramids); if even the upper bound says "surely empty" it stays
-/// empty (background), if even the lower bound says "surely inside" it becomes a tile; only
-/// voxels whose footprint straddles a silhouette boundary or whose posterior is uncertain are split
-/// into 8 children, down to the finest level. `dense = true` evaluates every finest voxel at its
-/// centre: the test oracle.
+/// Per finest voxel X (eq. 24 in log-odds form):
+///   logit p(G = 1 | I) = logit p(G = 1) + Σ_i E_i(x_i),
+/// x_i the pixel nearest to the projection of X's centre (Camera::Project); a view where X is
+/// behind the camera or projects outside the image contributes 0.
+///
+/// Coarse-to-fine design (docs/volume.md): the volume is tiled by cells of the coarsest size,
+/// aligned to multiples of that size in index space. A cell is bounded conservatively: its 8 corners
+/// are projected into every view, the nearest-pixel rectangle of their bounding box is looked up in
+/// a per-view min/max pyramid (O(1) per view), and the per-view minima / maxima are summed into
+/// bounds [lo, hi] of every contained voxel's log-odds. Then
+///   - sigmoid(hi) < p_min_stored                         -> empty (background, the common case);
+///   - the bounds do not straddle p = 0.5 and the implied posterior interval is narrow (see
+///     HullOptions) -> a tile (active, one value: the midpoint of the posterior interval);
+///   - otherwise the cell is split into 8 children, down to 4^3 blocks that are evaluated exactly.
+/// Hence sparse and dense agree exactly on the set p >= 0.5 (for pinhole cameras) and to within
+/// the tile error elsewhere. `dense = true` evaluates and stores every finest voxel: the oracle.
+///
+/// Threading: cells above leaf size are classified level by level (tbb::parallel_for), leaf-sized
+/// cells (8^3 voxels = one VDB leaf) are refined independently and their leaves attached serially in
+/// a fixed order, so the result does not depend on the thread count.
 #pragma once
 
 #include <openvdb/openvdb.h>
@@ -30,27 +43,38 @@
 namespace obscura {
 
 struct HullOptions {
-  /// Voxel size of the coarsest level, metres; each finer level halves it down to
-  /// VolumeSpec::voxel_size_m (e.g. 0.16 -> 0.08 -> 0.04 -> 0.02). Rounded to a power-of-two
-  /// multiple of the finest size.
-  double coarsest_voxel_size_m = 0.16;
-  /// Prior p(G = 1) of a voxel being occupied before any view.
+  /// Size of the coarsest cells, metres. Rounded to the nearest power-of-two multiple of
+  /// VolumeSpec::voxel_size_m; each finer level halves it (e.g. 1.28 -> 0.64 -> ... -> 0.02).
+  /// Coarse cells make empty space cheap (most of a large scene is skipped at this level).
+  double coarsest_voxel_size_m = 1.28;
+  /// Prior p(G = 1) of a voxel being occupied before any view, in (0, 1).
   double p_object_prior = 0.5;
   /// Posterior probabilities below this are stored as background (0) to keep the grid sparse.
   double p_min_stored = 0.01;
-  /// A voxel whose posterior lies within [p_uncertain_low, p_uncertain_high] is refined even when
-  /// its footprint is uniform.
+  /// Refinement band: a cell whose posterior interval lies entirely above p_uncertain_high
+  /// (surely inside) or entirely below p_uncertain_low (surely almost empty) becomes a tile; one
+  /// that reaches into [p_uncertain_low, p_uncertain_high] is refined unless its interval is
+  /// narrower than 2 * max_tile_error_p. Tiles never straddle p = 0.5.
   double p_uncertain_low = 0.05;
   double p_uncertain_high = 0.95;
-  /// Evaluate every finest voxel (test oracle / baseline for benchmarks).
+  /// Largest |p_tile - p_voxel| allowed for tiles made inside the refinement band. Together with
+  /// the band, every tile value is within max(max_tile_error_p, p_uncertain_low / 2,
+  /// (1 - p_uncertain_high) / 2) of the exact per-voxel posterior (0.025 with the defaults).
+  double max_tile_error_p = 0.025;
+  /// Evaluate and store every finest voxel of the volume (test oracle / benchmark baseline).
   bool dense = false;
-  /// Use TBB; false = serial (deterministic order for tests).
+  /// Use TBB; false = serial. The result is identical either way.
   bool threaded = true;
+  /// Returns false and sets *error if a value is out of range.
   bool Check(std::string* error) const;
 };
 
 struct HullStats {
-  std::vector<long> voxels_evaluated_per_level;  // coarsest first
+  /// Cells bounded (or, for the last entry, finest voxels evaluated exactly) per level, coarsest
+  /// first; the last entry is the finest level (voxel_size_m).
+  std::vector<long> voxels_evaluated_per_level;
+  /// Cell size of each level, metres (same order).
+  std::vector<double> level_voxel_size_m;
   long active_voxels = 0;   // active voxels at the finest level (tiles counted by their voxel count)
   long active_tiles = 0;
   long leaf_nodes = 0;
@@ -59,12 +83,13 @@ struct HullStats {
 };
 
 struct HullResult {
-  openvdb::FloatGrid::Ptr p_object;  // name "p_object_1", background 0
+  openvdb::FloatGrid::Ptr p_object;  // name "p_object_1", background 0, transform voxel_size_m
   HullStats stats;
 };
 
-/// Computes p(G = 1 | I) for every voxel of `volume`. `evidence[i]` belongs to `cameras[i]` and must
-/// have its image size. A voxel that projects outside a view gets no evidence from it.
+/// Computes p(G = 1 | I) for every voxel of `volume`. `evidence[i]` (CV_32FC1, finite) belongs to
+/// `cameras[i]` and must have its image size; throws InputError naming the camera otherwise, and
+/// on invalid options. A voxel that projects outside a view gets no evidence from it.
 HullResult ComputeProbabilisticHull(const std::vector<Camera>& cameras,
                                     const std::vector<cv::Mat>& evidence, const VolumeSpec& volume,
                                     const HullOptions& options);

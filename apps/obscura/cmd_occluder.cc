@@ -1,0 +1,91 @@
+// SPDX-License-Identifier: Apache-2.0
+/// @file cmd_occluder.cc
+/// @brief `obscura occluder info | export | merge`: inspect, convert and combine occluder maps
+///        (occluder/occluder.ot, docs/occluder.md).
+#include <iostream>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "command_registry.h"
+#include "obscura/core/error.h"
+#include "obscura/occluder/occluder_export.h"
+#include "obscura/occluder/occluder_map.h"
+
+namespace {
+
+struct ThresholdArgs {
+  double p_threshold = 0.5;
+  double reliability_min = 0.8;
+  obscura::OccluderThresholds Get() const { return {p_threshold, reliability_min}; }
+};
+
+void AddThresholds(CLI::App* cmd, ThresholdArgs* t) {
+  cmd->add_option("--p-threshold", t->p_threshold, "Occupied when p(O) exceeds this")
+      ->capture_default_str()->check(CLI::Range(0.0, 1.0));
+  cmd->add_option("--reliability-min", t->reliability_min, "Reliable when R exceeds this (eq. 12)")
+      ->capture_default_str()->check(CLI::Range(0.0, 1.0));
+}
+
+void SetupOccluder(CLI::App& root) {
+  auto* cmd = root.add_subcommand("occluder", "Inspect, export and merge static-occluder maps (.ot)");
+  cmd->require_subcommand(1);
+
+  auto* info = cmd->add_subcommand("info", "Resolution, voxels, occupied / reliable volume, frames");
+  auto info_path = std::make_shared<std::string>();
+  auto info_json = std::make_shared<bool>(false);
+  auto info_t = std::make_shared<ThresholdArgs>();
+  info->add_option("map", *info_path, "occluder.ot")->required();
+  info->add_flag("--json", *info_json, "Print JSON instead of text");
+  AddThresholds(info, info_t.get());
+  info->callback([info_path, info_json, info_t] {
+    const obscura::OccluderMap map = obscura::OccluderMap::Load(*info_path);
+    const obscura::OccluderMapInfo i = map.Info(info_t->Get());
+    if (*info_json) std::cout << obscura::ToJson(i).dump(2) << "\n";
+    else std::cout << obscura::ToText(i);
+  });
+
+  auto* exp = cmd->add_subcommand("export", "Convert an occluder.ot to .bt (octovis) or .vdb");
+  auto exp_in = std::make_shared<std::string>();
+  auto exp_out = std::make_shared<std::string>();
+  auto exp_reliable = std::make_shared<bool>(false);
+  auto exp_t = std::make_shared<ThresholdArgs>();
+  exp->add_option("map", *exp_in, "occluder.ot")->required();
+  exp->add_option("output", *exp_out, "OUT.bt, OUT.vdb or OUT.ot")->required();
+  exp->add_flag("--reliable-only", *exp_reliable, "Export only voxels with R > --reliability-min");
+  AddThresholds(exp, exp_t.get());
+  exp->callback([exp_in, exp_out, exp_reliable, exp_t] {
+    const obscura::OccluderMap map = obscura::OccluderMap::Load(*exp_in);
+    obscura::OccluderExportOptions options;
+    options.reliable_only = *exp_reliable;
+    options.thresholds = exp_t->Get();
+    obscura::ExportOccluder(map, *exp_out, options);
+    std::cout << "wrote " << *exp_out << " (" << map.NumVoxels() << " voxels)\n";
+  });
+
+  auto* merge = cmd->add_subcommand(
+      "merge", "Sum the evidence of maps over disjoint frame ranges: merge A.ot B.ot [...] OUT.ot");
+  auto merge_paths = std::make_shared<std::vector<std::string>>();
+  merge->add_option("maps", *merge_paths, "input maps, then the output map")->required()->expected(3, -1);
+  merge->callback([merge_paths] {
+    const std::vector<std::string>& p = *merge_paths;
+    const std::string& out = p.back();
+    if (std::filesystem::path(out).extension() != ".ot")
+      throw obscura::UsageError("merge output must be an .ot file: " + out);
+    obscura::OccluderMap merged = obscura::OccluderMap::Load(p.front());
+    for (size_t i = 1; i + 1 < p.size(); ++i) {
+      try {
+        merged.Merge(obscura::OccluderMap::Load(p[i]));
+      } catch (const obscura::InputError& e) {
+        throw obscura::InputError(p[i] + ": " + e.what());
+      }
+    }
+    merged.Save(out);
+    std::cout << "wrote " << out << " (" << merged.frames().size() << " frames, "
+              << merged.NumVoxels() << " voxels)\n";
+  });
+}
+
+}  // namespace
+
+OBSCURA_REGISTER_COMMAND(SetupOccluder);

@@ -1,0 +1,100 @@
+// SPDX-License-Identifier: Apache-2.0
+/// @file cmd_reconstruct.cc
+/// @brief `obscura reconstruct <scene.yaml> --out <dir> [--frames a:b] [--dense] [--meshes] ...`:
+///        parses options, calls RunReconstruction (pipeline/reconstruct.h), prints where the
+///        results are. Options map 1:1 onto ReconstructOptions (config/reconstruct.yaml).
+#include <fstream>
+#include <iostream>
+#include <iterator>
+
+#include "command_registry.h"
+#include "obscura/core/error.h"
+#include "obscura/core/scene.h"
+#include "obscura/pipeline/frame_selection.h"
+#include "obscura/pipeline/reconstruct.h"
+
+namespace {
+
+/// This process's command line (from /proc/self/cmdline), for run.json.
+std::string CommandLine() {
+  std::ifstream in("/proc/self/cmdline", std::ios::binary);
+  std::string all((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>()), out;
+  for (char c : all) out += c == '\0' ? ' ' : c;
+  while (!out.empty() && out.back() == ' ') out.pop_back();
+  return out;
+}
+
+struct ReconstructArgs {
+  std::string scene;
+  std::string out;
+  std::string frames;
+  std::string models;
+  bool dense = false;
+  bool meshes = false;
+  bool no_gain = false;
+  bool no_masks = false;
+  bool no_report = false;
+  double p_detect = 0.9;
+  double prior = 0.5;
+  double coarsest = 0;
+  int in_flight = 2;
+  int report_frames = 3;
+};
+
+void SetupReconstruct(CLI::App& root) {
+  auto* cmd = root.add_subcommand("reconstruct", "Reconstruct a scene: per-frame probabilistic visual hull (docs/reconstruct.md)");
+  auto a = std::make_shared<ReconstructArgs>();
+  const obscura::ReconstructOptions defaults;
+  a->p_detect = defaults.evidence.sensor.p_detect;
+  a->prior = defaults.evidence.sensor.p_object_prior;
+  a->coarsest = defaults.hull.coarsest_voxel_size_m;
+  a->in_flight = defaults.max_frames_in_flight;
+  a->report_frames = defaults.report_frames;
+  cmd->add_option("scene", a->scene, "scene.yaml of a dataset")->required();
+  cmd->add_option("--out,-o", a->out, "Output folder")->required();
+  cmd->add_option("--frames", a->frames, "Frames a:b (inclusive) or a; default: the scene's frame_range");
+  cmd->add_option("--models", a->models, "Background/colour model cache folder (default <out>/models)");
+  cmd->add_flag("--dense", a->dense, "Evaluate every finest voxel (reference; slow, memory-hungry)");
+  cmd->add_flag("--meshes", a->meshes, "Also write frames/NNNNNN/object_1.ply (iso-surface p = 0.5)");
+  cmd->add_flag("--no-gain-compensation", a->no_gain, "Background path: no per-frame colour gain compensation");
+  cmd->add_flag("--no-masks", a->no_masks, "Ignore the scene's masks: background subtraction");
+  cmd->add_flag("--no-report", a->no_report, "Do not write report/ (contact sheet, index.html)");
+  cmd->add_option("--p-detect", a->p_detect, "Silhouette sensor P_d, in (0.5, 1)")->capture_default_str();
+  cmd->add_option("--prior", a->prior, "Voxel prior p(G = 1), in (0, 1)")->capture_default_str();
+  cmd->add_option("--coarsest-voxel", a->coarsest, "Coarsest cell size of the sparse hull, metres")->capture_default_str();
+  cmd->add_option("--frames-in-flight", a->in_flight, "Frames processed concurrently (>= 1)")->capture_default_str();
+  cmd->add_option("--report-frames", a->report_frames, "Frames in the contact sheet (>= 1)")->capture_default_str();
+  cmd->callback([a] {
+    const obscura::Scene scene = obscura::LoadScene(a->scene);
+    obscura::ReconstructOptions o;
+    o.out_dir = a->out;
+    if (!a->frames.empty()) o.frames = obscura::ParseFrameRange(a->frames);
+    o.models_dir = a->models;
+    o.hull.dense = a->dense;
+    o.meshes = a->meshes;
+    o.evidence.compensation.enabled = !a->no_gain;
+    o.use_masks = !a->no_masks;
+    o.report = !a->no_report;
+    o.evidence.sensor.p_detect = a->p_detect;
+    o.evidence.sensor.p_object_prior = a->prior;
+    o.hull.p_object_prior = a->prior;
+    o.hull.coarsest_voxel_size_m = a->coarsest;
+    o.max_frames_in_flight = a->in_flight;
+    o.report_frames = a->report_frames;
+    const obscura::ReconstructSummary s = obscura::RunReconstruction(scene, o, CommandLine());
+    std::cout << "reconstructed frames " << s.frames.first << ".." << s.frames.last << " ("
+              << s.per_frame.size() << " frames, silhouettes from " << s.evidence_source << ") in "
+              << s.total_s << " s; per frame (median) " << s.per_frame_median_s << " s; peak RSS "
+              << s.peak_rss_mb << " MB\n";
+    for (const auto& w : s.warnings) std::cout << "warning: " << w << "\n";
+    std::cout << "run.json:      " << s.run_json.string() << "\n";
+    if (!s.contact_sheet.empty()) {
+      std::cout << "contact sheet: " << s.contact_sheet.string() << "\n";
+      std::cout << "report:        " << s.report_index.string() << "\n";
+    }
+  });
+}
+
+}  // namespace
+
+OBSCURA_REGISTER_COMMAND(SetupReconstruct);

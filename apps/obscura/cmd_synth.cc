@@ -1,0 +1,49 @@
+// SPDX-License-Identifier: Apache-2.0
+/// @file cmd_synth.cc
+/// @brief `obscura synth <preset | spec.yaml> <out-dir> [--seed N] [--frames N]`: synthetic datasets.
+#include <iostream>
+
+#include "command_registry.h"
+#include "obscura/core/error.h"
+#include "obscura/synth/generator.h"
+#include "obscura/synth/synth_spec.h"
+
+namespace {
+
+void SetupSynth(CLI::App& root) {
+  auto* cmd = root.add_subcommand(
+      "synth", "Render a synthetic dataset with ground truth (presets: tiny, single-pillar, plaza, cluster, courtyard)");
+  auto spec = std::make_shared<std::string>();
+  auto out = std::make_shared<std::string>();
+  auto seed = std::make_shared<long>(-1);
+  auto frames = std::make_shared<int>(0);
+  auto print_spec = std::make_shared<bool>(false);
+  auto no_sheet = std::make_shared<bool>(false);
+  cmd->add_option("spec", *spec, "Preset name or spec YAML file (docs/synth.md)")->required();
+  cmd->add_option("out", *out, "Output dataset folder (required unless --print-spec)");
+  cmd->add_option("--seed", *seed, "Random seed (default: the spec's seed)")->check(CLI::NonNegativeNumber);
+  cmd->add_option("--frames", *frames, "Number of frames (default: the spec's frames)")->check(CLI::PositiveNumber);
+  cmd->add_flag("--print-spec", *print_spec, "Print the preset's spec YAML and exit");
+  cmd->add_flag("--no-contact-sheet", *no_sheet, "Do not write contact_sheet.png");
+  cmd->callback([=] {
+    if (*print_spec) {
+      std::cout << obscura::synth::PresetYaml(*spec);
+      return;
+    }
+    if (out->empty()) throw obscura::UsageError("synth: an output folder is required");
+    const obscura::synth::SynthSpec s = obscura::synth::LoadSynthSpec(*spec);
+    obscura::synth::SynthOptions options;
+    if (*seed >= 0) options.seed = static_cast<unsigned>(*seed);
+    if (*frames > 0) options.frames = *frames;
+    options.contact_sheet = !*no_sheet;
+    const auto summary = obscura::synth::GenerateDataset(s, *out, options);
+    std::cout << "synth: wrote " << *out << ": " << summary.frames << " frames x " << summary.cameras << " cameras, "
+              << summary.images_written << " images in " << summary.total_s << " s; "
+              << summary.rays / 1e6 << " Mrays in " << summary.render_wall_s << " s = " << summary.mrays_per_s
+              << " Mrays/s (primary + shadow + silhouette rays, all threads, including image writing)\n";
+  });
+}
+
+}  // namespace
+
+OBSCURA_REGISTER_COMMAND(SetupSynth);

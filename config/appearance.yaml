@@ -1,0 +1,36 @@
+# Defaults of the appearance module (include/obscura/appearance/*.h), 1:1 with its options structs.
+# Colour units are 8-bit levels (0..255 per channel) everywhere; densities are per level^3, so the
+# uniform model U is 1/256^3 (log -16.636). See docs/appearance.md for why each value is what it is.
+appearance:
+  store:                            # AppearanceStoreOptions (appearance_store.h)
+    reuse: true                     # reuse saved models under <cache_dir> when they still match
+    background:                     # BackgroundModelOptions (background_model.h)
+      variance_floor: 16.0          # level^2 (σ >= 4): sensor noise + JPEG / codec error
+      min_frames: 2                 # fewest background frames accepted
+      frame_stride: 1               # use every n-th frame of background_range
+    gmm:                            # ColorGmmOptions (color_gmm.h): per view and object
+      components: 5                 # k of the mixture
+      covariance_floor: 16.0        # level^2, floor on every covariance eigenvalue
+      max_iterations: 100           # EM iterations at most
+      epsilon: 1.0e-4               # EM relative log-likelihood change that stops it
+      max_training_samples: 20000   # deterministic random subset of larger pixel sets
+      min_samples_per_component: 10 # fewer training pixels than k * this -> InputError
+      lut_bins: 32                  # colour table (B+1)^3 nodes, trilinear; 0 = direct evaluation
+      seed: 1                       # subset, dequantization noise and k-means start
+  evidence:                         # ForegroundEvidenceOptions (foreground_evidence.h)
+    sensor:                         # SilhouetteSensorOptions (silhouette_sensor.h)
+      p_detect: 0.9                 # P_d of the silhouette sensor (method part A)
+      p_object_prior: 0.5           # p(G = 1) before any view
+    compensation:                   # ColorCompensationOptions (color_compensation.h)
+      enabled: true                 # per-frame, per-camera colour gain on the background mean
+      iterations: 2                 # inlier re-estimations after the all-pixel median
+      inlier_mahalanobis: 3.5       # inlier gate over 3 channels (χ²_3 99 % = 3.37)
+      min_level: 10.0               # usable pixels: model and frame within [min, max] levels
+      max_level: 245.0
+      min_gain: 0.33                # accepted gain range per channel
+      max_gain: 3.0
+      min_inlier_fraction: 0.05     # fewer inliers -> identity gain, valid = false
+      sample_stride: 4              # sample every n-th row and column
+    background_neighborhood_radius_px: 1  # misregistration tolerance of L_∅ (3x3 window); 0 = off
+    neighborhood_skip_margin: 8.0   # nats: skip the window where L_∅ already beats any foreground
+    uniform_weight: 0.5             # w_U of the foreground mixture when object GMMs exist

@@ -1,0 +1,40 @@
+# Defaults of obscura::multiobject::MultiObjectOptions (include/obscura/multiobject/*.h), 1:1.
+# See docs/multiobject.md for the meaning of each value and why it has this default.
+multiobject:
+  p_active: 0.05          # voxels where the single-label hull p >= this are evaluated
+  p_min_stored: 0.01      # output grids: smaller posteriors are background (0)
+  discover: true          # create labels from U (Sect. 4.3)
+  sensor:
+    p_detect: 0.9         # P_d of d_l(S)
+  prior:                  # p(G), Sect. 4.2 cylindrical soft prior
+    p_dynamic: 0.5        # p(G != empty)
+    radius_m: 0.4
+    sigma_m: 0.2
+    peak_weight: 4.0
+    floor_weight: 0.1
+    unlocalized_weight: 1.0
+    unknown_weight: 1.0
+  dominant:
+    p_min: 0.01           # labels below this are not splatted into the dominant buffers
+  refined:
+    dominant_p_max: 0.8   # cap on the prior P_i^k of a dominant voxel (eq. 14)
+    exclusion_m: 0        # 0 = 0.75 voxel: dominant voxels this close to X's depth are X itself
+    p_min: 0.01
+  localization:
+    window_m: 0.5         # sliding window side
+    p_label: 0.5
+    min_volume_m3: 0.01   # a label is present ("tracked") from this volume
+  discovery:
+    min_volume_m3: 0.05
+    track_min_volume_m3: 0.005
+    boundary_margin_m: 0.3
+    inside_margin_m: 0.1
+    min_track_frames: 3
+    max_step_m: 0.4
+    p_label: 0.5
+  appearance:
+    p_occluder: 0.5
+    min_pixels_per_view: 50
+    reid_min_log_ratio: 2.0   # nats per pixel against U
+    gmm: {components: 5}      # other ColorGmmOptions: config/appearance.yaml
+  hull: {}                    # HullOptions: config/volume.yaml (p_object_prior := prior.p_dynamic)

@@ -1,0 +1,23 @@
+# Static-occluder inference (method part B, Sect. 3.1; docs/occluder.md). Mirrors the options
+# structs of include/obscura/occluder/: OccluderMapOptions (with OccluderModelOptions),
+# OccluderIntegratorOptions, OcclusionPriorOptions, OccluderThresholds. Values are the defaults.
+occluder:
+  map:                              # OccluderMapOptions (stored in occluder.ot; a continued run reuses them)
+    resolution_m: 0.04              # occluder voxel edge, metres (its own lattice, centre = ijk * resolution_m)
+    model:                          # OccluderModelOptions, eqs. (1)-(9)
+      p_occluder_prior: 0.1         # P_o: prior p(O), p(Ô), p(Ǒ); value of unknown space
+      p_detect: 0.9                 # P_d: p(S=1 | dynamic first)            (eq. 9)
+      p_false_alarm: 0.05           # P_fa: p(S=1 | nothing / occluder first) (eq. 8)
+      p_correlation: 0.9            # P_c: p(H=1), hull/occluder correlation  (eq. 2)
+      p_dynamic_given_occluder: 0.01  # P_Go: p(G=1 | H=1, O=1)               (eq. 5)
+  integrator:                       # OccluderIntegratorOptions
+    p_dynamic_min: 0.01             # dynamic cells below are empty (the hull's p_min_stored)
+    min_views: 3                    # voxels seen by fewer cameras are not inferable (no evidence)
+    threaded: true                  # TBB; results are identical serial or threaded
+  thresholds:                       # OccluderThresholds: the conservative occluder
+    p_threshold: 0.5                # p(O) > this
+    reliability_min: 0.8            # R > this (eq. 12, Sect. 5.1.1)
+  prior:                            # OcclusionPriorOptions, Sect. 3.1.6
+    reliability_min: 0.8            # only reliable voxels act as occluders
+    p_occluder_min: 0.5             # reliable voxels below this p(O) are not splatted
+    p_dynamic_given_occluder: 0.01  # P_go: p(G=1 | O=1) at X

@@ -1,0 +1,67 @@
+// SPDX-License-Identifier: Apache-2.0
+/// @file pixel_likelihoods.h
+/// @brief Per-frame, per-view colour likelihood maps of every label (docs/method.md, "Inputs"):
+///        log L_∅ (background Gaussian), log L_U = log 1/256^3 (uniform) and log L_k (object GMMs).
+///
+/// All maps are CV_32FC1 natural-log densities per (8-bit level)^3, so they can be mixed and
+/// compared directly (the mixed pixel term 𝒫_l of part A, the E(o, g) terms of part B and the
+/// f_i(l) walks of part C all sum L_S over labels S). L_U is constant: stored as a scalar, with a
+/// map on demand.
+#pragma once
+
+#include <opencv2/core.hpp>
+#include <string>
+#include <vector>
+
+#include "obscura/appearance/background_model.h"
+#include "obscura/appearance/color_compensation.h"
+#include "obscura/appearance/color_gmm.h"
+#include "obscura/appearance/shadow_model.h"
+
+namespace obscura {
+
+struct PixelLikelihoodOptions {
+  /// Per-frame colour gain applied to the background mean (color_compensation.h).
+  ColorCompensationOptions compensation;
+  /// Misregistration tolerance of L_∅ in pixels (BackgroundModel::LogLikelihood): default 1,
+  /// a 3x3 window. 0 = strictly per pixel.
+  int background_neighborhood_radius_px = 1;
+  /// The window search is skipped where the pixel's own background density already exceeds the
+  /// largest possible foreground density (max of L_U and of every object GMM's bound) by this
+  /// margin, in nats: there the evidence is within (1-P_d)/P_d · e^-margin of saturation either
+  /// way (8 -> < 0.0004 nats at P_d = 0.9). +inf: always search (exact windowed maximum).
+  double neighborhood_skip_margin = 8.0;
+  /// Cast shadows belong to the background label (shadow_model.h).
+  ShadowModelOptions shadow;
+  bool Check(std::string* error) const;
+};
+
+struct PixelLikelihoods {
+  cv::Mat log_background;                       // log L_∅, CV_32FC1
+  double log_uniform = kLogUniformColorDensity;  // log L_U, the same at every pixel
+  std::vector<cv::Mat> log_objects;             // log L_k, in the order of the models given
+  ColorCompensation compensation;               // the gain applied to μ_B for log L_∅
+
+  /// log L_U as a CV_32FC1 map of the frame's size.
+  cv::Mat LogUniformMap() const {
+    return cv::Mat(log_background.size(), CV_32FC1, cv::Scalar(log_uniform));
+  }
+};
+
+/// log L_∅ of an 8UC3 BGR frame with the gain `gain_bgr` on the mean: the background Gaussian
+/// with the misregistration window, mixed with the shadow model if enabled,
+///   L_∅ = (1 - p_s) max_window N(I; g ⊙ μ, Σ) + p_s L_sh(I).
+/// `max_log_foreground` (the largest density any foreground model can give) sets where the
+/// window search may be skipped (see neighborhood_skip_margin).
+cv::Mat BackgroundLogLikelihood(const cv::Mat& bgr, const BackgroundModel& background,
+                                const cv::Vec3f& gain_bgr, const PixelLikelihoodOptions& options,
+                                double max_log_foreground = kLogUniformColorDensity);
+
+/// Computes the maps of one 8UC3 BGR frame of one view. With `compensation.enabled` the gain is
+/// estimated from this frame (EstimateColorCompensation) and applied to the background mean;
+/// `objects` are this view's colour models (may be empty; null entries are not allowed).
+PixelLikelihoods ComputePixelLikelihoods(const cv::Mat& bgr, const BackgroundModel& background,
+                                         const std::vector<const ColorGmm*>& objects,
+                                         const PixelLikelihoodOptions& options);
+
+}  // namespace obscura

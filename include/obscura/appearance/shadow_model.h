@@ -1,0 +1,47 @@
+// SPDX-License-Identifier: Apache-2.0
+/// @file shadow_model.h
+/// @brief Cast shadows as part of the background label: a darker copy of the background colour.
+///
+/// A background pixel in the shadow of a dynamic object keeps its chromaticity and loses
+/// brightness: I ≈ α (g ⊙ μ_B) with an attenuation α ∈ [min_attenuation, max_attenuation]
+/// (Horprasert et al. 1999's brightness / chromaticity split, in probabilistic form). With a
+/// uniform prior on α and the background noise scaled by α plus an isotropic `extra_sigma` for the
+/// colour shift of the ambient light that fills shadows, the shadow density of a pixel is
+///   L_sh(I) = (1/Δα) ∫ N(I; α m, α² Σ + s² 1) dα,   m = g ⊙ μ_B, Δα = max - min attenuation,
+/// evaluated by Laplace's method at the weighted least-squares α* (clamped to the range):
+///   L_sh(I) ≈ N(I; α* m, Σ*) · min(1, √(2π) σ_α / Δα),   σ_α² = 1 / Σ_c m_c² / Σ*_c.
+/// The background label then has L_∅ = (1 - p_s) N(I; m, Σ) + p_s L_sh(I) with p_s = `prior`.
+///
+/// Failure mode (documented, inherent): an object whose colour is a darker copy of the
+/// background behind it (dark grey clothes on grey pavement) reads as shadow in that view; the
+/// other views still see it (the hull multiplies evidence over views).
+#pragma once
+
+#include <opencv2/core.hpp>
+#include <string>
+
+namespace obscura {
+
+class BackgroundModel;
+
+struct ShadowModelOptions {
+  /// Include shadows in the background label.
+  bool enabled = true;
+  /// Attenuation range of a shadow (I / background brightness). Sun shadows outdoors keep
+  /// 20-60 % of the light (ambient / (ambient + direct)); < 10 % darkening is left to the Gaussian
+  /// and the gain compensation.
+  double min_attenuation = 0.3;
+  double max_attenuation = 0.9;
+  /// p_s: prior probability that a background pixel is shadowed by a dynamic object.
+  double prior = 0.05;
+  /// Extra per-channel standard deviation in shadow, 8-bit levels (colour of the ambient light).
+  double extra_sigma = 6.0;
+  bool Check(std::string* error) const;
+};
+
+/// log L_sh per pixel of an 8UC3 BGR frame (CV_32FC1, natural log per level^3), with the gain
+/// `gain_bgr` on the background mean. Row-parallel.
+cv::Mat ShadowLogLikelihood(const cv::Mat& bgr, const BackgroundModel& background,
+                            const cv::Vec3f& gain_bgr, const ShadowModelOptions& options);
+
+}  // namespace obscura

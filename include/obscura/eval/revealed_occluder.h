@@ -1,0 +1,48 @@
+// SPDX-License-Identifier: Apache-2.0
+/// @file revealed_occluder.h
+/// @brief The part of the true static occluder that the data can reveal.
+///
+/// The occluder of method part B (Sect. 3.1) is only observable where it hides a dynamic object:
+/// a voxel X gains occluder evidence in view i at time t when a dynamic object lies behind X on
+/// X's viewing line (X̌ of eqs. 6-11) and the pixel shows no silhouette. Recall is therefore
+/// measured against the *revealed* occluder:
+///
+///   X (a true occluder voxel inside the volume) is revealed iff for some camera i and some frame
+///   t, X's centre is in front of camera i and projects inside its image, and the half-line from
+///   X's centre away from camera i's centre passes through a true object voxel of frame t (inside
+///   the volume) beyond X's own voxel.
+///
+/// No visibility test is made between X and that object or between the camera and X (voxels
+/// inside a thick occluder count when a person walks behind it: the method assigns them evidence
+/// too). Because the occluder is static and the ray fixed, "some frame" is the same as "the union
+/// of the true objects over all frames", so each (X, camera) ray is marched once through that
+/// union: a 3D DDA (Amanatides & Woo 1987) over the union's lattice, clipped to the union's
+/// bounding box.
+#pragma once
+
+#include <openvdb/openvdb.h>
+
+#include <Eigen/Core>
+#include <vector>
+
+#include "obscura/core/camera.h"
+
+namespace obscura::eval {
+
+/// True if the half-line from `camera_center_in_world` through `point_in_world`, beyond the voxel
+/// of `objects` that contains the point, passes through an active voxel of `objects` (a mask on
+/// the outputs.md lattice of voxel size `voxel_size_m`).
+bool RayHitsObjectBehind(const Eigen::Vector3d& camera_center_in_world, const Eigen::Vector3d& point_in_world,
+                         const openvdb::BoolGrid::ConstAccessor& objects, const openvdb::CoordBBox& objects_bbox,
+                         double voxel_size_m);
+
+/// The revealed subset of `true_occluder_voxels` (a mask on the gt occluder lattice of voxel size
+/// `occluder_voxel_size_m`), given the union of the true objects over all frames (`objects_union`,
+/// a mask on its own lattice) and the cameras. Parallel over voxels unless `threaded` is false;
+/// the result does not depend on it.
+openvdb::BoolGrid::Ptr ComputeRevealedOccluder(const openvdb::BoolGrid& true_occluder_voxels,
+                                               double occluder_voxel_size_m,
+                                               const openvdb::BoolGrid& objects_union,
+                                               const std::vector<Camera>& cameras, bool threaded = true);
+
+}  // namespace obscura::eval

@@ -1,0 +1,152 @@
+// SPDX-License-Identifier: Apache-2.0
+/// @file multi_object_tracker.h
+/// @brief Algorithm 1 of the paper (Sect. 4): one time instant of multi-object reconstruction,
+///        tracking and automatic discovery.
+///
+/// Per frame (docs/multiobject.md):
+///  0. active voxels: where the single-label probabilistic hull (part A, U against background;
+///     volume/probabilistic_hull.h, or a hull grid given by the caller) is >= p_active;
+///  1. priors p(G) from the previous frame's localization (soft_prior.h);
+///  2. coarse inference, eq. (24), with the current labels and U (coarse_inference.h);
+///  3. dominant-voxel buffers of every view from the coarse posteriors (dominant_voxels.h);
+///  4. refined inference with inter-occlusion, eqs. (13)–(23) (refined_inference.h);
+///  5. new objects (Sect. 4.3): U components of the refined posteriors that satisfy the discovery
+///     criteria either re-identify a lost label (colour) or become a new label with per-view GMMs
+///     trained from their unoccluded pixels; if any label was added or re-identified, steps 1–4
+///     are redone for this frame with the new label set;
+///  6. occluder update hook (the pipeline wires it to the occluder module; it gets the refined
+///     posteriors and the dominant buffers, i.e. the viewing-line modes already extracted);
+///  7. localization of every label and the priors for the next frame (localization.h).
+/// Step 5 uses the refined (ghost-free) U rather than the coarse one of the paper, so that ghosts
+/// of the coarse inference never become candidates; it costs a second pass only in frames where a
+/// label is added.
+#pragma once
+
+#include <openvdb/openvdb.h>
+
+#include <functional>
+#include <opencv2/core.hpp>
+#include <string>
+#include <vector>
+
+#include "obscura/appearance/color_gmm.h"
+#include "obscura/core/camera.h"
+#include "obscura/core/volume_spec.h"
+#include "obscura/multiobject/appearance_learning.h"
+#include "obscura/multiobject/coarse_inference.h"
+#include "obscura/multiobject/dominant_voxels.h"
+#include "obscura/multiobject/localization.h"
+#include "obscura/multiobject/object_discovery.h"
+#include "obscura/multiobject/refined_inference.h"
+#include "obscura/multiobject/soft_prior.h"
+#include "obscura/multiobject/sparse_labels.h"
+#include "obscura/multiobject/tracks_csv.h"
+#include "obscura/volume/dynamic_vdb.h"
+#include "obscura/volume/probabilistic_hull.h"
+
+namespace obscura::multiobject {
+
+struct MultiObjectOptions {
+  SensorOptions sensor;
+  SoftPriorOptions prior;
+  DominantBufferOptions dominant;
+  RefinedInferenceOptions refined;
+  LocalizationOptions localization;
+  DiscoveryOptions discovery;
+  AppearanceLearningOptions appearance;
+  /// The single-label hull that selects the active voxels (its p_object_prior is set to
+  /// prior.p_dynamic at use).
+  HullOptions hull;
+  /// Voxels where the hull's p >= p_active are evaluated (the rest is surely empty).
+  double p_active = 0.05;
+  /// Output grids: posteriors below this are not stored (background 0).
+  double p_min_stored = 0.01;
+  /// Create labels from U (Sect. 4.3). false: only the known objects.
+  bool discover = true;
+  bool Check(std::string* error) const;
+};
+
+struct MultiObjectFrameInput {
+  int frame = 0;
+  double time_s = 0;
+  std::vector<cv::Mat> bgr;             ///< per view, 8UC3
+  std::vector<cv::Mat> log_background;  ///< per view, log L_∅, CV_32FC1
+  /// Optional: the frame's single-label hull (else computed from log_background against U).
+  openvdb::FloatGrid::ConstPtr hull;
+  /// Optional: explicit active voxels (tests, oracles); overrides the hull.
+  const ActiveVoxels* active = nullptr;
+};
+
+/// What the occluder update (step 6) receives.
+struct OccluderUpdateContext {
+  int frame = 0;
+  const std::vector<Camera>* cameras = nullptr;
+  const ActiveVoxels* active = nullptr;
+  const VoxelProjections* projections = nullptr;
+  const LabelDistributions* refined = nullptr;  ///< label-index rows (0 = ∅)
+  const std::vector<DominantBuffer>* buffers = nullptr;
+};
+
+struct MultiObjectTiming {
+  double hull_s = 0, likelihoods_s = 0, coarse_s = 0, buffers_s = 0, refined_s = 0,
+         discovery_s = 0, localization_s = 0, total_s = 0;
+};
+
+struct MultiObjectFrameResult {
+  int frame = 0;
+  double time_s = 0;
+  /// label_ids[k - 1] = the label id of object label index k (output names p_object_<id>).
+  std::vector<int> label_ids;
+  ActiveVoxels active;
+  LabelDistributions coarse, refined;
+  std::vector<TrackRecord> tracks;  ///< one row per known label
+  std::vector<int> new_labels, reidentified_labels;
+  int inference_passes = 0;
+  MultiObjectTiming timing;
+};
+
+class MultiObjectTracker {
+ public:
+  /// Throws InputError on invalid options or cameras.
+  MultiObjectTracker(std::vector<Camera> cameras, const VolumeSpec& volume,
+                     const MultiObjectOptions& options);
+
+  /// A known object (offline appearance data, Scene::objects): one colour model per camera.
+  void AddObject(int label, std::vector<ColorGmm> models_per_view);
+  void SetOccluderUpdateHook(std::function<void(const OccluderUpdateContext&)> hook) {
+    occluder_hook_ = std::move(hook);
+  }
+
+  MultiObjectFrameResult ProcessFrame(const MultiObjectFrameInput& input);
+
+  int NumObjects() const { return static_cast<int>(objects_.size()); }
+  const std::vector<ColorGmm>& ObjectModels(int object_index) const {
+    return objects_[object_index].models;
+  }
+
+ private:
+  struct Object {
+    int label = 0;
+    std::vector<ColorGmm> models;
+    ObjectPriorState prior;
+    Eigen::Vector3d last_xyz = Eigen::Vector3d::Zero();
+    bool present = false;
+  };
+  std::vector<Camera> cameras_;
+  VolumeSpec volume_;
+  MultiObjectOptions options_;
+  std::vector<Object> objects_;
+  DiscoveryTracker discovery_;
+  std::function<void(const OccluderUpdateContext&)> occluder_hook_;
+};
+
+/// Active voxels of a hull grid: every active voxel (tiles expanded) with value >= p_active.
+ActiveVoxels ActiveVoxelsFromGrid(const openvdb::FloatGrid& grid, double p_active,
+                                  double voxel_size_m);
+
+/// The dynamic.vdb grids of a frame: p_object_<id>, p_unknown (values >= p_min_stored) and the
+/// label grid (BuildLabelGrid, threshold).
+DynamicFrameGrids BuildMultiObjectGrids(const MultiObjectFrameResult& result, double p_min_stored,
+                                        double label_threshold = 0.5);
+
+}  // namespace obscura::multiobject

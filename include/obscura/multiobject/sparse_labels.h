@@ -1,0 +1,86 @@
+// SPDX-License-Identifier: Apache-2.0
+/// @file sparse_labels.h
+/// @brief The sparse multi-label volume of method part C: the active voxels, their projections
+///        into every view, and per-voxel distributions over the labels {∅, 1..m, U}.
+///
+/// Design: the label posteriors are evaluated only at the "active" voxels, those where the
+/// single-label probabilistic hull (part A) is non-negligible, so every per-frame cost is
+/// O(n · m · V_active) (Sect. 6.2). Active voxels are a flat list of lattice indices (voxel
+/// (i,j,k) centred at (i,j,k) · voxel_size_m, shared/spec/outputs.md); distributions are rows of
+/// `num_labels` floats in label-index order: 0 = ∅, 1..m = objects (in the tracker's order),
+/// m + 1 = U. The projections of all active voxels are computed once per frame and shared by the
+/// coarse inference, the dominant-voxel buffers and the refined inference.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <opencv2/core.hpp>
+#include <vector>
+
+#include "obscura/core/camera.h"
+
+namespace obscura::multiobject {
+
+/// Label indices: 0 = ∅, 1..m = objects, m + 1 = U.
+struct LabelLayout {
+  int num_objects = 0;  ///< m
+  static constexpr int kEmpty = 0;
+  int Count() const { return num_objects + 2; }  ///< |L|
+  int Unknown() const { return num_objects + 1; }
+};
+
+/// The voxels where labels are evaluated.
+struct ActiveVoxels {
+  double voxel_size_m = 0.02;
+  std::vector<Eigen::Vector3i> ijk;
+  size_t size() const { return ijk.size(); }
+  Eigen::Vector3d Center(size_t v) const { return ijk[v].cast<double>() * voxel_size_m; }
+};
+
+/// Per-voxel rows of `num_labels` floats (priors or posteriors), row v at p[v * num_labels].
+struct LabelDistributions {
+  int num_labels = 0;
+  std::vector<float> p;
+  void Resize(size_t voxels, int labels) {
+    num_labels = labels;
+    p.assign(voxels * static_cast<size_t>(labels), 0.f);
+  }
+  size_t voxels() const { return num_labels > 0 ? p.size() / num_labels : 0; }
+  float* Row(size_t v) { return p.data() + v * num_labels; }
+  const float* Row(size_t v) const { return p.data() + v * num_labels; }
+};
+
+/// Projection of every active voxel centre into every view.
+struct VoxelProjections {
+  int num_views = 0;
+  /// Index v * num_views + i: sub-pixel position and camera depth (depth_m < 0: not seen, i.e.
+  /// behind the camera or outside the image).
+  std::vector<Eigen::Vector2f> uv;
+  std::vector<float> depth_m;
+  /// Per view: pixel index (row-major) of the nearest pixel, -1 if not seen.
+  std::vector<int32_t> pixel;
+  /// Per view: the bounding rectangle of all footprints (see Footprint), clipped to the image.
+  std::vector<cv::Rect> roi;
+  bool Seen(size_t v, int view) const { return depth_m[v * num_views + view] > 0.f; }
+};
+
+/// Pixel rectangle [u0, u1] x [v0, v1] (inclusive, clipped to the image) covered by a voxel of
+/// side voxel_size_m whose centre projects at `uv` with camera depth `depth_m`: every pixel whose
+/// centre lies within the half-widths fx·s/(2z), fy·s/(2z) of `uv`, and always the nearest pixel.
+/// This is the single definition of "X lies on the viewing line of pixel q" used by the
+/// dominant-voxel buffers and their brute-force reference.
+struct Footprint {
+  int u0 = 0, u1 = -1, v0 = 0, v1 = -1;
+  bool Contains(int u, int v) const { return u >= u0 && u <= u1 && v >= v0 && v <= v1; }
+};
+Footprint VoxelFootprint(const Camera& camera, const Eigen::Vector2f& uv, float depth_m,
+                         double voxel_size_m);
+
+/// Projects every active voxel into every camera (TBB over voxels).
+VoxelProjections ProjectVoxels(const std::vector<Camera>& cameras, const ActiveVoxels& active);
+
+/// Every voxel of the lattice box [index_min, index_max] (tests: a dense active set).
+ActiveVoxels ActiveVoxelsInBox(const Eigen::Vector3i& index_min, const Eigen::Vector3i& index_max,
+                               double voxel_size_m);
+
+}  // namespace obscura::multiobject

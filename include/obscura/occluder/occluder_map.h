@@ -1,0 +1,149 @@
+// SPDX-License-Identifier: Apache-2.0
+/// @file occluder_map.h
+/// @brief The persistent static-occluder map: accumulated log-odds of eq. (10) and the per-view
+///        state of reliability R (eq. 12), in a custom OctoMap tree (occluder/occluder.ot).
+///
+/// Design. The posterior is a sum over frames in log-odds, logit p(O | all) = logit P_o +
+/// Σ_t [log F_t(1) - log F_t(0)] (eq. 10, Sect. 3.1.5), so the map stores only the sum. To make
+/// that sum exactly independent of frame order (and exactly mergeable across runs over disjoint
+/// frame ranges), each frame's evidence is rounded to a fixed-point quantum of 2^-32 nats and
+/// summed in 64-bit integers: integer addition is associative, float addition is not. There is no
+/// clamping at all (OctoMap's default -2 ... 3.5 would make the sum order-dependent). Per view the
+/// node keeps max_t (1 - P_Ĝ) P_Ǧ quantized to 1/255 (a max of monotone-quantized values equals
+/// the quantized max, so this is exact too); R is their mean over the views that see the voxel.
+/// A voxel exists in the tree only once it received evidence; unknown space has the prior P_o.
+/// Voxels seen by fewer than `min_views` cameras never receive evidence (not inferable).
+///
+/// Lattice: occluder voxel (i, j, k) has its centre at (i, j, k) * resolution_m (the convention
+/// of shared/spec/outputs.md) and the OctoMap key (i, j, k) + 32768. OctoMap's own keyToCoord puts
+/// that key's centre at (i + 0.5) * resolution_m, so generic OctoMap tools (octovis on the .bt)
+/// show the map shifted by half a voxel; Obscura readers use the lattice convention.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "obscura/occluder/occluder_model.h"
+
+namespace obscura {
+
+struct OccluderMapOptions {
+  /// Edge of an occluder voxel, metres (the map's own lattice, independent of the dynamic grid).
+  double resolution_m = 0.04;
+  /// The model constants; stored in the map, so a continued run uses the same ones.
+  OccluderModelOptions model;
+  bool Check(std::string* error) const;
+};
+
+/// What the map knows about one voxel.
+struct OccluderVoxelState {
+  double evidence_log_odds = 0;  ///< Σ_t [log F_t(1) - log F_t(0)]
+  double p_occluder = 0;         ///< sigmoid(logit P_o + evidence_log_odds)
+  double reliability = 0;        ///< R of eq. (12), in [0, 1]
+  int views_seen = 0;            ///< cameras that see the voxel
+  int frames_with_evidence = 0;
+};
+
+/// Thresholds that define the conservative occluder: p(O) > p_threshold and R > reliability_min.
+struct OccluderThresholds {
+  double p_threshold = 0.5;
+  double reliability_min = 0.8;  ///< Sect. 5.1.1 of the paper
+};
+
+struct OccluderMapInfo {
+  double resolution_m = 0;
+  int num_views = 0;
+  double p_occluder_prior = 0;
+  long voxels = 0;       ///< voxels with evidence (leaves of the tree)
+  long tree_nodes = 0;   ///< all OctoMap nodes, inner ones included
+  double occupied_volume_m3 = 0;  ///< p > p_threshold
+  double reliable_volume_m3 = 0;  ///< p > p_threshold and R > reliability_min
+  double free_volume_m3 = 0;      ///< p < P_o / 2 (inferred empty)
+  long frames_accumulated = 0;
+  int first_frame = -1, last_frame = -1;
+  size_t memory_bytes = 0;
+  OccluderThresholds thresholds;
+};
+
+nlohmann::json ToJson(const OccluderMapInfo& info);
+std::string ToText(const OccluderMapInfo& info);
+
+class OccluderOcTree;  // private: src/occluder/occluder_octree.h
+
+class OccluderMap {
+ public:
+  /// Views the per-node reliability state can hold.
+  static constexpr int kMaxViews = 32;
+  /// Fixed-point quantum of the accumulated log-odds (nats).
+  static constexpr double kLogOddsQuantum = 1.0 / 4294967296.0;  // 2^-32
+
+  /// A new, empty map for a rig of `num_views` cameras (1 ... kMaxViews). Throws InputError on
+  /// invalid options.
+  OccluderMap(const OccluderMapOptions& options, int num_views);
+  ~OccluderMap();
+  OccluderMap(OccluderMap&&) noexcept;
+  OccluderMap& operator=(OccluderMap&&) noexcept;
+  OccluderMap(const OccluderMap&) = delete;
+  OccluderMap& operator=(const OccluderMap&) = delete;
+
+  /// Reads an occluder.ot written by Save. Throws InputError naming the file if it is missing,
+  /// not an Obscura occluder tree, or corrupt.
+  static OccluderMap Load(const std::filesystem::path& path);
+  /// Writes occluder.ot atomically (AbstractOcTree::write of the custom tree).
+  void Save(const std::filesystem::path& path) const;
+
+  const OccluderMapOptions& options() const { return options_; }
+  double resolution_m() const { return options_.resolution_m; }
+  int num_views() const { return num_views_; }
+  /// Frames accumulated so far, ascending.
+  const std::vector<int>& frames() const { return frames_; }
+  bool HasFrame(int frame) const;
+
+  // --- accumulation (used by OccluderIntegrator) ------------------------------------------
+  /// Records that `frame` is being accumulated. Throws InputError if it already is.
+  void BeginFrame(int frame);
+  /// Adds one frame's evidence to voxel ijk. view_reliability_q: num_views() values
+  /// round(255 (1 - P_Ĝ) P_Ǧ). Consecutive calls on nearby voxels share the tree path.
+  void AddEvidence(const Eigen::Vector3i& ijk, int64_t evidence_q, int views_seen,
+                   const uint8_t* view_reliability_q);
+  static int64_t QuantizeLogOdds(double log_odds);
+  static double DequantizeLogOdds(int64_t q) { return static_cast<double>(q) * kLogOddsQuantum; }
+
+  // --- queries --------------------------------------------------------------------------
+  std::optional<OccluderVoxelState> Find(const Eigen::Vector3i& ijk) const;
+  /// p(O = 1 | all frames) at ijk (the prior where unknown).
+  double Probability(const Eigen::Vector3i& ijk) const;
+  double Reliability(const Eigen::Vector3i& ijk) const;
+  /// Calls fn for every voxel with evidence, in tree order.
+  void ForEachVoxel(const std::function<void(const Eigen::Vector3i& ijk,
+                                             const OccluderVoxelState& state)>& fn) const;
+  long NumVoxels() const;
+  OccluderMapInfo Info(const OccluderThresholds& thresholds = {}) const;
+
+  /// Adds the evidence of `other` (a run over a disjoint frame range of the same rig): sums the
+  /// log-odds, takes the max of the per-view reliability maxima. Throws InputError if the
+  /// resolution, view count or model differ, or if a frame was accumulated in both.
+  void Merge(const OccluderMap& other);
+
+  /// Exact equality of all state (tests): frames, options and every node's payload.
+  bool SameState(const OccluderMap& other) const;
+
+  OccluderOcTree& tree() { return *tree_; }
+  const OccluderOcTree& tree() const { return *tree_; }
+
+ private:
+  OccluderMap() = default;
+  OccluderMapOptions options_;
+  int num_views_ = 0;
+  std::vector<int> frames_;
+  std::unique_ptr<OccluderOcTree> tree_;
+};
+
+}  // namespace obscura

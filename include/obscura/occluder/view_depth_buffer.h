@@ -1,0 +1,86 @@
+// SPDX-License-Identifier: Apache-2.0
+/// @file view_depth_buffer.h
+/// @brief A per-view max-projection buffer with depth: for every pixel, the maximum probability
+///        of the voxels in front of, and behind, any query depth.
+///
+/// Design (method part B / Sect. 6.2): the viewing-line modes X̂ and X̌ of every voxel X are read
+/// from this buffer, built once per view and frame, never by marching a ray per voxel. Each
+/// occupied cell (a cube of side cell_size_m with probability p) is splatted into the image as the
+/// square footprint of its centre's projection, half-width r = f (cell_size_m / 2) / z pixels
+/// (at least the pixel holding the centre), with its camera depth z. Per pixel the splats are
+/// sorted by depth and reduced to two staircases: the prefix maximum (ascending depth, increasing
+/// p) and the suffix maximum (ascending depth, non-increasing p). A query "max p in front of depth
+/// d" is the last prefix step with depth < d; "max p behind d" is the first suffix step with
+/// depth > d. Storage is CSR (offsets per pixel); buffers are reused across frames, so memory stays
+/// flat. SplatFootprint() is the single definition of a cell's footprint, shared with the
+/// brute-force reference of viewing_line_modes.h.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <vector>
+
+#include "obscura/core/camera.h"
+
+namespace obscura {
+
+/// Cells to splat: centres in world metres and probabilities, all of side cell_size_m.
+struct ProbabilityCells {
+  double cell_size_m = 0.04;
+  std::vector<Eigen::Vector3f> centers_in_world;
+  std::vector<float> p;
+  void Clear() { centers_in_world.clear(); p.clear(); }
+  size_t size() const { return p.size(); }
+};
+
+/// The pixel rectangle [u0, u1] x [v0, v1] (clipped to the image) and camera depth of a cell.
+struct SplatRect {
+  int u0 = 0, u1 = -1, v0 = 0, v1 = -1;
+  float depth_m = 0;
+};
+
+/// Footprint of a cube of side cell_size_m centred at center_in_world. Returns false if the
+/// centre is behind the camera or the footprint misses the image.
+bool SplatFootprint(const Camera& camera, const Eigen::Vector3d& center_in_world,
+                    double cell_size_m, SplatRect* rect);
+
+/// Pixel index (row-major) of the pixel that holds `point_in_world`, its camera depth; false if
+/// the point is behind the camera or outside the image.
+bool PixelOfPoint(const Camera& camera, const Eigen::Vector3d& point_in_world, int* pixel_index,
+                  float* depth_m);
+
+class ViewDepthBuffer {
+ public:
+  /// Rebuilds the buffer for `camera` from `cells` (reusing memory).
+  void Build(const Camera& camera, const ProbabilityCells& cells);
+
+  int width() const { return width_; }
+  int height() const { return height_; }
+  /// True when no cell covers the pixel.
+  bool Empty(int pixel_index) const {
+    return front_offsets_[pixel_index] == front_offsets_[pixel_index + 1];
+  }
+  /// max p over cells covering the pixel with depth < depth_m (0 if none).
+  float MaxInFront(int pixel_index, float depth_m) const;
+  /// max p over cells covering the pixel with depth > depth_m (0 if none).
+  float MaxBehind(int pixel_index, float depth_m) const;
+  /// Total splat entries before the staircase reduction (the rasterization work).
+  size_t splat_entries() const { return splat_entries_; }
+  size_t memory_bytes() const;
+
+ private:
+  struct Entry {
+    float depth_m;
+    float p;
+  };
+  int width_ = 0, height_ = 0;
+  size_t splat_entries_ = 0;
+  std::vector<uint32_t> front_offsets_, back_offsets_;
+  std::vector<Entry> front_, back_;
+  // Scratch, kept between frames.
+  std::vector<SplatRect> rects_;
+  std::vector<uint32_t> counts_;
+  std::vector<Entry> raw_;
+};
+
+}  // namespace obscura

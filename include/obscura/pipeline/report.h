@@ -1,0 +1,55 @@
+// SPDX-License-Identifier: Apache-2.0
+/// @file report.h
+/// @brief report/ of a run (shared/spec/outputs.md): the contact sheet PNG of the reconstruction
+///        reprojected on the camera images, and an index.html that shows it with the per-view
+///        reprojection IoU table.
+///
+/// For each report frame and view: the p >= threshold voxels are reprojected (reprojection.h) and
+/// compared with the reference silhouette (the given mask, or the sensor's per-pixel decision
+/// evidence > 0 with background subtraction) by IoU. Files are written atomically.
+#pragma once
+
+#include <openvdb/openvdb.h>
+
+#include <filesystem>
+#include <opencv2/core.hpp>
+#include <string>
+#include <vector>
+
+#include "obscura/core/camera.h"
+#include "obscura/pipeline/contact_sheet.h"
+#include "obscura/pipeline/reconstruct.h"
+
+namespace obscura {
+
+struct ReportFrame {
+  int frame = 0;
+  std::vector<cv::Mat> images;     // per view, 8UC3 BGR camera images
+  std::vector<cv::Mat> reference;  // per view, 8UC1 reference silhouettes (>= 128 = inside)
+  openvdb::FloatGrid::ConstPtr p_object;
+};
+
+struct ReportInput {
+  std::string title;
+  std::string reference;  // what `reference` holds: "masks" or "evidence"
+  std::vector<std::string> camera_names;
+  std::vector<ReportFrame> frames;
+};
+
+struct ReportOptions {
+  ContactSheetOptions sheet;
+  /// Posterior threshold of the reprojected set.
+  float threshold = 0.5f;
+};
+
+struct ReportResult {
+  std::filesystem::path contact_sheet;  // report/contact_sheet.png
+  std::filesystem::path index_html;     // report/index.html
+  std::vector<ReprojectionRecord> reprojection;
+};
+
+/// Renders and writes report/contact_sheet.png and report/index.html into `report_dir`.
+ReportResult WriteReport(const std::filesystem::path& report_dir, const std::vector<Camera>& cameras,
+                         const ReportInput& input, const ReportOptions& options);
+
+}  // namespace obscura

@@ -1,0 +1,256 @@
+// SPDX-License-Identifier: Apache-2.0
+/// @file background_model.cc
+/// @brief Welford accumulation, floored diagonal Gaussian log density, FileStorage save/load.
+#include "obscura/appearance/background_model.h"
+
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <cmath>
+#include <opencv2/core/utility.hpp>
+
+#include "obscura/core/atomic_file.h"
+#include "obscura/core/error.h"
+
+namespace obscura {
+namespace fs = std::filesystem;
+
+namespace {
+constexpr int kFormatVersion = 1;
+constexpr const char* kFormatName = "obscura_background_model";
+constexpr double kLog2Pi = 1.8378770664093453;
+}  // namespace
+
+bool BackgroundModelOptions::Check(std::string* error) const {
+  if (!(variance_floor > 0.0) || !std::isfinite(variance_floor)) {
+    *error = "background.variance_floor must be > 0 (8-bit levels^2), got " +
+             std::to_string(variance_floor);
+    return false;
+  }
+  if (min_frames < 1) {
+    *error = "background.min_frames must be >= 1, got " + std::to_string(min_frames);
+    return false;
+  }
+  if (frame_stride < 1) {
+    *error = "background.frame_stride must be >= 1, got " + std::to_string(frame_stride);
+    return false;
+  }
+  return true;
+}
+
+// ------------------------------------------------------------------------------ accumulator
+void BackgroundAccumulator::Add(const cv::Mat& bgr) {
+  if (bgr.type() != CV_8UC3) throw InputError("background frame must be 8-bit BGR (CV_8UC3)");
+  if (count_ == 0) {
+    mean_ = cv::Mat::zeros(bgr.size(), CV_64FC3);
+    m2_ = cv::Mat::zeros(bgr.size(), CV_64FC3);
+  } else if (bgr.size() != mean_.size()) {
+    throw InputError("background frame is " + std::to_string(bgr.cols) + "x" +
+                     std::to_string(bgr.rows) + " but earlier frames were " +
+                     std::to_string(mean_.cols) + "x" + std::to_string(mean_.rows));
+  }
+  ++count_;
+  const double inv_n = 1.0 / count_;
+  // Welford's online update, per pixel and channel:
+  //   δ = x - μ_{n-1};  μ_n = μ_{n-1} + δ / n;  M2_n = M2_{n-1} + δ (x - μ_n).
+  cv::parallel_for_(cv::Range(0, bgr.rows), [&](const cv::Range& rows) {
+    for (int y = rows.start; y < rows.end; ++y) {
+      const uint8_t* src = bgr.ptr<uint8_t>(y);
+      double* mu = mean_.ptr<double>(y);
+      double* m2 = m2_.ptr<double>(y);
+      for (int i = 0; i < 3 * bgr.cols; ++i) {
+        const double x = src[i];
+        const double delta = x - mu[i];
+        mu[i] += delta * inv_n;
+        m2[i] += delta * (x - mu[i]);
+      }
+    }
+  });
+}
+
+cv::Mat BackgroundAccumulator::Mean() const {
+  cv::Mat out;
+  mean_.convertTo(out, CV_32FC3);
+  return out;
+}
+
+cv::Mat BackgroundAccumulator::Variance() const {
+  cv::Mat out;
+  if (count_ > 0) m2_.convertTo(out, CV_32FC3, 1.0 / count_);
+  return out;
+}
+
+// ------------------------------------------------------------------------------ model
+BackgroundModel::BackgroundModel(BackgroundModelSource source, cv::Mat mean, cv::Mat variance,
+                                 int frames_used, double variance_floor)
+    : source_(std::move(source)),
+      mean_(std::move(mean)),
+      variance_(std::move(variance)),
+      frames_used_(frames_used),
+      variance_floor_(variance_floor) {
+  CV_Assert(mean_.type() == CV_32FC3 && variance_.type() == CV_32FC3 &&
+            mean_.size() == variance_.size());
+  if (!(variance_floor_ > 0)) throw std::invalid_argument("variance_floor must be > 0");
+  variance_ = cv::max(variance_, variance_floor_);  // the documented floor
+  Precompute();
+}
+
+void BackgroundModel::Precompute() {
+  cv::divide(1.0, variance_, inv_variance_);
+  log_norm_.create(mean_.size(), CV_32FC1);
+  for (int y = 0; y < mean_.rows; ++y) {
+    const cv::Vec3f* var = variance_.ptr<cv::Vec3f>(y);
+    float* ln = log_norm_.ptr<float>(y);
+    for (int x = 0; x < mean_.cols; ++x)
+      ln[x] = static_cast<float>(
+          -0.5 * (3.0 * kLog2Pi + std::log(var[x][0]) + std::log(var[x][1]) + std::log(var[x][2])));
+  }
+}
+
+BackgroundModel LearnBackgroundModel(const std::function<cv::Mat(int frame)>& read,
+                                     const BackgroundModelSource& source,
+                                     const BackgroundModelOptions& options) {
+  std::string error;
+  if (!options.Check(&error)) throw std::invalid_argument(error);
+  BackgroundAccumulator acc;
+  const int stride = std::max(1, source.frame_stride);
+  for (int f = source.first_frame; f <= source.last_frame; f += stride) acc.Add(read(f));
+  if (acc.Count() < options.min_frames)
+    throw InputError("camera '" + source.camera_name + "': background range [" +
+                     std::to_string(source.first_frame) + ", " + std::to_string(source.last_frame) +
+                     "] (stride " + std::to_string(stride) + ") gives " +
+                     std::to_string(acc.Count()) + " frame(s); at least " +
+                     std::to_string(options.min_frames) + " are needed");
+  BackgroundModelSource src = source;
+  src.frame_stride = stride;
+  return BackgroundModel(src, acc.Mean(), acc.Variance(), acc.Count(), options.variance_floor);
+}
+
+cv::Mat BackgroundModel::LogLikelihood(const cv::Mat& bgr, const cv::Vec3f& gain_bgr,
+                                       int neighborhood_radius_px, float accept_log_likelihood) const {
+  CV_Assert(!Empty());
+  if (bgr.type() != CV_8UC3 || bgr.size() != mean_.size())
+    throw InputError("background model of camera '" + source_.camera_name + "' is " +
+                     std::to_string(mean_.cols) + "x" + std::to_string(mean_.rows) +
+                     " (8-bit BGR); got a " + std::to_string(bgr.cols) + "x" +
+                     std::to_string(bgr.rows) + " image of type " + cv::typeToString(bgr.type()));
+  if (neighborhood_radius_px < 0) throw std::invalid_argument("neighborhood_radius_px must be >= 0");
+  const int r = neighborhood_radius_px;
+  const int w = bgr.cols, h = bgr.rows;
+  const cv::Vec3f g = gain_bgr;
+  cv::Mat out(bgr.size(), CV_32FC1);
+  // log N(I; g ⊙ μ, diag σ²) = -½ Σ_c (I_c - g_c μ_c)² / σ_c² - ½ Σ_c log(2π σ_c²), model pixel (xm, ym).
+  auto log_density = [&](const cv::Vec3b& v, int xm, int ym) {
+    const cv::Vec3f& mu = mean_.ptr<cv::Vec3f>(ym)[xm];
+    const cv::Vec3f& iv = inv_variance_.ptr<cv::Vec3f>(ym)[xm];
+    const float d0 = v[0] - g[0] * mu[0], d1 = v[1] - g[1] * mu[1], d2 = v[2] - g[2] * mu[2];
+    return log_norm_.ptr<float>(ym)[xm] - 0.5f * (d0 * d0 * iv[0] + d1 * d1 * iv[1] + d2 * d2 * iv[2]);
+  };
+  cv::parallel_for_(cv::Range(0, h), [&](const cv::Range& rows) {
+    for (int y = rows.start; y < rows.end; ++y) {
+      const cv::Vec3b* src = bgr.ptr<cv::Vec3b>(y);
+      float* dst = out.ptr<float>(y);
+      for (int x = 0; x < w; ++x) {
+        float best = log_density(src[x], x, y);
+        if (r == 0 || best >= accept_log_likelihood) {
+          dst[x] = best;
+          continue;
+        }
+        // Max over the model pixels of the (2r+1)^2 window, clamped to the image.
+        for (int dy = -r; dy <= r; ++dy) {
+          const int ym = std::clamp(y + dy, 0, h - 1);
+          for (int dx = -r; dx <= r; ++dx)
+            best = std::max(best, log_density(src[x], std::clamp(x + dx, 0, w - 1), ym));
+        }
+        dst[x] = best;
+      }
+    }
+  });
+  return out;
+}
+
+double BackgroundModel::LogLikelihoodAt(int x, int y, const cv::Vec3b& bgr,
+                                        const cv::Vec3f& gain_bgr) const {
+  const cv::Vec3f mu = mean_.at<cv::Vec3f>(y, x);
+  const cv::Vec3f var = variance_.at<cv::Vec3f>(y, x);
+  double log_density = 0;
+  for (int c = 0; c < 3; ++c) {
+    const double d = bgr[c] - static_cast<double>(gain_bgr[c]) * mu[c];
+    log_density += -0.5 * d * d / var[c] - 0.5 * std::log(2.0 * M_PI * var[c]);
+  }
+  return log_density;
+}
+
+void BackgroundModel::Save(const fs::path& path) const {
+  CV_Assert(!Empty());
+  WriteFileAtomically(path, [&](const fs::path& tmp) {
+    cv::FileStorage out(tmp.string(), cv::FileStorage::WRITE | cv::FileStorage::BASE64);
+    if (!out.isOpened()) throw std::runtime_error("cannot write " + tmp.string());
+    out << "format" << kFormatName << "version" << kFormatVersion;
+    out << "camera" << source_.camera_name << "image_width" << mean_.cols << "image_height"
+        << mean_.rows << "background_pattern" << source_.background_pattern << "first_frame"
+        << source_.first_frame << "last_frame" << source_.last_frame << "frame_stride"
+        << source_.frame_stride << "frames_used" << frames_used_ << "variance_floor"
+        << variance_floor_ << "colour_units" << "8-bit BGR levels";
+    out << "mean" << mean_ << "variance" << variance_;
+    out.release();
+  });
+}
+
+BackgroundModel BackgroundModel::Load(const fs::path& path, const std::string& expected_camera,
+                                      const cv::Size& expected_size) {
+  const std::string where = "background model " + path.string();
+  if (!fs::exists(path)) throw InputError(where + ": file not found");
+  cv::FileStorage in;
+  try {
+    in.open(path.string(), cv::FileStorage::READ);
+  } catch (const cv::Exception& e) {
+    throw InputError(where + ": unreadable (" + e.msg + ")");
+  }
+  if (!in.isOpened()) throw InputError(where + ": unreadable");
+  std::string format;
+  int version = 0;
+  in["format"] >> format;
+  in["version"] >> version;
+  if (format != kFormatName || version != kFormatVersion)
+    throw InputError(where + ": not an Obscura background model (format '" + format +
+                     "', version " + std::to_string(version) + "; expected '" + kFormatName +
+                     "' version " + std::to_string(kFormatVersion) + ")");
+  BackgroundModelSource source;
+  int width = 0, height = 0, frames_used = 0;
+  double floor = 0;
+  cv::Mat mean, variance;
+  try {
+    in["camera"] >> source.camera_name;
+    in["image_width"] >> width;
+    in["image_height"] >> height;
+    in["background_pattern"] >> source.background_pattern;
+    in["first_frame"] >> source.first_frame;
+    in["last_frame"] >> source.last_frame;
+    in["frame_stride"] >> source.frame_stride;
+    in["frames_used"] >> frames_used;
+    in["variance_floor"] >> floor;
+    in["mean"] >> mean;
+    in["variance"] >> variance;
+  } catch (const cv::Exception& e) {
+    throw InputError(where + ": malformed (" + e.msg + ")");
+  }
+  if (mean.type() != CV_32FC3 || variance.type() != CV_32FC3 || mean.cols != width ||
+      mean.rows != height || variance.size() != mean.size() || !(floor > 0))
+    throw InputError(where + ": malformed: 'mean' and 'variance' must be " +
+                     std::to_string(width) + "x" + std::to_string(height) +
+                     " CV_32FC3 matrices and 'variance_floor' > 0");
+  if (!cv::checkRange(mean) || !cv::checkRange(variance))
+    throw InputError(where + ": malformed: non-finite mean or variance");
+  if (!expected_camera.empty() && source.camera_name != expected_camera)
+    throw InputError(where + ": learned for camera '" + source.camera_name + "', expected '" +
+                     expected_camera + "'");
+  if (expected_size.area() > 0 && mean.size() != expected_size)
+    throw InputError(where + ": image size " + std::to_string(width) + "x" +
+                     std::to_string(height) + " but camera '" + expected_camera + "' is " +
+                     std::to_string(expected_size.width) + "x" +
+                     std::to_string(expected_size.height));
+  return BackgroundModel(source, mean, variance, frames_used, floor);
+}
+
+}  // namespace obscura

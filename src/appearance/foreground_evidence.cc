@@ -1,0 +1,70 @@
+// SPDX-License-Identifier: Apache-2.0
+/// @file foreground_evidence.cc
+/// @brief Background subtraction evidence: U or the U/object mixture against L_∅.
+#include "obscura/appearance/foreground_evidence.h"
+
+#include <algorithm>
+#include <cmath>
+#include <opencv2/core/utility.hpp>
+
+namespace obscura {
+
+bool ForegroundEvidenceOptions::Check(std::string* error) const {
+  if (!sensor.Check(error) || !Likelihood().Check(error)) return false;
+  if (!(uniform_weight > 0 && uniform_weight <= 1)) {
+    *error = "foreground.uniform_weight must be in (0, 1], got " + std::to_string(uniform_weight);
+    return false;
+  }
+  return true;
+}
+
+cv::Mat ForegroundEvidence(const cv::Mat& bgr, const BackgroundModel& background,
+                           const SilhouetteSensorOptions& sensor, const ColorCompensation* compensation,
+                           const PixelLikelihoodOptions& likelihood) {
+  const cv::Vec3f gain =
+      compensation != nullptr && compensation->valid ? compensation->gain_bgr : cv::Vec3f(1, 1, 1);
+  const cv::Mat log_background = BackgroundLogLikelihood(bgr, background, gain, likelihood);
+  const cv::Mat log_uniform(bgr.size(), CV_32FC1, cv::Scalar(kLogUniformColorDensity));
+  return EvidenceFromLogLikelihoods(log_background, log_uniform, sensor);
+}
+
+cv::Mat ForegroundEvidence(const PixelLikelihoods& likelihoods, const SilhouetteSensorOptions& sensor,
+                           double uniform_weight) {
+  if (likelihoods.log_objects.empty() || uniform_weight >= 1.0)
+    return EvidenceFromLogLikelihoods(likelihoods.log_background, likelihoods.LogUniformMap(), sensor);
+  // log L_1 = log(w_U L_U + (1 - w_U)/m Σ_k L_k), by log-sum-exp per pixel.
+  const cv::Size size = likelihoods.log_background.size();
+  const int m = static_cast<int>(likelihoods.log_objects.size());
+  for (const cv::Mat& lk : likelihoods.log_objects) CV_Assert(lk.type() == CV_32FC1 && lk.size() == size);
+  const float log_wu = static_cast<float>(std::log(uniform_weight) + likelihoods.log_uniform);
+  const float log_wk = static_cast<float>(std::log((1.0 - uniform_weight) / m));
+  cv::Mat log_foreground(size, CV_32FC1);
+  cv::parallel_for_(cv::Range(0, size.height), [&](const cv::Range& rows) {
+    std::vector<const float*> src(m);
+    for (int y = rows.start; y < rows.end; ++y) {
+      for (int k = 0; k < m; ++k) src[k] = likelihoods.log_objects[k].ptr<float>(y);
+      float* dst = log_foreground.ptr<float>(y);
+      for (int x = 0; x < size.width; ++x) {
+        float best = log_wu;  // the U term is finite, so best is too
+        for (int k = 0; k < m; ++k) best = std::max(best, log_wk + src[k][x]);
+        float sum = std::exp(log_wu - best);
+        for (int k = 0; k < m; ++k) sum += std::exp(log_wk + src[k][x] - best);  // exp(-inf) = 0
+        dst[x] = best + std::log(sum);
+      }
+    }
+  });
+  return EvidenceFromLogLikelihoods(likelihoods.log_background, log_foreground, sensor);
+}
+
+ForegroundEvidenceResult ComputeForegroundEvidence(const cv::Mat& bgr, const BackgroundModel& background,
+                                                   const ForegroundEvidenceOptions& options,
+                                                   const std::vector<const ColorGmm*>& objects) {
+  std::string error;
+  if (!options.Check(&error)) throw std::invalid_argument(error);
+  const PixelLikelihoods likelihoods =
+      ComputePixelLikelihoods(bgr, background, objects, options.Likelihood());
+  return {ForegroundEvidence(likelihoods, options.sensor, options.uniform_weight),
+          likelihoods.compensation};
+}
+
+}  // namespace obscura

@@ -1,0 +1,14 @@
+# SPDX-License-Identifier: Apache-2.0
+obscura_add_library(eval
+  SOURCES
+    evaluate.cc
+    frame_counts.cc
+    label_matching.cc
+    lattice.cc
+    occluder_score.cc
+    revealed_occluder.cc
+    tracks_csv.cc
+    truth_positions.cc
+  DEPS
+    PUBLIC obscura_core OpenVDB::openvdb nlohmann_json::nlohmann_json
+    PRIVATE TBB::tbb)

@@ -1,0 +1,113 @@
+// SPDX-License-Identifier: Apache-2.0
+/// @file revealed_occluder.cc
+/// @brief Revealed-occluder set by per-voxel, per-camera DDA ray marching (see the header).
+#include "obscura/eval/revealed_occluder.h"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include <cmath>
+#include <limits>
+
+#include "obscura/eval/lattice.h"
+
+namespace obscura::eval {
+
+bool RayHitsObjectBehind(const Eigen::Vector3d& camera_center_in_world, const Eigen::Vector3d& point_in_world,
+                         const openvdb::BoolGrid::ConstAccessor& objects, const openvdb::CoordBBox& objects_bbox,
+                         double voxel_size_m) {
+  if (objects_bbox.empty()) return false;
+  // Index space of the objects' lattice: voxel c covers [c - 1/2, c + 1/2) per axis.
+  // Ray o + s d, with s = 1 at the point and s > 1 behind it.
+  const Eigen::Vector3d o = camera_center_in_world / voxel_size_m;
+  const Eigen::Vector3d d = (point_in_world - camera_center_in_world) / voxel_size_m;
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  double s_enter = 1.0, s_exit = kInf;
+  for (int a = 0; a < 3; ++a) {
+    const double lo = objects_bbox.min()[a] - 0.5, hi = objects_bbox.max()[a] + 0.5;
+    if (d[a] == 0) {
+      if (o[a] < lo || o[a] >= hi) return false;
+      continue;
+    }
+    double s0 = (lo - o[a]) / d[a], s1 = (hi - o[a]) / d[a];
+    if (s0 > s1) std::swap(s0, s1);
+    s_enter = std::max(s_enter, s0);
+    s_exit = std::min(s_exit, s1);
+  }
+  if (!(s_enter < s_exit)) return false;
+
+  const bool starts_at_point = s_enter == 1.0;
+  const Eigen::Vector3d start = o + d * s_enter;
+  int cell[3], step[3];
+  double s_next[3], s_delta[3];
+  for (int a = 0; a < 3; ++a) {
+    cell[a] = static_cast<int>(std::floor(start[a] + 0.5));
+    if (d[a] > 0) {
+      step[a] = 1;
+      s_next[a] = (cell[a] + 0.5 - o[a]) / d[a];
+      s_delta[a] = 1.0 / d[a];
+    } else if (d[a] < 0) {
+      step[a] = -1;
+      s_next[a] = (cell[a] - 0.5 - o[a]) / d[a];
+      s_delta[a] = -1.0 / d[a];
+    } else {
+      step[a] = 0;
+      s_next[a] = kInf;
+      s_delta[a] = kInf;
+    }
+  }
+  // The point's own voxel is not "behind" it; a cell entered later through the box face is.
+  if (!starts_at_point && objects.isValueOn(openvdb::Coord(cell[0], cell[1], cell[2]))) return true;
+  while (true) {
+    const int a = s_next[0] < s_next[1] ? (s_next[0] < s_next[2] ? 0 : 2) : (s_next[1] < s_next[2] ? 1 : 2);
+    if (s_next[a] >= s_exit) return false;
+    cell[a] += step[a];
+    s_next[a] += s_delta[a];
+    if (objects.isValueOn(openvdb::Coord(cell[0], cell[1], cell[2]))) return true;
+  }
+}
+
+openvdb::BoolGrid::Ptr ComputeRevealedOccluder(const openvdb::BoolGrid& true_occluder_voxels,
+                                               double occluder_voxel_size_m,
+                                               const openvdb::BoolGrid& objects_union,
+                                               const std::vector<Camera>& cameras, bool threaded) {
+  auto revealed = openvdb::BoolGrid::create(false);
+  revealed->setTransform(openvdb::math::Transform::createLinearTransform(occluder_voxel_size_m));
+  revealed->setName("revealed_occluder");
+  std::vector<openvdb::Coord> voxels;
+  ForEachActiveVoxel(true_occluder_voxels, true_occluder_voxels.evalActiveVoxelBoundingBox(),
+                     [&](const openvdb::Coord& ijk, bool) { voxels.push_back(ijk); });
+  if (voxels.empty() || objects_union.empty()) return revealed;
+
+  const double objects_voxel_size_m = LatticeVoxelSize(objects_union, "objects union");
+  const openvdb::CoordBBox objects_bbox = objects_union.evalActiveVoxelBoundingBox();
+  std::vector<Eigen::Vector3d> centers;
+  for (const Camera& camera : cameras) centers.push_back(camera.CenterInWorld());
+  std::vector<char> is_revealed(voxels.size(), 0);
+
+  auto body = [&](const tbb::blocked_range<size_t>& range) {
+    openvdb::BoolGrid::ConstAccessor objects = objects_union.getConstAccessor();
+    for (size_t v = range.begin(); v != range.end(); ++v) {
+      const Eigen::Vector3d x(voxels[v].x() * occluder_voxel_size_m, voxels[v].y() * occluder_voxel_size_m,
+                              voxels[v].z() * occluder_voxel_size_m);
+      for (size_t c = 0; c < cameras.size(); ++c) {
+        Eigen::Vector2d pixel;
+        if (!cameras[c].Project(x, &pixel) || !cameras[c].InImage(pixel)) continue;
+        if (RayHitsObjectBehind(centers[c], x, objects, objects_bbox, objects_voxel_size_m)) {
+          is_revealed[v] = 1;
+          break;
+        }
+      }
+    }
+  };
+  const tbb::blocked_range<size_t> all(0, voxels.size(), 256);
+  if (threaded) tbb::parallel_for(all, body);
+  else body(all);
+
+  auto acc = revealed->getAccessor();
+  for (size_t v = 0; v < voxels.size(); ++v)
+    if (is_revealed[v]) acc.setValueOn(voxels[v], true);
+  return revealed;
+}
+
+}  // namespace obscura::eval

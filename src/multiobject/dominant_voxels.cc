@@ -1,0 +1,99 @@
+// SPDX-License-Identifier: Apache-2.0
+/// @file dominant_voxels.cc
+/// @brief Splatting of the coarse label probabilities into per-view max-projection buffers.
+#include "obscura/multiobject/dominant_voxels.h"
+
+#include <tbb/parallel_for.h>
+
+namespace obscura::multiobject {
+
+bool DominantBufferOptions::Check(std::string* error) const {
+  if (!(p_min >= 0.0 && p_min < 1.0)) {
+    if (error) *error = "dominant p_min must be in [0, 1)";
+    return false;
+  }
+  return true;
+}
+
+namespace {
+inline void Offer(DominantVoxel* e, float p, float depth) {
+  // Max p; ties to the nearer voxel (the visible one).
+  if (p > e->p || (p == e->p && p > 0.f && depth < e->depth_m)) {
+    e->p = p;
+    e->depth_m = depth;
+  }
+}
+
+DominantBuffer EmptyBuffer(const Camera& camera, const cv::Rect& roi, int L) {
+  DominantBuffer b;
+  b.roi = roi;
+  b.image_width = camera.image_width;
+  b.num_labels = L;
+  b.entries.assign(static_cast<size_t>(roi.area()) * (L - 1), DominantVoxel{});
+  return b;
+}
+}  // namespace
+
+std::vector<DominantBuffer> BuildDominantBuffers(const std::vector<Camera>& cameras,
+                                                 const ActiveVoxels& active,
+                                                 const VoxelProjections& projections,
+                                                 const LabelDistributions& coarse,
+                                                 const DominantBufferOptions& options) {
+  const int n = static_cast<int>(cameras.size());
+  const int L = coarse.num_labels;
+  const float p_min = static_cast<float>(options.p_min);
+  std::vector<DominantBuffer> buffers(n);
+  tbb::parallel_for(0, n, [&](int i) {
+    DominantBuffer b = EmptyBuffer(cameras[i], projections.roi[i], L);
+    const cv::Rect roi = b.roi;
+    for (size_t v = 0; v < active.size(); ++v) {
+      const size_t idx = v * n + i;
+      const float depth = projections.depth_m[idx];
+      if (depth <= 0.f) continue;
+      const float* p = coarse.Row(v);
+      bool any = false;
+      for (int k = 1; k < L; ++k) any |= p[k] >= p_min && p[k] > 0.f;
+      if (!any) continue;
+      const Footprint f = VoxelFootprint(cameras[i], projections.uv[idx], depth, active.voxel_size_m);
+      for (int y = f.v0; y <= f.v1; ++y) {
+        DominantVoxel* row = b.entries.data() +
+                             (static_cast<size_t>(y - roi.y) * roi.width + (f.u0 - roi.x)) * (L - 1);
+        for (int x = f.u0; x <= f.u1; ++x, row += L - 1)
+          for (int k = 1; k < L; ++k)
+            if (p[k] >= p_min && p[k] > 0.f) Offer(row + (k - 1), p[k], depth);
+      }
+    }
+    buffers[i] = std::move(b);
+  });
+  return buffers;
+}
+
+DominantBuffer BuildDominantBufferBruteForce(const Camera& camera, int view,
+                                             const ActiveVoxels& active,
+                                             const VoxelProjections& projections,
+                                             const LabelDistributions& coarse,
+                                             const DominantBufferOptions& options) {
+  const int n = projections.num_views;
+  const int L = coarse.num_labels;
+  const float p_min = static_cast<float>(options.p_min);
+  DominantBuffer b = EmptyBuffer(camera, projections.roi[view], L);
+  const cv::Rect roi = b.roi;
+  for (int y = roi.y; y < roi.y + roi.height; ++y)
+    for (int x = roi.x; x < roi.x + roi.width; ++x) {
+      DominantVoxel* e =
+          b.entries.data() + (static_cast<size_t>(y - roi.y) * roi.width + (x - roi.x)) * (L - 1);
+      for (size_t v = 0; v < active.size(); ++v) {
+        const size_t idx = v * n + view;
+        const float depth = projections.depth_m[idx];
+        if (depth <= 0.f) continue;
+        if (!VoxelFootprint(camera, projections.uv[idx], depth, active.voxel_size_m).Contains(x, y))
+          continue;
+        const float* p = coarse.Row(v);
+        for (int k = 1; k < L; ++k)
+          if (p[k] >= p_min && p[k] > 0.f) Offer(e + (k - 1), p[k], depth);
+      }
+    }
+  return b;
+}
+
+}  // namespace obscura::multiobject

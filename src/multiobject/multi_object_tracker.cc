@@ -1,0 +1,245 @@
+// SPDX-License-Identifier: Apache-2.0
+/// @file multi_object_tracker.cc
+/// @brief Algorithm 1: coarse -> new objects -> refined -> occluder hook -> localization.
+#include "obscura/multiobject/multi_object_tracker.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "obscura/appearance/background_model.h"
+#include "obscura/appearance/silhouette_sensor.h"
+#include "obscura/core/error.h"
+#include <spdlog/spdlog.h>
+
+namespace obscura::multiobject {
+
+bool MultiObjectOptions::Check(std::string* error) const {
+  if (!sensor.Check(error) || !prior.Check(error) || !dominant.Check(error) ||
+      !refined.Check(error) || !localization.Check(error) || !discovery.Check(error) ||
+      !appearance.Check(error))
+    return false;
+  HullOptions h = hull;
+  h.p_object_prior = prior.p_dynamic;
+  if (!h.Check(error)) return false;
+  if (!(p_active > 0 && p_active < 1)) {
+    if (error) *error = "p_active must be in (0, 1)";
+    return false;
+  }
+  if (!(p_min_stored >= 0 && p_min_stored < 1)) {
+    if (error) *error = "p_min_stored must be in [0, 1)";
+    return false;
+  }
+  return true;
+}
+
+namespace {
+using Clock = std::chrono::steady_clock;
+double Since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+}  // namespace
+
+MultiObjectTracker::MultiObjectTracker(std::vector<Camera> cameras, const VolumeSpec& volume,
+                                       const MultiObjectOptions& options)
+    : cameras_(std::move(cameras)), volume_(volume), options_(options),
+      discovery_(volume, options.discovery) {
+  std::string error;
+  if (!options_.Check(&error)) throw InputError("multiobject options: " + error);
+  if (cameras_.empty()) throw InputError("multiobject: no cameras");
+  for (const Camera& c : cameras_) c.Validate("multiobject tracker");
+}
+
+void MultiObjectTracker::AddObject(int label, std::vector<ColorGmm> models_per_view) {
+  if (models_per_view.size() != cameras_.size())
+    throw InputError("multiobject: object " + std::to_string(label) + " has " +
+                     std::to_string(models_per_view.size()) + " colour models, expected one per camera (" +
+                     std::to_string(cameras_.size()) + ")");
+  for (const Object& o : objects_)
+    if (o.label == label) throw InputError("multiobject: object label " + std::to_string(label) + " added twice");
+  if (label <= 0) throw InputError("multiobject: object labels must be >= 1");
+  Object o;
+  o.label = label;
+  o.models = std::move(models_per_view);
+  objects_.push_back(std::move(o));
+}
+
+MultiObjectFrameResult MultiObjectTracker::ProcessFrame(const MultiObjectFrameInput& in) {
+  const auto t_total = Clock::now();
+  const int n = static_cast<int>(cameras_.size());
+  if (static_cast<int>(in.bgr.size()) != n || static_cast<int>(in.log_background.size()) != n)
+    throw InputError("multiobject: frame " + std::to_string(in.frame) + " needs one image and one background map per camera");
+  for (int i = 0; i < n; ++i) {
+    const cv::Size size(cameras_[i].image_width, cameras_[i].image_height);
+    if (in.bgr[i].type() != CV_8UC3 || in.bgr[i].size() != size || in.log_background[i].type() != CV_32FC1 ||
+        in.log_background[i].size() != size)
+      throw InputError("multiobject: frame " + std::to_string(in.frame) + ", camera " + cameras_[i].name +
+                       ": expected an 8UC3 image and a CV_32FC1 log L_∅ map of " +
+                       std::to_string(size.width) + "x" + std::to_string(size.height));
+  }
+  MultiObjectFrameResult r;
+  r.frame = in.frame;
+  r.time_s = in.time_s;
+
+  // 0. Active voxels from the single-label hull.
+  auto t0 = Clock::now();
+  if (in.active != nullptr) {
+    r.active = *in.active;
+  } else {
+    openvdb::FloatGrid::ConstPtr hull = in.hull;
+    if (!hull) {
+      SilhouetteSensorOptions sensor;
+      sensor.p_detect = options_.sensor.p_detect;
+      sensor.p_object_prior = options_.prior.p_dynamic;
+      std::vector<cv::Mat> evidence(n);
+      for (int i = 0; i < n; ++i) {
+        const cv::Mat log_u(in.log_background[i].size(), CV_32FC1, cv::Scalar(kLogUniformColorDensity));
+        evidence[i] = EvidenceFromLogLikelihoods(in.log_background[i], log_u, sensor);
+      }
+      HullOptions h = options_.hull;
+      h.p_object_prior = options_.prior.p_dynamic;
+      hull = ComputeProbabilisticHull(cameras_, evidence, volume_, h).p_object;
+    }
+    r.active = ActiveVoxelsFromGrid(*hull, options_.p_active, volume_.voxel_size_m);
+  }
+  r.timing.hull_s = Since(t0);
+  t0 = Clock::now();
+  const VoxelProjections proj = ProjectVoxels(cameras_, r.active);
+  r.timing.hull_s += Since(t0);
+
+  // Object colour log-likelihood maps, inside each view's region of interest only.
+  std::vector<std::vector<cv::Mat>> log_objects(n);  // [view][object]
+  auto compute_object_maps = [&](size_t first_object) {
+    for (int i = 0; i < n; ++i) {
+      const cv::Rect roi = proj.roi[i];
+      for (size_t k = first_object; k < objects_.size(); ++k) {
+        cv::Mat map(in.bgr[i].size(), CV_32FC1);
+        if (roi.area() > 0) objects_[k].models[i].LogLikelihood(in.bgr[i](roi)).copyTo(map(roi));
+        log_objects[i].push_back(map);
+      }
+    }
+  };
+  std::vector<MixedPixelTerms> terms(n);
+  std::vector<DominantBuffer> buffers;
+  auto run_inference = [&]() {
+    ++r.inference_passes;
+    auto t = Clock::now();
+    for (int i = 0; i < n; ++i)
+      terms[i] = ComputeMixedPixelTerms(in.log_background[i], log_objects[i], kLogUniformColorDensity,
+                                        proj.roi[i], options_.sensor);
+    r.timing.likelihoods_s += Since(t);
+    t = Clock::now();
+    std::vector<ObjectPriorState> states;
+    for (const Object& o : objects_) states.push_back(o.prior);
+    const LabelDistributions priors = ComputeLabelPriors(r.active, states, options_.prior);
+    r.coarse = ComputeCoarsePosteriors(proj, terms, priors);  // eq. (24)
+    r.timing.coarse_s += Since(t);
+    t = Clock::now();
+    buffers = BuildDominantBuffers(cameras_, r.active, proj, r.coarse, options_.dominant);
+    r.timing.buffers_s += Since(t);
+    t = Clock::now();
+    r.refined = ComputeRefinedPosteriors(proj, terms, buffers, priors, options_.refined,
+                                         r.active.voxel_size_m);  // eqs. (13)-(23)
+    r.timing.refined_s += Since(t);
+  };
+  t0 = Clock::now();
+  compute_object_maps(0);
+  r.timing.likelihoods_s += Since(t0);
+  run_inference();
+
+  // 5. New objects from U (Sect. 4.3).
+  if (options_.discover) {
+    t0 = Clock::now();
+    const int u_index = static_cast<int>(objects_.size()) + 1;
+    const std::vector<LabelComponent> comps =
+        FindLabelComponents(r.active, r.refined, u_index, options_.discovery.p_label);
+    const std::vector<int> ready = discovery_.Update(in.frame, comps);
+    const size_t objects_before = objects_.size();
+    bool changed = false;
+    std::vector<int> object_labels;
+    for (int k = 1; k <= static_cast<int>(objects_before); ++k) object_labels.push_back(k);
+    for (int c : ready) {
+      const std::vector<cv::Mat> samples =
+          CollectUnoccludedSamples(cameras_, r.active, proj, comps[c], buffers, object_labels, in.bgr,
+                                   in.log_background, kLogUniformColorDensity, options_.appearance);
+      // Re-identification among the labels that are not present (lost or never seen).
+      int best = -1;
+      double best_ratio = options_.appearance.reid_min_log_ratio;
+      for (size_t k = 0; k < objects_before; ++k) {
+        if (objects_[k].present) continue;
+        const double ratio = MeanLogRatioToUniform(objects_[k].models, samples, kLogUniformColorDensity);
+        if (ratio >= best_ratio) {
+          best_ratio = ratio;
+          best = static_cast<int>(k);
+        }
+      }
+      if (best >= 0) {
+        objects_[best].prior = {true, comps[c].centroid_xy_m};
+        r.reidentified_labels.push_back(objects_[best].label);
+        changed = true;
+        spdlog::info("frame {}: U blob re-identified as label {} (mean log ratio {:.2f})", in.frame,
+                         objects_[best].label, best_ratio);
+        continue;
+      }
+      int label = 1;
+      for (const Object& o : objects_) label = std::max(label, o.label + 1);
+      Object o;
+      o.label = label;
+      o.models = TrainViewModels(samples, cameras_, label, options_.appearance);
+      o.prior = {true, comps[c].centroid_xy_m};
+      objects_.push_back(std::move(o));
+      r.new_labels.push_back(label);
+      changed = true;
+      spdlog::info("frame {}: new object label {} from U ({:.3f} m3)", in.frame, label, comps[c].volume_m3);
+    }
+    r.timing.discovery_s += Since(t0);
+    if (changed) {
+      t0 = Clock::now();
+      compute_object_maps(objects_before);
+      r.timing.likelihoods_s += Since(t0);
+      run_inference();  // redo coarse and refined with the new label set (Algorithm 1)
+    }
+  }
+
+  // 6. Occluder update hook.
+  if (occluder_hook_) {
+    OccluderUpdateContext ctx;
+    ctx.frame = in.frame;
+    ctx.cameras = &cameras_;
+    ctx.active = &r.active;
+    ctx.projections = &proj;
+    ctx.refined = &r.refined;
+    ctx.buffers = &buffers;
+    occluder_hook_(ctx);
+  }
+
+  // 7. Localization and priors for the next frame (Sect. 4.2).
+  t0 = Clock::now();
+  for (size_t k = 0; k < objects_.size(); ++k) {
+    Object& o = objects_[k];
+    r.label_ids.push_back(o.label);
+    const Localization loc = LocalizeLabel(r.active, r.refined, static_cast<int>(k) + 1, options_.localization);
+    o.present = loc.present;
+    if (loc.present) {
+      o.prior = {true, loc.xy_m};
+      o.last_xyz = Eigen::Vector3d(loc.xy_m.x(), loc.xy_m.y(), loc.z_m);
+    } else {
+      o.prior.localized = false;  // lost: no cylinder, it may come back anywhere
+    }
+    TrackRecord t;
+    t.frame = in.frame;
+    t.label = o.label;
+    t.x_m = o.last_xyz.x();
+    t.y_m = o.last_xyz.y();
+    t.z_m = o.last_xyz.z();
+    t.volume_m3 = loc.volume_m3;
+    const bool is_new = std::find(r.new_labels.begin(), r.new_labels.end(), o.label) != r.new_labels.end();
+    t.state = is_new ? "new" : (loc.present ? "tracked" : "lost");
+    r.tracks.push_back(t);
+  }
+  r.timing.localization_s = Since(t0);
+  r.timing.total_s = Since(t_total);
+  return r;
+}
+
+}  // namespace obscura::multiobject

@@ -1,0 +1,162 @@
+// SPDX-License-Identifier: Apache-2.0
+/// @file object_discovery.cc
+/// @brief U components (union-find over a hash of lattice indices) and the candidate tracker.
+#include "obscura/multiobject/object_discovery.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numeric>
+#include <unordered_map>
+
+namespace obscura::multiobject {
+
+bool DiscoveryOptions::Check(std::string* error) const {
+  auto fail = [&](const char* m) {
+    if (error) *error = m;
+    return false;
+  };
+  if (!(min_volume_m3 > 0)) return fail("discovery.min_volume_m3 must be > 0");
+  if (!(track_min_volume_m3 >= 0 && track_min_volume_m3 <= min_volume_m3))
+    return fail("discovery.track_min_volume_m3 must be in [0, min_volume_m3]");
+  if (!(boundary_margin_m >= 0 && inside_margin_m >= 0)) return fail("discovery margins must be >= 0");
+  if (min_track_frames < 1) return fail("discovery.min_track_frames must be >= 1");
+  if (!(max_step_m > 0)) return fail("discovery.max_step_m must be > 0");
+  if (!(p_label > 0 && p_label <= 1)) return fail("discovery.p_label must be in (0, 1]");
+  return true;
+}
+
+namespace {
+int64_t Key(int i, int j, int k) {
+  return (static_cast<int64_t>(i + (1 << 20)) << 42) | (static_cast<int64_t>(j + (1 << 20)) << 21) |
+         static_cast<int64_t>(k + (1 << 20));
+}
+int Find(std::vector<int>& parent, int x) {
+  while (parent[x] != x) x = parent[x] = parent[parent[x]];
+  return x;
+}
+}  // namespace
+
+std::vector<LabelComponent> FindLabelComponents(const ActiveVoxels& active,
+                                                const LabelDistributions& p, int label_index,
+                                                double p_label) {
+  const int L = p.num_labels;
+  std::vector<size_t> members;
+  for (size_t v = 0; v < active.size(); ++v) {
+    const float* r = p.Row(v);
+    if (r[label_index] < p_label) continue;
+    bool argmax = true;
+    for (int l = 0; l < L; ++l) argmax &= !(r[l] > r[label_index]);
+    if (argmax) members.push_back(v);
+  }
+  std::unordered_map<int64_t, int> index;
+  index.reserve(members.size() * 2);
+  for (size_t m = 0; m < members.size(); ++m) {
+    const auto& c = active.ijk[members[m]];
+    index.emplace(Key(c.x(), c.y(), c.z()), static_cast<int>(m));
+  }
+  std::vector<int> parent(members.size());
+  std::iota(parent.begin(), parent.end(), 0);
+  for (size_t m = 0; m < members.size(); ++m) {
+    const auto& c = active.ijk[members[m]];
+    for (int dz = -1; dz <= 1; ++dz)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          auto it = index.find(Key(c.x() + dx, c.y() + dy, c.z() + dz));
+          if (it == index.end()) continue;
+          const int a = Find(parent, static_cast<int>(m)), b = Find(parent, it->second);
+          if (a != b) parent[std::max(a, b)] = std::min(a, b);
+        }
+  }
+  std::unordered_map<int, int> root_to_comp;
+  std::vector<LabelComponent> comps;
+  const double s = active.voxel_size_m, voxel_m3 = s * s * s;
+  for (size_t m = 0; m < members.size(); ++m) {
+    const int root = Find(parent, static_cast<int>(m));
+    auto [it, inserted] = root_to_comp.emplace(root, static_cast<int>(comps.size()));
+    if (inserted) {
+      comps.emplace_back();
+      comps.back().min_xy_m = Eigen::Vector2d::Constant(std::numeric_limits<double>::max());
+      comps.back().max_xy_m = Eigen::Vector2d::Constant(std::numeric_limits<double>::lowest());
+    }
+    LabelComponent& c = comps[it->second];
+    const Eigen::Vector2d xy = active.Center(members[m]).head<2>();
+    c.voxels.push_back(members[m]);
+    c.centroid_xy_m += xy;
+    c.min_xy_m = c.min_xy_m.cwiseMin(xy - Eigen::Vector2d::Constant(s / 2));
+    c.max_xy_m = c.max_xy_m.cwiseMax(xy + Eigen::Vector2d::Constant(s / 2));
+  }
+  for (LabelComponent& c : comps) {
+    c.volume_m3 = c.voxels.size() * voxel_m3;
+    c.centroid_xy_m /= static_cast<double>(c.voxels.size());
+  }
+  std::stable_sort(comps.begin(), comps.end(),
+                   [](const LabelComponent& a, const LabelComponent& b) { return a.volume_m3 > b.volume_m3; });
+  return comps;
+}
+
+double DistanceToSideFaces(const VolumeSpec& volume, const Eigen::Vector2d& min_xy_m,
+                           const Eigen::Vector2d& max_xy_m) {
+  return std::min({min_xy_m.x() - volume.min_m.x(), min_xy_m.y() - volume.min_m.y(),
+                   volume.max_m.x() - max_xy_m.x(), volume.max_m.y() - max_xy_m.y()});
+}
+
+DiscoveryTracker::DiscoveryTracker(const VolumeSpec& volume, const DiscoveryOptions& options)
+    : volume_(volume), options_(options) {}
+
+std::vector<int> DiscoveryTracker::Update(int frame, const std::vector<LabelComponent>& components) {
+  // Greedy nearest matching of candidates and components (components are largest first).
+  std::vector<int> comp_of_candidate(candidates_.size(), -1);
+  std::vector<int> candidate_of_comp(components.size(), -1);
+  for (size_t c = 0; c < components.size(); ++c) {
+    if (components[c].volume_m3 < options_.track_min_volume_m3) continue;
+    double best = options_.max_step_m;
+    int best_k = -1;
+    for (size_t k = 0; k < candidates_.size(); ++k) {
+      if (comp_of_candidate[k] >= 0) continue;
+      const double d = (candidates_[k].xy_m - components[c].centroid_xy_m).norm();
+      if (d <= best) {
+        best = d;
+        best_k = static_cast<int>(k);
+      }
+    }
+    if (best_k >= 0) {
+      comp_of_candidate[best_k] = static_cast<int>(c);
+      candidate_of_comp[c] = best_k;
+    }
+  }
+  std::vector<Candidate> next;
+  std::vector<int> ready;
+  for (size_t k = 0; k < candidates_.size(); ++k) {
+    const int c = comp_of_candidate[k];
+    if (c < 0) continue;  // not seen this frame: the track is broken (criterion 4)
+    Candidate cand = candidates_[k];
+    cand.xy_m = components[c].centroid_xy_m;
+    cand.last_frame = frame;
+    ++cand.frames;
+    const LabelComponent& comp = components[c];
+    const bool big = comp.volume_m3 >= options_.min_volume_m3;                          // 1
+    const bool inside =
+        DistanceToSideFaces(volume_, comp.min_xy_m, comp.max_xy_m) >= options_.inside_margin_m;  // 3
+    if (big && cand.entered_at_boundary && inside && cand.frames >= options_.min_track_frames)
+      ready.push_back(c);
+    else
+      next.push_back(cand);
+  }
+  for (size_t c = 0; c < components.size(); ++c) {
+    if (candidate_of_comp[c] >= 0 || components[c].volume_m3 < options_.track_min_volume_m3) continue;
+    Candidate cand;
+    cand.xy_m = components[c].centroid_xy_m;
+    cand.first_frame = cand.last_frame = frame;
+    cand.frames = 1;
+    cand.entered_at_boundary =  // criterion 2
+        DistanceToSideFaces(volume_, components[c].min_xy_m, components[c].max_xy_m) <=
+        options_.boundary_margin_m;
+    next.push_back(cand);
+  }
+  candidates_ = std::move(next);
+  std::sort(ready.begin(), ready.end());
+  return ready;
+}
+
+}  // namespace obscura::multiobject

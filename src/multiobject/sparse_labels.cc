@@ -1,0 +1,87 @@
+// SPDX-License-Identifier: Apache-2.0
+/// @file sparse_labels.cc
+/// @brief Projection of the active voxels into the views and the voxel footprint.
+#include "obscura/multiobject/sparse_labels.h"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <cmath>
+
+namespace obscura::multiobject {
+
+Footprint VoxelFootprint(const Camera& camera, const Eigen::Vector2f& uv, float depth_m,
+                         double voxel_size_m) {
+  Footprint f;
+  const double ru = camera.K(0, 0) * voxel_size_m / (2.0 * depth_m);
+  const double rv = camera.K(1, 1) * voxel_size_m / (2.0 * depth_m);
+  const int nu = static_cast<int>(std::lround(uv.x())), nv = static_cast<int>(std::lround(uv.y()));
+  f.u0 = std::min(nu, static_cast<int>(std::ceil(uv.x() - ru)));
+  f.u1 = std::max(nu, static_cast<int>(std::floor(uv.x() + ru)));
+  f.v0 = std::min(nv, static_cast<int>(std::ceil(uv.y() - rv)));
+  f.v1 = std::max(nv, static_cast<int>(std::floor(uv.y() + rv)));
+  f.u0 = std::max(f.u0, 0);
+  f.v0 = std::max(f.v0, 0);
+  f.u1 = std::min(f.u1, camera.image_width - 1);
+  f.v1 = std::min(f.v1, camera.image_height - 1);
+  return f;
+}
+
+VoxelProjections ProjectVoxels(const std::vector<Camera>& cameras, const ActiveVoxels& active) {
+  VoxelProjections out;
+  const int n = static_cast<int>(cameras.size());
+  out.num_views = n;
+  const size_t count = active.size() * n;
+  out.uv.assign(count, Eigen::Vector2f::Zero());
+  out.depth_m.assign(count, -1.f);
+  out.pixel.assign(count, -1);
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, active.size(), 4096),
+                    [&](const tbb::blocked_range<size_t>& r) {
+                      Eigen::Vector2d px;
+                      for (size_t v = r.begin(); v != r.end(); ++v) {
+                        const Eigen::Vector3d x = active.Center(v);
+                        for (int i = 0; i < n; ++i) {
+                          const Camera& cam = cameras[i];
+                          const Eigen::Vector3d xc = cam.PointInCamera(x);
+                          if (!cam.ProjectFromCamera(xc, &px) || !cam.InImage(px)) continue;
+                          const size_t idx = v * n + i;
+                          out.uv[idx] = px.cast<float>();
+                          out.depth_m[idx] = static_cast<float>(xc.z());
+                          const int u = std::clamp(static_cast<int>(std::lround(px.x())), 0,
+                                                   cam.image_width - 1);
+                          const int w = std::clamp(static_cast<int>(std::lround(px.y())), 0,
+                                                   cam.image_height - 1);
+                          out.pixel[idx] = w * cam.image_width + u;
+                        }
+                      }
+                    });
+  // Regions of interest: bounding boxes of all footprints (serial, cheap).
+  out.roi.assign(n, cv::Rect());
+  for (int i = 0; i < n; ++i) {
+    int u0 = cameras[i].image_width, v0 = cameras[i].image_height, u1 = -1, v1 = -1;
+    for (size_t v = 0; v < active.size(); ++v) {
+      const size_t idx = v * n + i;
+      if (out.depth_m[idx] <= 0.f) continue;
+      const Footprint f = VoxelFootprint(cameras[i], out.uv[idx], out.depth_m[idx], active.voxel_size_m);
+      u0 = std::min(u0, f.u0);
+      v0 = std::min(v0, f.v0);
+      u1 = std::max(u1, f.u1);
+      v1 = std::max(v1, f.v1);
+    }
+    if (u1 >= u0 && v1 >= v0) out.roi[i] = cv::Rect(u0, v0, u1 - u0 + 1, v1 - v0 + 1);
+  }
+  return out;
+}
+
+ActiveVoxels ActiveVoxelsInBox(const Eigen::Vector3i& index_min, const Eigen::Vector3i& index_max,
+                               double voxel_size_m) {
+  ActiveVoxels a;
+  a.voxel_size_m = voxel_size_m;
+  for (int k = index_min.z(); k <= index_max.z(); ++k)
+    for (int j = index_min.y(); j <= index_max.y(); ++j)
+      for (int i = index_min.x(); i <= index_max.x(); ++i) a.ijk.emplace_back(i, j, k);
+  return a;
+}
+
+}  // namespace obscura::multiobject

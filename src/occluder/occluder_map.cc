@@ -1,0 +1,294 @@
+// SPDX-License-Identifier: Apache-2.0
+/// @file occluder_map.cc
+/// @brief OccluderMap: accumulation, queries, persistence (.ot) and merging.
+#include "obscura/occluder/occluder_map.h"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include "obscura/core/atomic_file.h"
+#include "obscura/core/error.h"
+#include "occluder_octree.h"
+
+namespace obscura {
+namespace {
+
+constexpr int kKeyOffset = 32768;
+
+octomap::OcTreeKey KeyOf(const Eigen::Vector3i& ijk) {
+  for (int a = 0; a < 3; ++a)
+    if (ijk[a] < -kKeyOffset || ijk[a] >= kKeyOffset)
+      throw InputError("occluder voxel index " + std::to_string(ijk[a]) +
+                       " is outside the OctoMap key range (+-32768 voxels): the volume is too "
+                       "large for the occluder resolution");
+  return octomap::OcTreeKey(static_cast<octomap::key_type>(ijk.x() + kKeyOffset),
+                            static_cast<octomap::key_type>(ijk.y() + kKeyOffset),
+                            static_cast<octomap::key_type>(ijk.z() + kKeyOffset));
+}
+
+Eigen::Vector3i IjkOf(const octomap::OcTreeKey& key) {
+  return Eigen::Vector3i(int(key[0]) - kKeyOffset, int(key[1]) - kKeyOffset, int(key[2]) - kKeyOffset);
+}
+
+OccluderVoxelState StateOf(const OccluderVoxelData& d, double prior_logit) {
+  OccluderVoxelState s;
+  s.evidence_log_odds = OccluderMap::DequantizeLogOdds(d.log_odds_q);
+  s.p_occluder = Sigmoid(prior_logit + s.evidence_log_odds);
+  s.views_seen = d.views_seen;
+  s.frames_with_evidence = static_cast<int>(d.frames_with_evidence);
+  double sum = 0;
+  for (int i = 0; i < OccluderMap::kMaxViews; ++i) sum += d.view_reliability_max[i];
+  // Eq. (12): mean over the views that see X of max_t (1 - P_Ĝ) P_Ǧ.
+  s.reliability = d.views_seen > 0 ? sum / (255.0 * d.views_seen) : 0.0;
+  return s;
+}
+
+bool SameModel(const OccluderMapOptions& a, const OccluderMapOptions& b) {
+  return a.resolution_m == b.resolution_m && a.model.p_occluder_prior == b.model.p_occluder_prior &&
+         a.model.p_detect == b.model.p_detect && a.model.p_false_alarm == b.model.p_false_alarm &&
+         a.model.p_correlation == b.model.p_correlation &&
+         a.model.p_dynamic_given_occluder == b.model.p_dynamic_given_occluder;
+}
+
+}  // namespace
+
+bool OccluderMapOptions::Check(std::string* error) const {
+  std::string model_error;
+  std::ostringstream msg;
+  if (!(std::isfinite(resolution_m) && resolution_m > 0)) msg << "resolution_m must be > 0; ";
+  if (!model.Check(&model_error)) msg << model_error;
+  if (error) *error = msg.str();
+  return msg.str().empty();
+}
+
+OccluderMap::OccluderMap(const OccluderMapOptions& options, int num_views)
+    : options_(options), num_views_(num_views) {
+  std::string error;
+  if (!options.Check(&error)) throw InputError("occluder map options: " + error);
+  if (num_views < 1 || num_views > kMaxViews)
+    throw InputError("occluder map: " + std::to_string(num_views) + " cameras, expected 1 ... " +
+                     std::to_string(kMaxViews));
+  OccluderOcTree::EnsureRegistered();
+  tree_ = std::make_unique<OccluderOcTree>(options.resolution_m);
+}
+
+OccluderMap::~OccluderMap() = default;
+OccluderMap::OccluderMap(OccluderMap&&) noexcept = default;
+OccluderMap& OccluderMap::operator=(OccluderMap&&) noexcept = default;
+
+OccluderMap OccluderMap::Load(const std::filesystem::path& path) {
+  OccluderOcTree::EnsureRegistered();
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path.string() + ": cannot open occluder map");
+  std::unique_ptr<octomap::AbstractOcTree> tree(octomap::AbstractOcTree::read(in));
+  if (!tree) throw InputError(path.string() + ": not an OctoMap .ot file");
+  auto* occ = dynamic_cast<OccluderOcTree*>(tree.get());
+  if (!occ)
+    throw InputError(path.string() + ": OctoMap tree of type '" + tree->getTreeType() +
+                     "', expected '" + OccluderOcTree::kTreeType + "' (an Obscura occluder map)");
+  if (!occ->read_error.empty()) throw InputError(path.string() + ": " + occ->read_error);
+  std::string error;
+  const OccluderTreeMetadata& meta = occ->metadata;
+  if (!meta.options.Check(&error)) throw InputError(path.string() + ": bad stored options: " + error);
+  if (meta.num_views < 1 || meta.num_views > kMaxViews)
+    throw InputError(path.string() + ": bad stored view count " + std::to_string(meta.num_views));
+  OccluderMap map;
+  map.options_ = meta.options;
+  map.num_views_ = meta.num_views;
+  map.frames_.assign(meta.frames.begin(), meta.frames.end());
+  if (!std::is_sorted(map.frames_.begin(), map.frames_.end()))
+    throw InputError(path.string() + ": stored frame list is not sorted");
+  tree.release();
+  map.tree_.reset(occ);
+  // The .ot header prints the resolution with 6 digits; the metadata holds the exact value.
+  map.tree_->setResolution(map.options_.resolution_m);
+  return map;
+}
+
+void OccluderMap::Save(const std::filesystem::path& path) const {
+  tree_->metadata.options = options_;
+  tree_->metadata.num_views = num_views_;
+  tree_->metadata.frames.assign(frames_.begin(), frames_.end());
+  tree_->EnsureRoot();
+  WriteFileAtomically(path, [&](const std::filesystem::path& tmp) {
+    std::ofstream out(tmp, std::ios::binary);
+    if (!out) throw InputError(tmp.string() + ": cannot write occluder map");
+    tree_->write(out);
+    out.flush();
+    if (!out) throw InputError(tmp.string() + ": write failed");
+  });
+}
+
+bool OccluderMap::HasFrame(int frame) const {
+  return std::binary_search(frames_.begin(), frames_.end(), frame);
+}
+
+void OccluderMap::BeginFrame(int frame) {
+  auto it = std::lower_bound(frames_.begin(), frames_.end(), frame);
+  if (it != frames_.end() && *it == frame)
+    throw InputError("frame " + std::to_string(frame) +
+                     " is already accumulated in the occluder map (evidence would count twice)");
+  frames_.insert(it, frame);
+}
+
+int64_t OccluderMap::QuantizeLogOdds(double log_odds) {
+  return static_cast<int64_t>(std::llround(log_odds / kLogOddsQuantum));
+}
+
+void OccluderMap::AddEvidence(const Eigen::Vector3i& ijk, int64_t evidence_q, int views_seen,
+                              const uint8_t* view_reliability_q) {
+  OccluderOcTreeNode* node = tree_->TouchLeaf(KeyOf(ijk));
+  OccluderVoxelData d = node->getValue();
+  d.log_odds_q += evidence_q;
+  d.frames_with_evidence += 1;
+  d.views_seen = static_cast<uint8_t>(std::max<int>(d.views_seen, views_seen));
+  for (int i = 0; i < num_views_; ++i)
+    d.view_reliability_max[i] = std::max(d.view_reliability_max[i], view_reliability_q[i]);
+  node->setValue(d);
+}
+
+std::optional<OccluderVoxelState> OccluderMap::Find(const Eigen::Vector3i& ijk) const {
+  const OccluderOcTreeNode* node = tree_->search(KeyOf(ijk));
+  if (!node || tree_->nodeHasChildren(node) || node->getValue().frames_with_evidence == 0)
+    return std::nullopt;
+  return StateOf(node->getValue(), Logit(options_.model.p_occluder_prior));
+}
+
+double OccluderMap::Probability(const Eigen::Vector3i& ijk) const {
+  const auto s = Find(ijk);
+  return s ? s->p_occluder : options_.model.p_occluder_prior;
+}
+
+double OccluderMap::Reliability(const Eigen::Vector3i& ijk) const {
+  const auto s = Find(ijk);
+  return s ? s->reliability : 0.0;
+}
+
+void OccluderMap::ForEachVoxel(
+    const std::function<void(const Eigen::Vector3i&, const OccluderVoxelState&)>& fn) const {
+  const double prior_logit = Logit(options_.model.p_occluder_prior);
+  tree_->ForEachLeaf([&](const octomap::OcTreeKey& key, const OccluderVoxelData& d) {
+    if (d.frames_with_evidence == 0) return;
+    fn(IjkOf(key), StateOf(d, prior_logit));
+  });
+}
+
+long OccluderMap::NumVoxels() const {
+  long n = 0;
+  tree_->ForEachLeaf([&](const octomap::OcTreeKey&, const OccluderVoxelData& d) {
+    if (d.frames_with_evidence > 0) ++n;
+  });
+  return n;
+}
+
+OccluderMapInfo OccluderMap::Info(const OccluderThresholds& thresholds) const {
+  OccluderMapInfo info;
+  info.resolution_m = options_.resolution_m;
+  info.num_views = num_views_;
+  info.p_occluder_prior = options_.model.p_occluder_prior;
+  info.thresholds = thresholds;
+  info.tree_nodes = static_cast<long>(tree_->size());
+  info.memory_bytes = tree_->memoryUsage();
+  info.frames_accumulated = static_cast<long>(frames_.size());
+  if (!frames_.empty()) {
+    info.first_frame = frames_.front();
+    info.last_frame = frames_.back();
+  }
+  const double voxel_m3 = std::pow(options_.resolution_m, 3);
+  ForEachVoxel([&](const Eigen::Vector3i&, const OccluderVoxelState& s) {
+    ++info.voxels;
+    if (s.p_occluder > thresholds.p_threshold) {
+      info.occupied_volume_m3 += voxel_m3;
+      if (s.reliability > thresholds.reliability_min) info.reliable_volume_m3 += voxel_m3;
+    }
+    if (s.p_occluder < 0.5 * options_.model.p_occluder_prior) info.free_volume_m3 += voxel_m3;
+  });
+  return info;
+}
+
+void OccluderMap::Merge(const OccluderMap& other) {
+  if (!SameModel(options_, other.options_))
+    throw InputError("cannot merge occluder maps with different resolution or model constants");
+  if (num_views_ != other.num_views_)
+    throw InputError("cannot merge occluder maps of " + std::to_string(num_views_) + " and " +
+                     std::to_string(other.num_views_) + " cameras");
+  std::vector<int> common;
+  std::set_intersection(frames_.begin(), frames_.end(), other.frames_.begin(), other.frames_.end(),
+                        std::back_inserter(common));
+  if (!common.empty())
+    throw InputError("cannot merge occluder maps: frame " + std::to_string(common.front()) +
+                     " (and " + std::to_string(common.size() - 1) +
+                     " more) accumulated in both; merge needs disjoint frame ranges");
+  other.tree_->ForEachLeaf([&](const octomap::OcTreeKey& key, const OccluderVoxelData& src) {
+    if (src.frames_with_evidence == 0) return;
+    OccluderOcTreeNode* node = tree_->TouchLeaf(key);
+    OccluderVoxelData d = node->getValue();
+    d.log_odds_q += src.log_odds_q;
+    d.frames_with_evidence += src.frames_with_evidence;
+    d.views_seen = std::max(d.views_seen, src.views_seen);
+    for (int i = 0; i < kMaxViews; ++i)
+      d.view_reliability_max[i] = std::max(d.view_reliability_max[i], src.view_reliability_max[i]);
+    node->setValue(d);
+  });
+  std::vector<int> all;
+  std::merge(frames_.begin(), frames_.end(), other.frames_.begin(), other.frames_.end(),
+             std::back_inserter(all));
+  frames_ = std::move(all);
+}
+
+bool OccluderMap::SameState(const OccluderMap& other) const {
+  if (!SameModel(options_, other.options_) || num_views_ != other.num_views_ ||
+      frames_ != other.frames_)
+    return false;
+  std::vector<std::pair<Eigen::Vector3i, OccluderVoxelData>> a, b;
+  auto collect = [](const OccluderOcTree& t, auto* out) {
+    t.ForEachLeaf([&](const octomap::OcTreeKey& key, const OccluderVoxelData& d) {
+      if (d.frames_with_evidence > 0) out->emplace_back(IjkOf(key), d);
+    });
+  };
+  collect(*tree_, &a);
+  collect(*other.tree_, &b);
+  if (a.size() != b.size()) return false;
+  for (size_t i = 0; i < a.size(); ++i)
+    if (a[i].first != b[i].first || !(a[i].second == b[i].second)) return false;
+  return true;
+}
+
+nlohmann::json ToJson(const OccluderMapInfo& info) {
+  return {{"resolution_m", info.resolution_m},
+          {"cameras", info.num_views},
+          {"p_occluder_prior", info.p_occluder_prior},
+          {"voxels_with_evidence", info.voxels},
+          {"tree_nodes", info.tree_nodes},
+          {"occupied_volume_m3", info.occupied_volume_m3},
+          {"reliable_volume_m3", info.reliable_volume_m3},
+          {"free_volume_m3", info.free_volume_m3},
+          {"frames_accumulated", info.frames_accumulated},
+          {"first_frame", info.first_frame},
+          {"last_frame", info.last_frame},
+          {"memory_bytes", info.memory_bytes},
+          {"p_threshold", info.thresholds.p_threshold},
+          {"reliability_min", info.thresholds.reliability_min}};
+}
+
+std::string ToText(const OccluderMapInfo& info) {
+  std::ostringstream s;
+  s << "resolution:          " << info.resolution_m << " m\n"
+    << "cameras:             " << info.num_views << "\n"
+    << "prior P_o:           " << info.p_occluder_prior << "\n"
+    << "voxels (evidence):   " << info.voxels << "  (tree nodes " << info.tree_nodes << ", "
+    << info.memory_bytes / (1024.0 * 1024.0) << " MiB)\n"
+    << "occupied volume:     " << info.occupied_volume_m3 << " m^3  (p > "
+    << info.thresholds.p_threshold << ")\n"
+    << "reliable volume:     " << info.reliable_volume_m3 << " m^3  (p > "
+    << info.thresholds.p_threshold << ", R > " << info.thresholds.reliability_min << ")\n"
+    << "inferred free:       " << info.free_volume_m3 << " m^3  (p < P_o / 2)\n"
+    << "frames accumulated:  " << info.frames_accumulated;
+  if (info.frames_accumulated > 0) s << "  (" << info.first_frame << " ... " << info.last_frame << ")";
+  s << "\n";
+  return s.str();
+}
+
+}  // namespace obscura

@@ -1,0 +1,150 @@
+// SPDX-License-Identifier: Apache-2.0
+/// @file occluder_octree.cc
+/// @brief The custom OctoMap tree: factory registration, metadata block, cached leaf access.
+#include "occluder_octree.h"
+
+#include <mutex>
+
+namespace obscura {
+namespace {
+
+constexpr char kMagic[16] = {'O', 'B', 'S', 'C', 'U', 'R', 'A', '-', 'O', 'C', 'C', 'L', 'U', 'D', 'E', 'R'};
+constexpr uint32_t kFormatVersion = 1;
+
+template <typename T>
+void WritePod(std::ostream& s, const T& v) {
+  s.write(reinterpret_cast<const char*>(&v), sizeof(T));
+}
+template <typename T>
+bool ReadPod(std::istream& s, T* v) {
+  s.read(reinterpret_cast<char*>(v), sizeof(T));
+  return static_cast<bool>(s);
+}
+
+}  // namespace
+
+OccluderOcTree::OccluderOcTree(double resolution_m)
+    : octomap::OcTreeBaseImpl<OccluderOcTreeNode, octomap::AbstractOcTree>(resolution_m) {}
+
+void OccluderOcTree::EnsureRegistered() {
+  static std::once_flag once;
+  std::call_once(once, [] { octomap::AbstractOcTree::registerTreeType(new OccluderOcTree(0.1)); });
+}
+
+void OccluderOcTree::EnsureRoot() {
+  if (!root) {
+    root = new OccluderOcTreeNode();
+    tree_size = 1;
+    size_changed = true;
+    path_valid_ = false;
+  }
+}
+
+OccluderOcTreeNode* OccluderOcTree::TouchLeaf(const octomap::OcTreeKey& key) {
+  EnsureRoot();
+  unsigned start_depth = 0;
+  if (path_valid_) {
+    const unsigned diff = static_cast<unsigned>((key[0] ^ last_key_[0]) | (key[1] ^ last_key_[1]) |
+                                                (key[2] ^ last_key_[2]));
+    if (diff == 0) return path_[tree_depth];
+    const unsigned highest_bit = 31u - static_cast<unsigned>(__builtin_clz(diff));
+    start_depth = tree_depth - 1 - highest_bit;  // nodes at depth <= start_depth are shared
+  }
+  path_[0] = root;
+  OccluderOcTreeNode* node = path_[start_depth];
+  for (unsigned d = start_depth; d < tree_depth; ++d) {
+    const unsigned pos = octomap::computeChildIdx(key, static_cast<int>(tree_depth - 1 - d));
+    node = nodeChildExists(node, pos) ? getNodeChild(node, pos) : createNodeChild(node, pos);
+    path_[d + 1] = node;
+  }
+  last_key_ = key;
+  path_valid_ = true;
+  return node;
+}
+
+std::ostream& OccluderOcTree::writeData(std::ostream& s) const {
+  s.write(kMagic, sizeof(kMagic));
+  WritePod(s, kFormatVersion);
+  const OccluderMapOptions& o = metadata.options;
+  WritePod(s, o.resolution_m);
+  WritePod(s, o.model.p_occluder_prior);
+  WritePod(s, o.model.p_detect);
+  WritePod(s, o.model.p_false_alarm);
+  WritePod(s, o.model.p_correlation);
+  WritePod(s, o.model.p_dynamic_given_occluder);
+  WritePod(s, metadata.num_views);
+  const int32_t max_views = OccluderMap::kMaxViews;
+  WritePod(s, max_views);
+  const uint64_t num_frames = metadata.frames.size();
+  WritePod(s, num_frames);
+  if (num_frames)
+    s.write(reinterpret_cast<const char*>(metadata.frames.data()),
+            static_cast<std::streamsize>(num_frames * sizeof(int32_t)));
+  return OcTreeBaseImpl::writeData(s);
+}
+
+std::istream& OccluderOcTree::readData(std::istream& s) {
+  read_error.clear();
+  char magic[sizeof(kMagic)];
+  s.read(magic, sizeof(magic));
+  uint32_t version = 0;
+  if (!s || std::memcmp(magic, kMagic, sizeof(kMagic)) != 0 || !ReadPod(s, &version)) {
+    read_error = "missing Obscura occluder metadata block";
+    return s;
+  }
+  if (version != kFormatVersion) {
+    read_error = "unsupported occluder map format version " + std::to_string(version);
+    return s;
+  }
+  OccluderMapOptions& o = metadata.options;
+  int32_t max_views = 0;
+  uint64_t num_frames = 0;
+  bool ok = ReadPod(s, &o.resolution_m) && ReadPod(s, &o.model.p_occluder_prior) &&
+            ReadPod(s, &o.model.p_detect) && ReadPod(s, &o.model.p_false_alarm) &&
+            ReadPod(s, &o.model.p_correlation) && ReadPod(s, &o.model.p_dynamic_given_occluder) &&
+            ReadPod(s, &metadata.num_views) && ReadPod(s, &max_views) && ReadPod(s, &num_frames);
+  if (!ok || max_views != OccluderMap::kMaxViews || num_frames > (1u << 30)) {
+    read_error = "corrupt metadata block";
+    return s;
+  }
+  metadata.frames.resize(num_frames);
+  if (num_frames)
+    s.read(reinterpret_cast<char*>(metadata.frames.data()),
+           static_cast<std::streamsize>(num_frames * sizeof(int32_t)));
+  if (!s) {
+    read_error = "truncated frame list";
+    return s;
+  }
+  if (root) {
+    read_error = "reading into a non-empty tree";
+    return s;
+  }
+  root = new OccluderOcTreeNode();
+  tree_size = 1;
+  if (!ReadNodes(root, 0, s)) {
+    if (read_error.empty()) read_error = "truncated or corrupt node data";
+    return s;
+  }
+  tree_size = calcNumNodes();
+  size_changed = true;
+  path_valid_ = false;
+  return s;
+}
+
+bool OccluderOcTree::ReadNodes(OccluderOcTreeNode* node, unsigned depth, std::istream& s) {
+  OccluderVoxelData data;
+  if (!ReadPod(s, &data)) return false;
+  node->setValue(data);
+  unsigned char children = 0;
+  if (!ReadPod(s, &children)) return false;
+  if (children != 0 && depth >= tree_depth) {
+    read_error = "node below the maximum tree depth";
+    return false;
+  }
+  for (unsigned i = 0; i < 8; ++i)
+    if (children & (1u << i))
+      if (!ReadNodes(createNodeChild(node, i), depth + 1, s)) return false;
+  return true;
+}
+
+}  // namespace obscura

@@ -1,0 +1,97 @@
+// SPDX-License-Identifier: Apache-2.0
+/// @file occluder_octree.h
+/// @brief Private: the custom OctoMap tree behind OccluderMap, registered with OctoMap's tree
+///        factory as "ObscuraOccluderOcTree" so that AbstractOcTree::read opens occluder.ot.
+///
+/// Node payload (OccluderVoxelData) is a plain struct written raw by OcTreeDataNode::writeData.
+/// The tree's writeData prefixes the nodes with a metadata block (magic, model options, view
+/// count, frames accumulated) and always writes a root node, because AbstractOcTree::read skips
+/// readData for an empty tree. Inner nodes carry an unused payload; the tree is never pruned, so
+/// every voxel with evidence is a depth-16 leaf.
+#pragma once
+
+#include <octomap/AbstractOcTree.h>
+#include <octomap/OcTreeBaseImpl.h>
+#include <octomap/OcTreeDataNode.h>
+
+#include <cstdint>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "obscura/occluder/occluder_map.h"
+
+namespace obscura {
+
+struct OccluderVoxelData {
+  int64_t log_odds_q = 0;             // Σ_t evidence, in units of OccluderMap::kLogOddsQuantum
+  uint32_t frames_with_evidence = 0;
+  uint8_t views_seen = 0;
+  uint8_t reserved[3] = {0, 0, 0};
+  uint8_t view_reliability_max[OccluderMap::kMaxViews] = {};  // 255 max_t (1 - P_Ĝ) P_Ǧ
+  bool operator==(const OccluderVoxelData& rhs) const {
+    return std::memcmp(this, &rhs, sizeof(*this)) == 0;
+  }
+};
+static_assert(sizeof(OccluderVoxelData) == 16 + OccluderMap::kMaxViews, "packed payload");
+
+using OccluderOcTreeNode = octomap::OcTreeDataNode<OccluderVoxelData>;
+
+/// Tree-level state written before the nodes.
+struct OccluderTreeMetadata {
+  OccluderMapOptions options;
+  int32_t num_views = 0;
+  std::vector<int32_t> frames;
+};
+
+class OccluderOcTree : public octomap::OcTreeBaseImpl<OccluderOcTreeNode, octomap::AbstractOcTree> {
+ public:
+  static constexpr const char* kTreeType = "ObscuraOccluderOcTree";
+  explicit OccluderOcTree(double resolution_m);
+
+  OccluderOcTree* create() const override { return new OccluderOcTree(resolution); }
+  std::string getTreeType() const override { return kTreeType; }
+  std::istream& readData(std::istream& s) override;
+  std::ostream& writeData(std::ostream& s) const override;
+
+  /// The leaf for `key`, created (with its path) if absent. Reuses the path of the previous call.
+  OccluderOcTreeNode* TouchLeaf(const octomap::OcTreeKey& key);
+  /// Ensures a root exists (so that the written file always carries the metadata).
+  void EnsureRoot();
+  /// Iterates depth-16 leaves with their keys.
+  template <typename Fn>
+  void ForEachLeaf(Fn&& fn) const {
+    if (root) ForEachLeafRecurs(root, 0, octomap::OcTreeKey(0, 0, 0), fn);
+  }
+
+  OccluderTreeMetadata metadata;
+  std::string read_error;  // non-empty when readData failed
+
+  /// Registers the tree type with OctoMap's factory (idempotent).
+  static void EnsureRegistered();
+
+ private:
+  template <typename Fn>
+  void ForEachLeafRecurs(const OccluderOcTreeNode* node, unsigned depth,
+                         const octomap::OcTreeKey& key, Fn& fn) const {
+    if (depth == tree_depth) {
+      fn(key, node->getValue());
+      return;
+    }
+    const unsigned bit = tree_depth - 1 - depth;  // child position = key bits at this level
+    for (unsigned i = 0; i < 8; ++i) {
+      if (!nodeChildExists(node, i)) continue;
+      octomap::OcTreeKey child_key = key;
+      for (unsigned a = 0; a < 3; ++a)
+        child_key[a] = static_cast<octomap::key_type>(child_key[a] | (((i >> a) & 1u) << bit));
+      ForEachLeafRecurs(getNodeChild(node, i), depth + 1, child_key, fn);
+    }
+  }
+  bool ReadNodes(OccluderOcTreeNode* node, unsigned depth, std::istream& s);
+
+  octomap::OcTreeKey last_key_;
+  OccluderOcTreeNode* path_[17] = {};
+  bool path_valid_ = false;
+};
+
+}  // namespace obscura

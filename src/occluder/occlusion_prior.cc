@@ -1,0 +1,87 @@
+// SPDX-License-Identifier: Apache-2.0
+/// @file occlusion_prior.cc
+/// @brief Sect. 3.1.6: reliable-occluder depth buffers and the occluder-aware view terms.
+#include "obscura/occluder/occlusion_prior.h"
+
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+#include "obscura/core/error.h"
+
+namespace obscura {
+
+bool OcclusionPriorOptions::Check(std::string* error) const {
+  std::ostringstream msg;
+  if (!(reliability_min >= 0 && reliability_min <= 1)) msg << "reliability_min must be in [0, 1]; ";
+  if (!(p_occluder_min >= 0 && p_occluder_min < 1)) msg << "p_occluder_min must be in [0, 1); ";
+  if (!(p_dynamic_given_occluder > 0 && p_dynamic_given_occluder < 1))
+    msg << "p_dynamic_given_occluder must be in (0, 1); ";
+  if (error) *error = msg.str();
+  return msg.str().empty();
+}
+
+std::vector<FrontOccluderBuffer> FrontOccluderBuffer::Build(const OccluderMap& map,
+                                                            const std::vector<Camera>& cameras,
+                                                            const OcclusionPriorOptions& options) {
+  std::string error;
+  if (!options.Check(&error)) throw InputError("occlusion prior options: " + error);
+  ProbabilityCells cells;
+  cells.cell_size_m = map.resolution_m();
+  map.ForEachVoxel([&](const Eigen::Vector3i& ijk, const OccluderVoxelState& s) {
+    if (s.reliability > options.reliability_min && s.p_occluder >= options.p_occluder_min) {
+      cells.centers_in_world.push_back((ijk.cast<double>() * map.resolution_m()).cast<float>());
+      cells.p.push_back(static_cast<float>(s.p_occluder));
+    }
+  });
+  std::vector<FrontOccluderBuffer> buffers(cameras.size());
+  for (size_t i = 0; i < cameras.size(); ++i) {
+    buffers[i].buffer_.Build(cameras[i], cells);
+    buffers[i].exclusion_m_ = static_cast<float>(0.5 * map.resolution_m());
+    buffers[i].num_cells_ = static_cast<long>(cells.size());
+  }
+  return buffers;
+}
+
+float FrontOccluderBuffer::PFrontOfPoint(const Camera& camera,
+                                         const Eigen::Vector3d& point_in_world) const {
+  int pix;
+  float depth;
+  if (!PixelOfPoint(camera, point_in_world, &pix, &depth)) return 0.0f;
+  return PFront(pix, depth);
+}
+
+float OcclusionAwareEvidence(float evidence, float p) {
+  if (p <= 0.0f) return evidence;
+  // log(p + (1 - p) e^x), computed stably for large |x|.
+  const double x = evidence, pp = p;
+  if (x > 0) return static_cast<float>(x + std::log(pp * std::exp(-x) + (1.0 - pp)));
+  return static_cast<float>(std::log(pp + (1.0 - pp) * std::exp(x)));
+}
+
+double OcclusionAwareLogOdds(const OccluderModelOptions& model, const OcclusionPriorOptions& options,
+                             double p_occluder_here, const std::vector<OcclusionAwareView>& views) {
+  // p(G = g) ∝ Σ_O p(O) p(G = g | O) Π_i [p(Ô) E(1, 0) + (1 - p(Ô)) E(O, g)]   (Sect. 3.1.6)
+  double log_joint[2][2];  // [O][G]
+  const double p_g1[2] = {0.5, options.p_dynamic_given_occluder};
+  for (int o = 0; o < 2; ++o)
+    for (int g = 0; g < 2; ++g) {
+      const double p_o = o ? p_occluder_here : 1.0 - p_occluder_here;
+      const double prior = p_o * (g ? p_g1[o] : 1.0 - p_g1[o]);
+      double l = prior > 0 ? std::log(prior) : -std::numeric_limits<double>::infinity();
+      for (const auto& v : views) {
+        const double m = v.foreground_share, q = v.p_front_occluder;
+        l += std::log(q * SensorTerm(model, 1, 0, m) + (1.0 - q) * SensorTerm(model, o, g, m));
+      }
+      log_joint[o][g] = l;
+    }
+  auto lse = [](double a, double b) {
+    if (a == -std::numeric_limits<double>::infinity()) return b;
+    if (b == -std::numeric_limits<double>::infinity()) return a;
+    const double mx = std::max(a, b);
+    return mx + std::log(std::exp(a - mx) + std::exp(b - mx));
+  };
+  return lse(log_joint[0][1], log_joint[1][1]) - lse(log_joint[0][0], log_joint[1][0]);
+}
+
+}  // namespace obscura

@@ -1,0 +1,138 @@
+// SPDX-License-Identifier: Apache-2.0
+/// @file view_depth_buffer.cc
+/// @brief Splatting, CSR assembly and staircase reduction of ViewDepthBuffer.
+#include "obscura/occluder/view_depth_buffer.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace obscura {
+
+bool SplatFootprint(const Camera& camera, const Eigen::Vector3d& center_in_world,
+                    double cell_size_m, SplatRect* rect) {
+  const Eigen::Vector3d p_cam = camera.PointInCamera(center_in_world);
+  Eigen::Vector2d uv;
+  if (!camera.ProjectFromCamera(p_cam, &uv)) return false;
+  const double f = std::max(camera.K(0, 0), camera.K(1, 1));
+  const double r = f * 0.5 * cell_size_m / p_cam.z();
+  int u0 = static_cast<int>(std::ceil(uv.x() - r)), u1 = static_cast<int>(std::floor(uv.x() + r));
+  int v0 = static_cast<int>(std::ceil(uv.y() - r)), v1 = static_cast<int>(std::floor(uv.y() + r));
+  // A footprint narrower than a pixel still covers the pixel that holds the centre.
+  if (u1 < u0) u0 = u1 = static_cast<int>(std::lround(uv.x()));
+  if (v1 < v0) v0 = v1 = static_cast<int>(std::lround(uv.y()));
+  u0 = std::max(u0, 0);
+  v0 = std::max(v0, 0);
+  u1 = std::min(u1, camera.image_width - 1);
+  v1 = std::min(v1, camera.image_height - 1);
+  if (u1 < u0 || v1 < v0) return false;
+  rect->u0 = u0;
+  rect->u1 = u1;
+  rect->v0 = v0;
+  rect->v1 = v1;
+  rect->depth_m = static_cast<float>(p_cam.z());
+  return true;
+}
+
+bool PixelOfPoint(const Camera& camera, const Eigen::Vector3d& point_in_world, int* pixel_index,
+                  float* depth_m) {
+  const Eigen::Vector3d p_cam = camera.PointInCamera(point_in_world);
+  Eigen::Vector2d uv;
+  if (!camera.ProjectFromCamera(p_cam, &uv)) return false;
+  const long u = std::lround(uv.x()), v = std::lround(uv.y());
+  if (u < 0 || v < 0 || u >= camera.image_width || v >= camera.image_height) return false;
+  *pixel_index = static_cast<int>(v * camera.image_width + u);
+  *depth_m = static_cast<float>(p_cam.z());
+  return true;
+}
+
+void ViewDepthBuffer::Build(const Camera& camera, const ProbabilityCells& cells) {
+  width_ = camera.image_width;
+  height_ = camera.image_height;
+  const size_t num_pixels = static_cast<size_t>(width_) * height_;
+  rects_.resize(cells.size());
+  counts_.assign(num_pixels + 1, 0);
+  // Pass 1: footprints and per-pixel counts.
+  for (size_t c = 0; c < cells.size(); ++c) {
+    SplatRect& r = rects_[c];
+    if (!SplatFootprint(camera, cells.centers_in_world[c].cast<double>(), cells.cell_size_m, &r)) {
+      r.u1 = r.u0 - 1;
+      continue;
+    }
+    for (int v = r.v0; v <= r.v1; ++v)
+      for (int u = r.u0; u <= r.u1; ++u) ++counts_[static_cast<size_t>(v) * width_ + u + 1];
+  }
+  for (size_t i = 0; i < num_pixels; ++i) counts_[i + 1] += counts_[i];
+  splat_entries_ = counts_[num_pixels];
+  raw_.resize(splat_entries_);
+  // Pass 2: fill (counts_[pix] is advanced as the write cursor, then restored below).
+  std::vector<uint32_t>& cursor = counts_;
+  for (size_t c = 0; c < cells.size(); ++c) {
+    const SplatRect& r = rects_[c];
+    if (r.u1 < r.u0) continue;
+    const Entry e{r.depth_m, cells.p[c]};
+    for (int v = r.v0; v <= r.v1; ++v)
+      for (int u = r.u0; u <= r.u1; ++u) raw_[cursor[static_cast<size_t>(v) * width_ + u]++] = e;
+  }
+  // cursor[pix] now holds the end of pixel pix, i.e. the start of pix + 1.
+  front_offsets_.assign(num_pixels + 1, 0);
+  back_offsets_.assign(num_pixels + 1, 0);
+  front_.clear();
+  back_.clear();
+  uint32_t begin = 0;
+  for (size_t pix = 0; pix < num_pixels; ++pix) {
+    const uint32_t end = cursor[pix];
+    if (end > begin) {
+      Entry* first = raw_.data() + begin;
+      Entry* last = raw_.data() + end;
+      std::sort(first, last, [](const Entry& a, const Entry& b) {
+        return a.depth_m < b.depth_m || (a.depth_m == b.depth_m && a.p < b.p);
+      });
+      // Prefix maximum: ascending depth, strictly increasing p.
+      float running = 0.0f;
+      for (Entry* e = first; e != last; ++e)
+        if (e->p > running) {
+          running = e->p;
+          front_.push_back(*e);
+        }
+      // Suffix maximum: scanned from the back, stored ascending.
+      const size_t back_begin = back_.size();
+      running = 0.0f;
+      for (Entry* e = last; e != first;) {
+        --e;
+        if (e->p > running) {
+          running = e->p;
+          back_.push_back(*e);
+        }
+      }
+      std::reverse(back_.begin() + back_begin, back_.end());
+    }
+    front_offsets_[pix + 1] = static_cast<uint32_t>(front_.size());
+    back_offsets_[pix + 1] = static_cast<uint32_t>(back_.size());
+    begin = end;
+  }
+}
+
+float ViewDepthBuffer::MaxInFront(int pixel_index, float depth_m) const {
+  const Entry* first = front_.data() + front_offsets_[pixel_index];
+  const Entry* last = front_.data() + front_offsets_[pixel_index + 1];
+  float best = 0.0f;
+  for (const Entry* e = first; e != last && e->depth_m < depth_m; ++e) best = e->p;
+  return best;
+}
+
+float ViewDepthBuffer::MaxBehind(int pixel_index, float depth_m) const {
+  const Entry* first = back_.data() + back_offsets_[pixel_index];
+  const Entry* last = back_.data() + back_offsets_[pixel_index + 1];
+  for (const Entry* e = first; e != last; ++e)
+    if (e->depth_m > depth_m) return e->p;
+  return 0.0f;
+}
+
+size_t ViewDepthBuffer::memory_bytes() const {
+  return (front_offsets_.capacity() + back_offsets_.capacity() + counts_.capacity()) *
+             sizeof(uint32_t) +
+         (front_.capacity() + back_.capacity() + raw_.capacity()) * sizeof(Entry) +
+         rects_.capacity() * sizeof(SplatRect);
+}
+
+}  // namespace obscura

@@ -1,0 +1,58 @@
+// SPDX-License-Identifier: Apache-2.0
+/// @file view_evidence.h
+/// @brief Private to the pipeline: turns one view's input into its evidence map
+///        (log 𝒫_1 - log 𝒫_∅ per pixel, appearance/silhouette_sensor.h), from given masks or by
+///        background subtraction.
+///
+/// Masks path: EvidenceFromMask (the mask value is the foreground likelihood). Background path
+/// (method, "Inputs and state" and part A): per camera a BackgroundModel, learned once from the
+/// background frames or loaded from the models cache (appearance_store.h), the frame's colour gain
+/// (color_compensation.h), the uniform model U and, when the scene lists objects with appearance
+/// data, their per-view colour GMMs (foreground_evidence.h).
+#pragma once
+
+#include <filesystem>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "obscura/appearance/appearance_store.h"
+#include "obscura/appearance/foreground_evidence.h"
+#include "obscura/core/scene.h"
+
+namespace obscura::pipeline_internal {
+
+/// Per-camera counters of the colour compensation (background path).
+struct GainStats {
+  long frames = 0;
+  long frames_valid = 0;
+  cv::Vec3f gain_min = cv::Vec3f(1e9f, 1e9f, 1e9f);
+  cv::Vec3f gain_max = cv::Vec3f(-1e9f, -1e9f, -1e9f);
+};
+
+class ViewEvidence {
+ public:
+  /// use_masks: evidence from the scene's masks; else background (and object) models are loaded
+  /// from / learned into models_dir.
+  ViewEvidence(const Scene& scene, bool use_masks, const std::filesystem::path& models_dir,
+               const ForegroundEvidenceOptions& evidence, const AppearanceStoreOptions& appearance);
+
+  bool UsesMasks() const { return use_masks_; }
+  /// `input` is the 8UC1 mask (masks path) or the 8UC3 BGR frame (background path). Thread-safe.
+  cv::Mat Compute(int camera_index, const cv::Mat& input);
+  const std::vector<GainStats>& Gains() const { return gains_; }
+  int ObjectModelCount() const { return static_cast<int>(objects_.size()); }
+
+ private:
+  bool use_masks_;
+  ForegroundEvidenceOptions options_;
+  std::vector<BackgroundModel> backgrounds_;
+  std::vector<std::vector<ColorGmm>> objects_;           // [object][camera]
+  std::vector<std::vector<const ColorGmm*>> per_view_;   // [camera][object]
+  std::vector<GainStats> gains_;
+  std::mutex mutex_;
+};
+
+}  // namespace obscura::pipeline_internal

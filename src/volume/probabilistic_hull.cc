@@ -1,0 +1,387 @@
+// SPDX-License-Identifier: Apache-2.0
+/// @file probabilistic_hull.cc
+/// @brief Coarse-to-fine evaluation of the probabilistic visual hull (eq. 24) into a sparse
+///        FloatGrid, and the dense oracle (see probabilistic_hull.h and docs/volume.md).
+#include "obscura/volume/probabilistic_hull.h"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <memory>
+
+#include "obscura/core/error.h"
+#include "volume/projected_view.h"
+
+namespace obscura {
+namespace {
+
+using volume_internal::ProjectedView;
+using LeafT = openvdb::FloatTree::LeafNodeType;
+
+constexpr int kLeafDim = 8;          // voxels per axis of a VDB leaf
+constexpr int kMinBoundedCell = 4;   // smaller cells are evaluated exactly (a 4^3 block)
+constexpr double kBoundMargin = 1e-6;  // log-odds slack for floating-point summation order
+
+inline int FloorDiv(int a, int b) { return (a >= 0) ? a / b : -((-a + b - 1) / b); }
+inline int LeafOffset(int i, int j, int k) { return ((i & 7) << 6) | ((j & 7) << 3) | (k & 7); }
+inline double Sigmoid(double l) { return 1.0 / (1.0 + std::exp(-l)); }
+inline double Logit(double p) { return std::log(p) - std::log1p(-p); }
+
+struct Box {
+  Eigen::Vector3i lo, hi;  // inclusive voxel indices
+  bool Empty() const { return (hi.array() < lo.array()).any(); }
+  long Voxels() const {
+    return Empty() ? 0 : static_cast<long>(hi.x() - lo.x() + 1) * (hi.y() - lo.y() + 1) * (hi.z() - lo.z() + 1);
+  }
+};
+
+Box Intersect(const Box& a, const Box& b) { return {a.lo.cwiseMax(b.lo), a.hi.cwiseMin(b.hi)}; }
+
+enum class Decision : uint8_t { kEmpty, kTile, kSplit };
+
+class HullEvaluator {
+ public:
+  HullEvaluator(const std::vector<ProjectedView>& views, const HullOptions& options)
+      : views_(views),
+        options_(options),
+        logit_prior_(Logit(options.p_object_prior)),
+        logit_min_stored_(Logit(options.p_min_stored)) {}
+
+  /// Bounds of logit p over the voxels of `box` (eq. 24 with per-view min / max of the evidence
+  /// over the box's footprint) and the resulting decision; *tile_value for kTile.
+  Decision Classify(const Box& box, float* tile_value) const {
+    double lo = logit_prior_, hi = logit_prior_;
+    for (const ProjectedView& view : views_) {
+      double vlo, vhi;
+      view.CellBounds(box.lo, box.hi, &vlo, &vhi);
+      lo += vlo;
+      hi += vhi;
+    }
+    lo -= kBoundMargin;
+    hi += kBoundMargin;
+    if (hi < logit_min_stored_) return Decision::kEmpty;  // sigmoid(hi) < p_min_stored
+    if (lo < 0.0 && hi >= 0.0) return Decision::kSplit;   // would straddle p = 0.5
+    const double p_lo = Sigmoid(lo), p_hi = Sigmoid(hi);
+    if (p_lo >= options_.p_uncertain_high || p_hi <= options_.p_uncertain_low ||
+        p_hi - p_lo <= 2.0 * options_.max_tile_error_p) {
+      *tile_value = static_cast<float>(0.5 * (p_lo + p_hi));
+      return Decision::kTile;
+    }
+    return Decision::kSplit;
+  }
+
+  /// Exact eq. (24) at every voxel centre of `box` (inside one leaf): acc[LeafOffset] = logit p.
+  void EvaluateExact(const Box& box, double* acc) const {
+    for (int i = box.lo.x(); i <= box.hi.x(); ++i)
+      for (int j = box.lo.y(); j <= box.hi.y(); ++j)
+        for (int k = box.lo.z(); k <= box.hi.z(); ++k) acc[LeafOffset(i, j, k)] = logit_prior_;
+    for (const ProjectedView& view : views_) {
+      const Eigen::Vector3d& a2 = view.a2();
+      for (int i = box.lo.x(); i <= box.hi.x(); ++i) {
+        for (int j = box.lo.y(); j <= box.hi.y(); ++j) {
+          const Eigen::Vector3d rb = view.RowBase(i, j);
+          double* row = acc + LeafOffset(i, j, 0);
+          for (int k = box.lo.z(); k <= box.hi.z(); ++k) {
+            const double x = rb.x() + a2.x() * k, y = rb.y() + a2.y() * k, z = rb.z() + a2.z() * k;
+            row[k & 7] += view.EvidenceAt(x, y, z);
+          }
+        }
+      }
+    }
+  }
+
+  double logit_prior() const { return logit_prior_; }
+
+ private:
+  const std::vector<ProjectedView>& views_;
+  const HullOptions& options_;
+  double logit_prior_, logit_min_stored_;
+};
+
+/// Stats of one task, summed at the end.
+struct LevelCounts {
+  explicit LevelCounts(size_t n) : count(n, 0) {}
+  std::vector<long> count;  // indexed by level (log2 of the cell size); 0 = exact voxels
+};
+
+/// What a leaf-sized cell produced: a leaf (owned) or a tile over `tile_box`, or nothing.
+struct LeafResult {
+  std::unique_ptr<LeafT> leaf;
+  bool tile = false;
+  float tile_value = 0;
+  Box tile_box;
+};
+
+class SparseBuilder {
+ public:
+  SparseBuilder(const HullEvaluator& eval, const Box& volume, const HullOptions& options, int top_level)
+      : eval_(eval), volume_(volume), options_(options), top_level_(top_level) {}
+
+  /// Refines one leaf-aligned 8^3 cell (clipped to the volume), starting at cell size
+  /// min(2^top_level, 8).
+  void RefineLeaf(const Eigen::Vector3i& origin, LeafResult* out, LevelCounts* counts) const {
+    const Box leaf_box = Intersect({origin, origin + Eigen::Vector3i::Constant(kLeafDim - 1)}, volume_);
+    if (leaf_box.Empty()) return;
+    const int start = std::min(top_level_, 3);
+    double acc[512];
+    auto leaf_of = [&]() -> LeafT* {
+      if (!out->leaf) out->leaf = std::make_unique<LeafT>(openvdb::Coord(origin.x(), origin.y(), origin.z()), 0.0f, false);
+      return out->leaf.get();
+    };
+    auto store_exact = [&](const Box& b) {
+      eval_.EvaluateExact(b, acc);
+      counts->count[0] += b.Voxels();
+      for (int i = b.lo.x(); i <= b.hi.x(); ++i)
+        for (int j = b.lo.y(); j <= b.hi.y(); ++j)
+          for (int k = b.lo.z(); k <= b.hi.z(); ++k) {
+            const int off = LeafOffset(i, j, k);
+            const double p = Sigmoid(acc[off]);  // eq. (24): p = sigmoid(logit prior + Σ_i E_i)
+            if (p >= options_.p_min_stored) leaf_of()->setValueOn(off, static_cast<float>(p));
+          }
+    };
+    auto fill = [&](const Box& b, float value) {
+      LeafT* leaf = leaf_of();
+      for (int i = b.lo.x(); i <= b.hi.x(); ++i)
+        for (int j = b.lo.y(); j <= b.hi.y(); ++j)
+          for (int k = b.lo.z(); k <= b.hi.z(); ++k) leaf->setValueOn(LeafOffset(i, j, k), value);
+    };
+    // Depth-first refinement inside the leaf.
+    std::function<void(const Box&, int)> refine = [&](const Box& cell, int level) {
+      if ((1 << level) < kMinBoundedCell) {
+        store_exact(cell);
+        return;
+      }
+      ++counts->count[level];
+      float value;
+      const Decision d = eval_.Classify(cell, &value);
+      if (d == Decision::kEmpty) return;
+      if (d == Decision::kTile) {
+        if (level == 3) {
+          out->tile = true;
+          out->tile_value = value;
+          out->tile_box = cell;
+        } else {
+          fill(cell, value);
+        }
+        return;
+      }
+      if ((1 << level) == kMinBoundedCell) {
+        store_exact(cell);
+        return;
+      }
+      const int half = 1 << (level - 1);
+      const Eigen::Vector3i base = AlignedOrigin(cell.lo, 1 << level);
+      for (int c = 0; c < 8; ++c) {
+        const Eigen::Vector3i o = base + Eigen::Vector3i((c & 1) ? half : 0, (c & 2) ? half : 0, (c & 4) ? half : 0);
+        const Box child = Intersect({o, o + Eigen::Vector3i::Constant(half - 1)}, cell);
+        if (!child.Empty()) refine(child, level - 1);
+      }
+    };
+    const int size = 1 << start;
+    for (int i = 0; i < kLeafDim; i += size)
+      for (int j = 0; j < kLeafDim; j += size)
+        for (int k = 0; k < kLeafDim; k += size) {
+          const Eigen::Vector3i o = origin + Eigen::Vector3i(i, j, k);
+          const Box cell = Intersect({o, o + Eigen::Vector3i::Constant(size - 1)}, leaf_box);
+          if (!cell.Empty()) refine(cell, start);
+        }
+    if (out->leaf && out->leaf->isEmpty()) out->leaf.reset();
+  }
+
+  static Eigen::Vector3i AlignedOrigin(const Eigen::Vector3i& p, int size) {
+    return Eigen::Vector3i(FloorDiv(p.x(), size) * size, FloorDiv(p.y(), size) * size, FloorDiv(p.z(), size) * size);
+  }
+
+ private:
+  const HullEvaluator& eval_;
+  Box volume_;
+  const HullOptions& options_;
+  int top_level_;
+};
+
+template <typename Fn>
+void ForEachIndex(size_t n, bool threaded, size_t grain, const Fn& fn) {
+  if (threaded) {
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, n, grain), [&](const tbb::blocked_range<size_t>& r) {
+      for (size_t i = r.begin(); i != r.end(); ++i) fn(i);
+    });
+  } else {
+    for (size_t i = 0; i < n; ++i) fn(i);
+  }
+}
+
+std::vector<Eigen::Vector3i> AlignedCells(const Box& volume, int size) {
+  std::vector<Eigen::Vector3i> cells;
+  const Eigen::Vector3i a = SparseBuilder::AlignedOrigin(volume.lo, size);
+  for (int i = a.x(); i <= volume.hi.x(); i += size)
+    for (int j = a.y(); j <= volume.hi.y(); j += size)
+      for (int k = a.z(); k <= volume.hi.z(); k += size) cells.emplace_back(i, j, k);
+  return cells;
+}
+
+void ValidateInputs(const std::vector<Camera>& cameras, const std::vector<cv::Mat>& evidence,
+                    const VolumeSpec& volume, const HullOptions& options) {
+  std::string error;
+  if (!options.Check(&error)) throw InputError("hull options: " + error);
+  if (!(volume.voxel_size_m > 0) || !std::isfinite(volume.voxel_size_m))
+    throw InputError("hull: volume voxel_size must be positive and finite, got " + std::to_string(volume.voxel_size_m));
+  if (cameras.size() != evidence.size())
+    throw InputError("hull: " + std::to_string(cameras.size()) + " cameras but " + std::to_string(evidence.size()) +
+                     " evidence maps (expected one per camera)");
+  for (size_t i = 0; i < cameras.size(); ++i) {
+    const cv::Mat& e = evidence[i];
+    const std::string who = "hull: evidence map of camera '" + cameras[i].name + "' (view " + std::to_string(i) + ")";
+    if (e.type() != CV_32FC1) throw InputError(who + " must be CV_32FC1");
+    if (e.cols != cameras[i].image_width || e.rows != cameras[i].image_height)
+      throw InputError(who + " is " + std::to_string(e.cols) + "x" + std::to_string(e.rows) + ", expected the image size " +
+                       std::to_string(cameras[i].image_width) + "x" + std::to_string(cameras[i].image_height));
+    if (!cv::checkRange(e)) throw InputError(who + " contains NaN or inf");
+  }
+}
+
+}  // namespace
+
+bool HullOptions::Check(std::string* error) const {
+  auto fail = [&](const std::string& what) {
+    *error = what;
+    return false;
+  };
+  if (!(coarsest_voxel_size_m > 0) || !std::isfinite(coarsest_voxel_size_m))
+    return fail("coarsest_voxel_size_m must be positive, got " + std::to_string(coarsest_voxel_size_m));
+  if (!(p_object_prior > 0 && p_object_prior < 1))
+    return fail("p_object_prior must be in (0, 1), got " + std::to_string(p_object_prior));
+  if (!(p_min_stored > 0 && p_min_stored < 0.5))
+    return fail("p_min_stored must be in (0, 0.5), got " + std::to_string(p_min_stored));
+  if (!(p_uncertain_low >= 0 && p_uncertain_low <= 0.1))
+    return fail("p_uncertain_low must be in [0, 0.1] (tile error <= p_uncertain_low / 2), got " + std::to_string(p_uncertain_low));
+  if (!(p_uncertain_high >= 0.9 && p_uncertain_high <= 1))
+    return fail("p_uncertain_high must be in [0.9, 1] (tile error <= (1 - p_uncertain_high) / 2), got " +
+                std::to_string(p_uncertain_high));
+  if (!(max_tile_error_p >= 0 && max_tile_error_p <= 0.05))
+    return fail("max_tile_error_p must be in [0, 0.05], got " + std::to_string(max_tile_error_p));
+  return true;
+}
+
+HullResult ComputeProbabilisticHull(const std::vector<Camera>& cameras, const std::vector<cv::Mat>& evidence,
+                                    const VolumeSpec& volume, const HullOptions& options) {
+  const auto t0 = std::chrono::steady_clock::now();
+  ValidateInputs(cameras, evidence, volume, options);
+
+  std::vector<ProjectedView> views;
+  views.reserve(cameras.size());
+  for (size_t i = 0; i < cameras.size(); ++i) views.emplace_back(cameras[i], evidence[i], volume.voxel_size_m);
+  const HullEvaluator eval(views, options);
+
+  // Levels: cell size 2^level voxels, level 0 = finest.
+  const double ratio = std::max(1.0, options.coarsest_voxel_size_m / volume.voxel_size_m);
+  const int top_level = options.dense ? 0 : std::clamp(static_cast<int>(std::lround(std::log2(ratio))), 0, 20);
+  LevelCounts totals(static_cast<size_t>(top_level) + 1);
+
+  const Box vol{volume.IndexMin(), volume.IndexMax()};
+  auto grid = openvdb::FloatGrid::create(0.0f);
+  grid->setName("p_object_1");
+  grid->setTransform(openvdb::math::Transform::createLinearTransform(volume.voxel_size_m));
+  grid->setGridClass(openvdb::GRID_FOG_VOLUME);
+  openvdb::FloatTree& tree = grid->tree();
+
+  std::vector<LeafResult> leaf_results;
+  std::vector<std::pair<Box, float>> tiles;  // coarse tiles above leaf size
+  std::vector<Eigen::Vector3i> leaf_cells;
+
+  if (!vol.Empty() && options.dense) {
+    // Oracle: every finest voxel, evaluated at its centre and stored (active) whatever its value.
+    leaf_cells = AlignedCells(vol, kLeafDim);
+    leaf_results.resize(leaf_cells.size());
+    std::atomic<long> evaluated{0};
+    ForEachIndex(leaf_cells.size(), options.threaded, 4, [&](size_t n) {
+      const Box b = Intersect({leaf_cells[n], leaf_cells[n] + Eigen::Vector3i::Constant(kLeafDim - 1)}, vol);
+      if (b.Empty()) return;
+      double acc[512];
+      eval.EvaluateExact(b, acc);
+      auto leaf = std::make_unique<LeafT>(openvdb::Coord(leaf_cells[n].x(), leaf_cells[n].y(), leaf_cells[n].z()), 0.0f, false);
+      for (int i = b.lo.x(); i <= b.hi.x(); ++i)
+        for (int j = b.lo.y(); j <= b.hi.y(); ++j)
+          for (int k = b.lo.z(); k <= b.hi.z(); ++k) {
+            const int off = LeafOffset(i, j, k);
+            leaf->setValueOn(off, static_cast<float>(Sigmoid(acc[off])));  // eq. (24)
+          }
+      evaluated += b.Voxels();
+      leaf_results[n].leaf = std::move(leaf);
+    });
+    totals.count[0] = evaluated;
+  } else if (!vol.Empty()) {
+    const SparseBuilder builder(eval, vol, options, top_level);
+    // Levels above leaf size, breadth first.
+    if (top_level > 3) {
+      std::vector<Eigen::Vector3i> cells = AlignedCells(vol, 1 << top_level);
+      for (int level = top_level; level > 3; --level) {
+        const int size = 1 << level;
+        std::vector<Decision> decisions(cells.size());
+        std::vector<float> values(cells.size());
+        ForEachIndex(cells.size(), options.threaded, 1, [&](size_t n) {
+          const Box b = Intersect({cells[n], cells[n] + Eigen::Vector3i::Constant(size - 1)}, vol);
+          decisions[n] = eval.Classify(b, &values[n]);
+        });
+        totals.count[level] += static_cast<long>(cells.size());
+        std::vector<Eigen::Vector3i> children;
+        const int half = size / 2;
+        for (size_t n = 0; n < cells.size(); ++n) {
+          const Box b = Intersect({cells[n], cells[n] + Eigen::Vector3i::Constant(size - 1)}, vol);
+          if (decisions[n] == Decision::kTile) tiles.emplace_back(b, values[n]);
+          if (decisions[n] != Decision::kSplit) continue;
+          for (int c = 0; c < 8; ++c) {
+            const Eigen::Vector3i o = cells[n] + Eigen::Vector3i((c & 1) ? half : 0, (c & 2) ? half : 0, (c & 4) ? half : 0);
+            if (!Intersect({o, o + Eigen::Vector3i::Constant(half - 1)}, vol).Empty()) children.push_back(o);
+          }
+        }
+        cells = std::move(children);
+      }
+      leaf_cells = std::move(cells);
+    } else {
+      leaf_cells = AlignedCells(vol, kLeafDim);
+    }
+    // Leaf-sized cells, each refined independently (results by index: thread-count independent).
+    leaf_results.resize(leaf_cells.size());
+    const size_t n_levels = totals.count.size();
+    std::vector<LevelCounts> per_leaf_counts;  // summed below without atomics
+    std::vector<std::atomic<long>> counts(n_levels);
+    for (auto& c : counts) c = 0;
+    ForEachIndex(leaf_cells.size(), options.threaded, 8, [&](size_t n) {
+      LevelCounts local(n_levels);
+      builder.RefineLeaf(leaf_cells[n], &leaf_results[n], &local);
+      for (size_t l = 0; l < n_levels; ++l)
+        if (local.count[l]) counts[l] += local.count[l];
+    });
+    for (size_t l = 0; l < n_levels; ++l) totals.count[l] += counts[l];
+    for (LeafResult& r : leaf_results)
+      if (r.tile) tiles.emplace_back(r.tile_box, r.tile_value);
+  }
+
+  // Assembly (serial, fixed order).
+  for (LeafResult& r : leaf_results)
+    if (r.leaf) tree.addLeaf(r.leaf.release());
+  for (const auto& [box, value] : tiles)
+    tree.fill(openvdb::CoordBBox(openvdb::Coord(box.lo.x(), box.lo.y(), box.lo.z()),
+                                 openvdb::Coord(box.hi.x(), box.hi.y(), box.hi.z())),
+              value, true);
+
+  HullResult result;
+  result.p_object = grid;
+  HullStats& s = result.stats;
+  for (int level = top_level; level >= 0; --level) {
+    s.voxels_evaluated_per_level.push_back(totals.count[level]);
+    s.level_voxel_size_m.push_back(volume.voxel_size_m * (1 << level));
+  }
+  s.active_voxels = static_cast<long>(tree.activeVoxelCount());
+  s.active_tiles = static_cast<long>(tree.activeTileCount());
+  s.leaf_nodes = static_cast<long>(tree.leafCount());
+  s.memory_bytes = static_cast<size_t>(tree.memUsage());
+  s.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return result;
+}
+
+}  // namespace obscura

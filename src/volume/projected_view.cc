@@ -1,0 +1,169 @@
+// SPDX-License-Identifier: Apache-2.0
+/// @file projected_view.cc
+/// @brief Camera preparation (validity radius) and conservative cell bounds (see projected_view.h).
+#include "volume/projected_view.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace obscura::volume_internal {
+namespace {
+
+// Normalized radius^2 beyond which a distorted camera is treated as not seeing a point.
+double ValidRadius2(const Camera& camera) {
+  if (!camera.HasDistortion()) return std::numeric_limits<double>::infinity();
+  // Largest undistorted radius on the image border (sampled every 4 px), plus 10% in radius.
+  double r2_border = 0;
+  const int w = camera.image_width, h = camera.image_height;
+  auto visit = [&](double u, double v) {
+    const Eigen::Vector2d n = camera.UndistortPixel(Eigen::Vector2d(u, v));
+    r2_border = std::max(r2_border, n.squaredNorm());
+  };
+  for (int x = 0; x <= w; x += 4) {
+    visit(std::min(x, w) - 0.5, -0.5);
+    visit(std::min(x, w) - 0.5, h - 0.5);
+  }
+  for (int y = 0; y <= h; y += 4) {
+    visit(-0.5, std::min(y, h) - 0.5);
+    visit(w - 0.5, std::min(y, h) - 0.5);
+  }
+  double r_valid = 1.1 * std::sqrt(r2_border);
+  // Clamp where r * (1 + k1 r^2 + k2 r^4 + k3 r^6) stops increasing (the polynomial folds back).
+  const double k1 = camera.dist[0], k2 = camera.dist[1], k3 = camera.dist[4];
+  const int kSteps = 2000;
+  for (int s = 1; s <= kSteps; ++s) {
+    const double r = r_valid * s / kSteps, r2 = r * r;
+    const double slope = 1.0 + r2 * (3.0 * k1 + r2 * (5.0 * k2 + r2 * 7.0 * k3));
+    if (slope <= 0.05) {
+      r_valid = 0.99 * r;
+      break;
+    }
+  }
+  return r_valid * r_valid;
+}
+
+}  // namespace
+
+ProjectedView::ProjectedView(const Camera& camera, const cv::Mat& evidence, double voxel_size_m)
+    : a0_(camera.cam_from_world_R.col(0) * voxel_size_m),
+      a1_(camera.cam_from_world_R.col(1) * voxel_size_m),
+      a2_(camera.cam_from_world_R.col(2) * voxel_size_m),
+      t_(camera.cam_from_world_t),
+      fx_(camera.K(0, 0)),
+      skew_(camera.K(0, 1)),
+      cx_(camera.K(0, 2)),
+      fy_(camera.K(1, 1)),
+      cy_(camera.K(1, 2)),
+      k1_(camera.dist[0]),
+      k2_(camera.dist[1]),
+      p1_(camera.dist[2]),
+      p2_(camera.dist[3]),
+      k3_(camera.dist[4]),
+      distorted_(camera.HasDistortion()),
+      r2_valid_(ValidRadius2(camera)),
+      width_(camera.image_width),
+      height_(camera.image_height),
+      evidence_(evidence.ptr<float>(0)),
+      stride_(evidence.step1()),
+      pyramid_(evidence) {}
+
+bool ProjectedView::PixelOf(double x, double y, double z, double* u, double* v,
+                            bool* in_valid_radius) const {
+  const double nx = x / z, ny = y / z;
+  double dx = nx, dy = ny;
+  *in_valid_radius = true;
+  if (distorted_) {
+    const double r2 = nx * nx + ny * ny;
+    if (r2 > r2_valid_) {
+      *in_valid_radius = false;
+      return false;
+    }
+    const double radial = 1.0 + r2 * (k1_ + r2 * (k2_ + r2 * k3_));
+    dx = nx * radial + 2.0 * p1_ * nx * ny + p2_ * (r2 + 2.0 * nx * nx);
+    dy = ny * radial + p1_ * (r2 + 2.0 * ny * ny) + 2.0 * p2_ * nx * ny;
+  }
+  *u = fx_ * dx + skew_ * dy + cx_;
+  *v = fy_ * dy + cy_;
+  return true;
+}
+
+void ProjectedView::CellBounds(const Eigen::Vector3i& lo_ijk, const Eigen::Vector3i& hi_ijk,
+                               double* lo, double* hi) const {
+  const double global_lo = std::min(0.0f, pyramid_.global_min());
+  const double global_hi = std::max(0.0f, pyramid_.global_max());
+  // Corners of the cell: voxel extents are ijk +- 0.5 in index units.
+  const Eigen::Vector3d c0 = lo_ijk.cast<double>() - Eigen::Vector3d::Constant(0.5);
+  const Eigen::Vector3d c1 = hi_ijk.cast<double>() + Eigen::Vector3d::Constant(0.5);
+  Eigen::Vector3d corner_cam[8];
+  int behind = 0;
+  for (int c = 0; c < 8; ++c) {
+    const double i = (c & 1) ? c1.x() : c0.x(), j = (c & 2) ? c1.y() : c0.y(),
+                 k = (c & 4) ? c1.z() : c0.z();
+    corner_cam[c] = a0_ * i + a1_ * j + a2_ * k + t_;
+    if (!(corner_cam[c].z() > Camera::kMinDepthM)) ++behind;
+  }
+  if (behind == 8) {  // z is affine: the whole cube is behind the camera, no voxel is seen.
+    *lo = *hi = 0.0;
+    return;
+  }
+  if (behind > 0) {  // Straddles the camera plane: the footprint is unbounded.
+    *lo = global_lo;
+    *hi = global_hi;
+    return;
+  }
+  double umin = std::numeric_limits<double>::infinity(), vmin = umin, umax = -umin, vmax = -umin;
+  double nx_min = umin, ny_min = umin, nx_max = -umin, ny_max = -umin;
+  int outside_radius = 0;
+  for (int c = 0; c < 8; ++c) {
+    const Eigen::Vector3d& p = corner_cam[c];
+    nx_min = std::min(nx_min, p.x() / p.z());
+    nx_max = std::max(nx_max, p.x() / p.z());
+    ny_min = std::min(ny_min, p.y() / p.z());
+    ny_max = std::max(ny_max, p.y() / p.z());
+    double u, v;
+    bool valid;
+    if (!PixelOf(p.x(), p.y(), p.z(), &u, &v, &valid)) {
+      ++outside_radius;
+      continue;
+    }
+    umin = std::min(umin, u);
+    umax = std::max(umax, u);
+    vmin = std::min(vmin, v);
+    vmax = std::max(vmax, v);
+  }
+  if (outside_radius > 0) {
+    // The normalized projection of the cube lies in the corners' normalized bounding box; if that
+    // box misses the valid disc, no voxel of the cell is seen, else the footprint is unbounded.
+    const double dx = std::max({0.0, nx_min, -nx_max}), dy = std::max({0.0, ny_min, -ny_max});
+    if (dx * dx + dy * dy > r2_valid_) {
+      *lo = *hi = 0.0;
+    } else {
+      *lo = global_lo;
+      *hi = global_hi;
+    }
+    return;
+  }
+  double pad = 1e-6;
+  if (distorted_) pad += 1.0 + 0.02 * std::max(umax - umin, vmax - vmin);
+  umin -= pad;
+  vmin -= pad;
+  umax += pad;
+  vmax += pad;
+  // Nearest-pixel rectangle: pixel index floor(u + 0.5).
+  const double fx0 = std::floor(umin + 0.5), fx1 = std::floor(umax + 0.5);
+  const double fy0 = std::floor(vmin + 0.5), fy1 = std::floor(vmax + 0.5);
+  if (fx1 < 0 || fy1 < 0 || fx0 > width_ - 1 || fy0 > height_ - 1) {
+    *lo = *hi = 0.0;  // entirely outside the image
+    return;
+  }
+  const bool partial = fx0 < 0 || fy0 < 0 || fx1 > width_ - 1 || fy1 > height_ - 1;
+  const int x0 = static_cast<int>(std::max(fx0, 0.0)), y0 = static_cast<int>(std::max(fy0, 0.0));
+  const int x1 = static_cast<int>(std::min(fx1, width_ - 1.0));
+  const int y1 = static_cast<int>(std::min(fy1, height_ - 1.0));
+  float mn, mx;
+  pyramid_.Query(x0, y0, x1, y1, &mn, &mx);
+  *lo = partial ? std::min(0.0f, mn) : mn;
+  *hi = partial ? std::max(0.0f, mx) : mx;
+}
+
+}  // namespace obscura::volume_internal

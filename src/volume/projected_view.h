@@ -1,0 +1,84 @@
+// SPDX-License-Identifier: Apache-2.0
+/// @file projected_view.h
+/// @brief One view prepared for the hull: camera in index coordinates, evidence map and its min/max
+///        pyramid; per-voxel nearest-pixel look-up and conservative per-cell evidence bounds.
+///
+/// Index coordinates: voxel (i,j,k) has its centre at world (i,j,k) * voxel_size_m, so
+/// x_cam = R * voxel_size_m * ijk + t = A * ijk + t. The per-voxel projection reproduces
+/// Camera::Project (same distortion and K formulas, double precision) with one documented
+/// restriction: with lens distortion, points whose undistorted normalized radius exceeds
+/// `r2_valid` (the image border's radius plus 10%, clamped where the radial polynomial stops being
+/// monotone) count as outside the view, so that distortion polynomials cannot fold far-away points
+/// back into the image.
+///
+/// Cell bounds: the cube's 8 corners are projected; with a pinhole the projection of the cube is the
+/// convex hull of its corners, so the nearest pixel of every contained voxel centre lies in the
+/// nearest-pixel rectangle of the corners' bounding box (exact, padded by 1e-6 px for rounding).
+/// With distortion the image of a cube is only approximately its corners' bounding box: the box is
+/// padded by 1 px + 2% of its extent (straight edges bow by well under 2% of their length under the
+/// mild distortion of real lenses). A cell partly outside the image, or partly outside r2_valid,
+/// includes 0 in its bounds; a cell straddling the camera plane gets the view's global bounds.
+#pragma once
+
+#include <Eigen/Core>
+
+#include "obscura/core/camera.h"
+#include "volume/min_max_pyramid.h"
+
+namespace obscura::volume_internal {
+
+class ProjectedView {
+ public:
+  ProjectedView(const Camera& camera, const cv::Mat& evidence, double voxel_size_m);
+
+  /// Evidence at the pixel nearest to the projection of the camera-frame point (x, y, z), or 0 if
+  /// it is behind the camera or outside the image.
+  inline float EvidenceAt(double x, double y, double z) const;
+
+  /// Bounds of the evidence (0 included for voxels outside the view) over the voxels whose centres
+  /// lie in the index-space box [lo_ijk, hi_ijk] (inclusive voxel indices).
+  void CellBounds(const Eigen::Vector3i& lo_ijk, const Eigen::Vector3i& hi_ijk, double* lo,
+                  double* hi) const;
+
+  /// Camera-frame point of index-space position ijk: A * ijk + t. Row base + k step form, so that
+  /// every caller computes bit-identical values for the same voxel.
+  Eigen::Vector3d RowBase(int i, int j) const { return a0_ * i + a1_ * j + t_; }
+  const Eigen::Vector3d& a2() const { return a2_; }
+
+  const MinMaxPyramid& pyramid() const { return pyramid_; }
+
+ private:
+  bool PixelOf(double x, double y, double z, double* u, double* v, bool* in_valid_radius) const;
+
+  Eigen::Vector3d a0_, a1_, a2_, t_;  // columns of A = R * voxel_size_m, and t
+  double fx_, skew_, cx_, fy_, cy_;
+  double k1_, k2_, p1_, p2_, k3_;
+  bool distorted_;
+  double r2_valid_;
+  int width_, height_;
+  const float* evidence_;
+  size_t stride_;  // floats per row
+  MinMaxPyramid pyramid_;
+};
+
+inline float ProjectedView::EvidenceAt(double x, double y, double z) const {
+  if (!(z > Camera::kMinDepthM)) return 0.0f;
+  const double nx = x / z, ny = y / z;
+  double dx = nx, dy = ny;
+  if (distorted_) {
+    // Camera::Distort, term by term.
+    const double r2 = nx * nx + ny * ny;
+    if (r2 > r2_valid_) return 0.0f;
+    const double radial = 1.0 + r2 * (k1_ + r2 * (k2_ + r2 * k3_));
+    dx = nx * radial + 2.0 * p1_ * nx * ny + p2_ * (r2 + 2.0 * nx * nx);
+    dy = ny * radial + p1_ * (r2 + 2.0 * ny * ny) + 2.0 * p2_ * nx * ny;
+  }
+  const double u = fx_ * dx + skew_ * dy + cx_;
+  const double v = fy_ * dy + cy_;
+  // Nearest pixel; inside iff the pixel centre is in [-0.5, w - 0.5) x [-0.5, h - 0.5).
+  if (!(u >= -0.5 && v >= -0.5 && u < width_ - 0.5 && v < height_ - 0.5)) return 0.0f;
+  const int ix = static_cast<int>(u + 0.5), iy = static_cast<int>(v + 0.5);
+  return evidence_[static_cast<size_t>(iy) * stride_ + ix];
+}
+
+}  // namespace obscura::volume_internal

@@ -1,0 +1,73 @@
+// SPDX-License-Identifier: Apache-2.0
+/// @file silhouette_sensor_test.cc
+/// @brief The mixed pixel term of method part A against its closed form, for masks and for
+///        colour log-likelihoods, including its saturation at log(P_d / (1 - P_d)).
+#include "obscura/appearance/silhouette_sensor.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+namespace obscura {
+namespace {
+
+// 𝒫_1 / 𝒫_∅ with 𝒫_l = Σ_S L_S d_l(S), d_l(l) = P_d, d_l(other) = 1 - P_d (two labels).
+double ClosedForm(double l_object, double l_background, double pd) {
+  return std::log(pd * l_object + (1 - pd) * l_background) -
+         std::log((1 - pd) * l_object + pd * l_background);
+}
+
+TEST(EvidenceFromMask, MatchesMixedPixelTermAtEveryMaskValue) {
+  SilhouetteSensorOptions options;
+  options.p_detect = 0.85;
+  cv::Mat mask(1, 256, CV_8UC1);
+  for (int v = 0; v < 256; ++v) mask.at<uint8_t>(v) = static_cast<uint8_t>(v);
+  const cv::Mat ev = EvidenceFromMask(mask, options);
+  ASSERT_EQ(ev.type(), CV_32FC1);
+  for (int v = 0; v < 256; ++v)
+    EXPECT_NEAR(ev.at<float>(v), ClosedForm(v / 255.0, 1 - v / 255.0, 0.85), 1e-5) << v;
+  EXPECT_NEAR(ev.at<float>(255), std::log(0.85 / 0.15), 1e-5);
+  EXPECT_NEAR(ev.at<float>(0), -std::log(0.85 / 0.15), 1e-5);
+}
+
+TEST(EvidenceFromLogLikelihoods, MatchesClosedFormAndSaturates) {
+  SilhouetteSensorOptions options;  // P_d = 0.9
+  const double lb[] = {-5, -16.6, -40, -3, -700};
+  const double lo[] = {-16.6, -5, -16.6, -3, -16.6};
+  cv::Mat b(1, 5, CV_32FC1), o(1, 5, CV_32FC1);
+  for (int i = 0; i < 5; ++i) {
+    b.at<float>(i) = static_cast<float>(lb[i]);
+    o.at<float>(i) = static_cast<float>(lo[i]);
+  }
+  const cv::Mat ev = EvidenceFromLogLikelihoods(b, o, options);
+  for (int i = 0; i < 4; ++i)
+    EXPECT_NEAR(ev.at<float>(i), ClosedForm(std::exp(lo[i]), std::exp(lb[i]), 0.9), 1e-5) << i;
+  EXPECT_NEAR(ev.at<float>(3), 0.0, 1e-6);                  // equal likelihoods: no evidence
+  EXPECT_NEAR(ev.at<float>(4), std::log(0.9 / 0.1), 1e-5);  // saturates (exp(-700) underflows)
+  for (int i = 0; i < 5; ++i) EXPECT_LE(std::abs(ev.at<float>(i)), std::log(9.0) + 1e-5);
+}
+
+TEST(EvidenceFromLogLikelihoods, MinusInfinityIsHandled) {
+  const float inf = std::numeric_limits<float>::infinity();
+  cv::Mat b = (cv::Mat_<float>(1, 3) << -inf, -10, -inf);
+  cv::Mat o = (cv::Mat_<float>(1, 3) << -10, -inf, -inf);
+  const cv::Mat ev = EvidenceFromLogLikelihoods(b, o, {});
+  EXPECT_NEAR(ev.at<float>(0), std::log(9.0), 1e-5);
+  EXPECT_NEAR(ev.at<float>(1), -std::log(9.0), 1e-5);
+  EXPECT_EQ(ev.at<float>(2), 0.0f);
+}
+
+TEST(SilhouetteSensorOptions, CheckRejectsOutOfRange) {
+  std::string error;
+  SilhouetteSensorOptions o;
+  EXPECT_TRUE(o.Check(&error));
+  o.p_detect = 0.5;
+  EXPECT_FALSE(o.Check(&error));
+  o = {};
+  o.p_object_prior = 1.0;
+  EXPECT_FALSE(o.Check(&error));
+}
+
+}  // namespace
+}  // namespace obscura

@@ -1,0 +1,3 @@
+# CLI tests: run the `obscura` binary (OBSCURA_BINARY) and check exit codes and messages.
+obscura_add_test(cli/bad_input SOURCES bad_input_test.cc DEPS Obscura::core)
+obscura_add_test(cli/info SOURCES info_test.cc DEPS Obscura::core yaml-cpp nlohmann_json::nlohmann_json)

@@ -1,0 +1,125 @@
+// SPDX-License-Identifier: Apache-2.0
+/// @file multi_object_tracker_test.cc
+/// @brief Algorithm 1 on short analytic sequences: discovery of a person entering from the
+///        boundary, re-identification after leaving and returning, known objects, output grids.
+#include "obscura/multiobject/multi_object_tracker.h"
+
+#include <gtest/gtest.h>
+
+#include "obscura/multiobject/analytic_scene.h"
+
+namespace obscura::multiobject {
+namespace {
+
+struct Rig {
+  std::vector<Camera> cameras;
+  VolumeSpec volume;
+};
+
+Rig SmallRig() {
+  Rig r;
+  r.cameras = MakeRingCameras(6, 4.5, 2.5, Eigen::Vector3d(0, 0, 0.9), 128, 96, 90);
+  r.volume.min_m = Eigen::Vector3d(-1.6, -1.6, 0.0);
+  r.volume.max_m = Eigen::Vector3d(1.6, 1.6, 1.8);
+  r.volume.voxel_size_m = 0.05;
+  return r;
+}
+
+MultiObjectOptions FastOptions() {
+  MultiObjectOptions o;
+  o.hull.coarsest_voxel_size_m = 0.4;
+  o.appearance.gmm.components = 2;
+  return o;
+}
+
+MultiObjectFrameInput Frame(const Rig& rig, const std::vector<AnalyticPerson>& persons, int f) {
+  const AnalyticViews views = RenderAnalyticViews(rig.cameras, persons, 3.0, 100 + f);
+  MultiObjectFrameInput in;
+  in.frame = f;
+  in.time_s = f * 0.1;
+  in.bgr = views.bgr;
+  in.log_background = views.log_background;
+  return in;
+}
+
+AnalyticPerson Walker(double x, double y) {
+  AnalyticPerson p;
+  p.label = 1;
+  p.center_xy_m = {x, y};
+  p.bgr = cv::Vec3b(30, 160, 60);  // green
+  return p;
+}
+
+TEST(MultiObjectTracker, PersonEnteringFromTheBoundaryGetsOneLabelAndKeepsItOnReturn) {
+  const Rig rig = SmallRig();
+  MultiObjectTracker tracker(rig.cameras, rig.volume, FastOptions());
+  // x positions: enters from the -x side, walks in, leaves through the -x side, comes back.
+  std::vector<double> xs;
+  for (double x = -1.75; x <= 0.0; x += 0.25) xs.push_back(x);  // enter
+  for (double x = -0.25; x >= -2.6; x -= 0.35) xs.push_back(x);  // leave (ends outside)
+  xs.push_back(-3.0);
+  for (double x = -1.75; x <= -0.5; x += 0.25) xs.push_back(x);  // return
+  int first_label_frame = -1;
+  std::vector<int> created;
+  std::string last_state;
+  for (int f = 0; f < static_cast<int>(xs.size()); ++f) {
+    const MultiObjectFrameResult r = tracker.ProcessFrame(Frame(rig, {Walker(xs[f], 0.1)}, f));
+    created.insert(created.end(), r.new_labels.begin(), r.new_labels.end());
+    if (!r.new_labels.empty() && first_label_frame < 0) first_label_frame = f;
+    ASSERT_EQ(r.tracks.size(), static_cast<size_t>(tracker.NumObjects()));
+    if (!r.tracks.empty()) last_state = r.tracks[0].state;
+  }
+  ASSERT_EQ(created.size(), 1u) << "exactly one label for the one person";
+  EXPECT_GE(first_label_frame, 2);
+  EXPECT_LE(first_label_frame, 6);
+  EXPECT_EQ(tracker.NumObjects(), 1) << "the returning person keeps label 1";
+  EXPECT_EQ(last_state, "tracked");
+}
+
+TEST(MultiObjectTracker, KnownObjectsAreTrackedAndWrittenAsGrids) {
+  const Rig rig = SmallRig();
+  MultiObjectOptions opt = FastOptions();
+  opt.discover = false;
+  MultiObjectTracker tracker(rig.cameras, rig.volume, opt);
+  AnalyticPerson a = Walker(-0.4, 0.0), b = Walker(0.45, 0.1);
+  a.label = 1;
+  a.bgr = cv::Vec3b(40, 40, 200);
+  b.label = 2;
+  b.bgr = cv::Vec3b(200, 60, 30);
+  for (const AnalyticPerson& p : {a, b}) {
+    std::vector<ColorGmm> models;
+    for (const Camera& c : rig.cameras) models.push_back(UniformColorModel(p.bgr, 8.0, p.label, c.name));
+    tracker.AddObject(p.label, models);
+  }
+  MultiObjectFrameResult r;
+  for (int f = 0; f < 3; ++f) {
+    a.center_xy_m.x() += 0.05;
+    r = tracker.ProcessFrame(Frame(rig, {a, b}, f));
+  }
+  ASSERT_EQ(r.tracks.size(), 2u);
+  EXPECT_EQ(r.tracks[0].state, "tracked");
+  EXPECT_LE(std::hypot(r.tracks[0].x_m - a.center_xy_m.x(), r.tracks[0].y_m - a.center_xy_m.y()), 0.1);
+  EXPECT_LE(std::hypot(r.tracks[1].x_m - b.center_xy_m.x(), r.tracks[1].y_m - b.center_xy_m.y()), 0.1);
+  openvdb::initialize();
+  const DynamicFrameGrids g = BuildMultiObjectGrids(r, 0.01);
+  ASSERT_EQ(g.p_object.size(), 2u);
+  EXPECT_EQ(g.p_object[0]->getName(), "p_object_1");
+  EXPECT_EQ(g.p_unknown->getName(), "p_unknown");
+  // Label grid: the voxel at each person's centre carries its label.
+  for (const AnalyticPerson& p : {a, b}) {
+    const openvdb::Coord c(static_cast<int>(std::lround(p.center_xy_m.x() / 0.05)),
+                           static_cast<int>(std::lround(p.center_xy_m.y() / 0.05)), 18);
+    EXPECT_EQ(g.label->tree().getValue(c), static_cast<float>(p.label));
+  }
+}
+
+TEST(MultiObjectTracker, RejectsMismatchedInputs) {
+  const Rig rig = SmallRig();
+  MultiObjectTracker tracker(rig.cameras, rig.volume, FastOptions());
+  MultiObjectFrameInput in;
+  EXPECT_THROW(tracker.ProcessFrame(in), InputError);
+  EXPECT_THROW(tracker.AddObject(1, {}), InputError);
+}
+
+}  // namespace
+}  // namespace obscura::multiobject

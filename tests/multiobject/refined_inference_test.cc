@@ -1,0 +1,168 @@
+// SPDX-License-Identifier: Apache-2.0
+/// @file refined_inference_test.cc
+/// @brief Inter-occlusion on analytic scenes: label precision and ghost removal of the refined
+///        inference, and agreement of the buffered inference with its brute-force references.
+#include "obscura/multiobject/refined_inference.h"
+
+#include <gtest/gtest.h>
+
+#include "multiobject/two_person_fixture.h"
+#include "obscura/multiobject/coarse_inference.h"
+#include "obscura/multiobject/dominant_voxels.h"
+#include "obscura/multiobject/localization.h"
+#include "obscura/multiobject/soft_prior.h"
+
+namespace obscura::multiobject {
+namespace {
+
+using testing::ArgmaxLabel;
+using testing::BuildScene;
+
+std::vector<AnalyticPerson> TwoPeopleSideBySide() {
+  AnalyticPerson a, b;
+  a.label = 1;
+  a.center_xy_m = {-0.28, 0.0};
+  a.bgr = cv::Vec3b(40, 40, 200);  // red
+  b.label = 2;
+  b.center_xy_m = {0.28, 0.05};
+  b.bgr = cv::Vec3b(200, 60, 30);  // blue
+  return {a, b};
+}
+
+/// Metrics as `obscura eval` defines them (include/obscura/eval/evaluate.h), with labels known to
+/// match (object index k is person k).
+struct Scores {
+  double precision = 0;  // labelled voxels (any non-empty label) carrying the true label
+  double ghost_m3 = 0;   // labelled voxels farther than 10 cm from every true object voxel
+  double recall = 0;     // true voxels labelled with their own label / true voxels
+};
+
+/// Distance from p to the nearest person (0 inside).
+double DistanceToPersons(const std::vector<AnalyticPerson>& persons, const Eigen::Vector3d& p) {
+  double d = 1e9;
+  for (const AnalyticPerson& q : persons) {
+    const double radial = std::max(0.0, (p.head<2>() - q.center_xy_m).norm() - q.radius_m);
+    const double vertical = std::max({0.0, -p.z(), p.z() - q.height_m});
+    d = std::min(d, std::hypot(radial, vertical));
+  }
+  return d;
+}
+
+Scores Score(const testing::SceneInputs& s, const LabelDistributions& p) {
+  Scores out;
+  long labelled = 0, right = 0, ghost = 0, truth = 0, found = 0;
+  for (size_t v = 0; v < s.active.size(); ++v) {
+    const int l = ArgmaxLabel(p.Row(v), p.num_labels);
+    const Eigen::Vector3d x = s.active.Center(v);
+    const int t = TrueLabelAt(s.persons, x);
+    truth += t > 0;
+    if (l >= 1) {
+      ++labelled;
+      right += l == t;
+      ghost += DistanceToPersons(s.persons, x) > 0.1;
+    }
+    found += t > 0 && l == t;
+  }
+  const double vox = std::pow(s.active.voxel_size_m, 3);
+  out.precision = labelled ? static_cast<double>(right) / labelled : 0;
+  out.ghost_m3 = ghost * vox;
+  out.recall = truth ? static_cast<double>(found) / truth : 0;
+  return out;
+}
+
+TEST(RefinedInference, TwoPeopleSideBySideGetTheirLabelsAndLoseTheGhost) {
+  // Eight cameras still leave ghost regions in the single-label hull between and beside the people.
+  const testing::SceneInputs s = BuildScene(TwoPeopleSideBySide(), 8, 0.04, 640, 480, 400);
+  double hull_ghost_m3 = 0;
+  for (size_t v = 0; v < s.active.size(); ++v)
+    if (s.hull.Row(v)[1] >= 0.5f && DistanceToPersons(s.persons, s.active.Center(v)) > 0.1)
+      hull_ghost_m3 += std::pow(s.active.voxel_size_m, 3);
+  ASSERT_GT(hull_ghost_m3, 0.01) << "the scene must have a ghost for the test to mean something";
+
+  const LabelDistributions coarse = ComputeCoarsePosteriors(s.projections, s.terms, s.uniform_priors);
+  const auto buffers = BuildDominantBuffers(s.cameras, s.active, s.projections, coarse, {});
+  // Sect. 4.1-4.2: the coarse result is localized, and the locations give the refined prior p(G).
+  std::vector<ObjectPriorState> located;
+  for (int k = 1; k <= 2; ++k) {
+    const Localization loc = LocalizeLabel(s.active, coarse, k, LocalizationOptions{});
+    located.push_back({loc.present, loc.xy_m});
+  }
+  const LabelDistributions priors = ComputeLabelPriors(s.active, located, SoftPriorOptions{});
+  const LabelDistributions refined = ComputeRefinedPosteriors(
+      s.projections, s.terms, buffers, priors, RefinedInferenceOptions{}, s.active.voxel_size_m);
+  const Scores c = Score(s, coarse), r = Score(s, refined);
+  {
+    long conf[3][5] = {};
+    for (size_t v = 0; v < s.active.size(); ++v) {
+      const int t = TrueLabelAt(s.persons, s.active.Center(v));
+      conf[t][ArgmaxLabel(refined.Row(v), refined.num_labels) + 1]++;
+    }
+    for (int t = 0; t < 3; ++t)
+      std::printf("truth %d: none %ld empty %ld l1 %ld l2 %ld U %ld\n", t, conf[t][0], conf[t][1], conf[t][2], conf[t][3], conf[t][4]);
+  }
+  RecordProperty("hull_ghost_m3", std::to_string(hull_ghost_m3));
+  RecordProperty("coarse_ghost_m3", std::to_string(c.ghost_m3));
+  RecordProperty("refined_ghost_m3", std::to_string(r.ghost_m3));
+  std::printf("hull ghost %.4f m3, coarse ghost %.4f, refined ghost %.4f; precision coarse %.3f refined %.3f;"
+              " recall coarse %.3f refined %.3f\n",
+              hull_ghost_m3, c.ghost_m3, r.ghost_m3, c.precision, r.precision, c.recall, r.recall);
+  EXPECT_GE(r.precision, 0.95);
+  EXPECT_LE(r.ghost_m3, 0.2 * hull_ghost_m3);
+  EXPECT_GE(r.recall, 0.7);
+}
+
+TEST(RefinedInference, BufferedDominantVoxelsEqualTheBruteForceOnes) {
+  const testing::SceneInputs s = BuildScene(TwoPeopleSideBySide(), 4, 0.1, 64, 48, 60);
+  const LabelDistributions coarse = ComputeCoarsePosteriors(s.projections, s.terms, s.uniform_priors);
+  const DominantBufferOptions dopt;
+  const auto buffers = BuildDominantBuffers(s.cameras, s.active, s.projections, coarse, dopt);
+  for (size_t i = 0; i < s.cameras.size(); ++i) {
+    const DominantBuffer brute = BuildDominantBufferBruteForce(s.cameras[i], static_cast<int>(i), s.active,
+                                                               s.projections, coarse, dopt);
+    ASSERT_EQ(brute.entries.size(), buffers[i].entries.size());
+    for (size_t e = 0; e < brute.entries.size(); ++e) {
+      EXPECT_EQ(brute.entries[e].p, buffers[i].entries[e].p);
+      EXPECT_EQ(brute.entries[e].depth_m, buffers[i].entries[e].depth_m);
+    }
+  }
+  const RefinedInferenceOptions ropt;
+  const LabelDistributions fast =
+      ComputeRefinedPosteriors(s.projections, s.terms, buffers, s.uniform_priors, ropt, s.active.voxel_size_m);
+  const LabelDistributions brute = ComputeRefinedPosteriorsBruteForce(
+      s.cameras, s.active, s.projections, s.terms, coarse, s.uniform_priors, ropt, dopt);
+  ASSERT_EQ(fast.p.size(), brute.p.size());
+  for (size_t k = 0; k < fast.p.size(); ++k) EXPECT_NEAR(fast.p[k], brute.p[k], 1e-6);
+}
+
+TEST(RefinedInference, RayMarchedReferenceAgreesOnLabels) {
+  const testing::SceneInputs s = BuildScene(TwoPeopleSideBySide(), 4, 0.1, 64, 48, 60);
+  const LabelDistributions coarse = ComputeCoarsePosteriors(s.projections, s.terms, s.uniform_priors);
+  const auto buffers = BuildDominantBuffers(s.cameras, s.active, s.projections, coarse, {});
+  const LabelDistributions fast = ComputeRefinedPosteriors(s.projections, s.terms, buffers, s.uniform_priors,
+                                                           {}, s.active.voxel_size_m);
+  const LabelDistributions march = ComputeRefinedPosteriorsRayMarch(
+      s.cameras, s.active, s.projections, s.terms, coarse, s.uniform_priors, {}, {}, 0.05, 8.0);
+  long agree = 0;
+  for (size_t v = 0; v < s.active.size(); ++v)
+    agree += ArgmaxLabel(fast.Row(v), fast.num_labels) == ArgmaxLabel(march.Row(v), march.num_labels);
+  EXPECT_GE(static_cast<double>(agree) / s.active.size(), 0.9);
+}
+
+TEST(RefinedInference, OccludedViewIsUninformativeAndVisibleViewDecides) {
+  // One pixel, labels {∅, 1, 2, U}: object 1's dominant voxel in front of X with P = 0.8.
+  const float T[4] = {0.01f, 1.0f, 0.02f, 0.05f};  // the pixel shows object 1's colour
+  DominantVoxel d[3] = {{0.99f, 2.0f}, {0.f, 0.f}, {0.f, 0.f}};
+  double behind[4] = {0, 0, 0, 0};
+  AccumulateViewTerms(d, 4, 3.0f, T, 0.8, 0.05, 0.01, behind);  // X behind object 1
+  // Hypotheses 2 and ∅ are explained by the occluder: f = 0.8 T1 + 0.2 T_l.
+  EXPECT_NEAR(std::exp(behind[2]), 0.8 * 1.0 + 0.2 * 0.02, 1e-6);
+  EXPECT_NEAR(std::exp(behind[0]), 0.8 * 1.0 + 0.2 * 0.01, 1e-6);
+  EXPECT_NEAR(std::exp(behind[1]), 1.0, 1e-6);  // label 1 skips itself (eq. 15)
+  double front[4] = {0, 0, 0, 0};
+  AccumulateViewTerms(d, 4, 1.0f, T, 0.8, 0.05, 0.01, front);  // X in front of object 1
+  EXPECT_NEAR(std::exp(front[2]), 0.02, 1e-6);                // X of label 2 would be seen
+  EXPECT_NEAR(std::exp(front[0]), 0.8 * 1.0 + 0.2 * 0.01, 1e-6);  // empty X: object 1 behind is seen
+}
+
+}  // namespace
+}  // namespace obscura::multiobject

@@ -1,0 +1,259 @@
+// SPDX-License-Identifier: Apache-2.0
+/// @file occluder_map_test.cc
+/// @brief Persistence and accumulation algebra of the occluder map on the analytic pillar walk:
+///        save/load, continuing a run, frame-order independence, split/merge, exports, bad input.
+#include <gtest/gtest.h>
+#include <octomap/OcTree.h>
+#include <openvdb/openvdb.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <random>
+
+#include "obscura/core/error.h"
+#include "obscura/occluder/occluder_export.h"
+#include "obscura/occluder/occluder_integrator.h"
+#include "obscura/occluder/occluder_map.h"
+#include "occluder/pillar_scene.h"
+
+namespace obscura {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::SharedPillarWalk;
+
+fs::path TestDir() {
+  const fs::path dir = fs::temp_directory_path() / ("obscura_occluder_test_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  return dir;
+}
+
+OccluderMap NewMap() {
+  OccluderMapOptions options;
+  options.resolution_m = SharedPillarWalk().scene.volume.voxel_size_m;
+  return OccluderMap(options, SharedPillarWalk().scene.num_cameras);
+}
+
+OccluderIntegrator& Integrator() {
+  static OccluderIntegrator integrator(SharedPillarWalk().scene.cameras, SharedPillarWalk().scene.volume,
+                                       SharedPillarWalk().scene.volume.voxel_size_m);
+  return integrator;
+}
+
+void RunFrames(const std::vector<int>& frames, OccluderMap* map) {
+  const auto& walk = SharedPillarWalk();
+  for (int f : frames) Integrator().IntegrateLattice(walk.hull[f], walk.foreground_share[f], f, map);
+}
+
+std::vector<int> Range(int first, int last) {
+  std::vector<int> v;
+  for (int f = first; f <= last; ++f) v.push_back(f);
+  return v;
+}
+
+const int kLast = 11;  // frames 0 ... 11: half an orbit keeps the tests fast
+
+TEST(OccluderMap, ContinuingFromASavedMapEqualsOneRun) {
+  OccluderMap one = NewMap();
+  RunFrames(Range(0, kLast), &one);
+  ASSERT_GT(one.NumVoxels(), 1000);
+  OccluderMap first = NewMap();
+  RunFrames(Range(0, 5), &first);
+  const fs::path path = TestDir() / "first.ot";
+  first.Save(path);
+  OccluderMap continued = OccluderMap::Load(path);
+  EXPECT_TRUE(continued.SameState(first));
+  RunFrames(Range(6, kLast), &continued);
+  EXPECT_TRUE(continued.SameState(one));
+  // And the saved result round-trips exactly too.
+  continued.Save(TestDir() / "all.ot");
+  EXPECT_TRUE(OccluderMap::Load(TestDir() / "all.ot").SameState(one));
+}
+
+TEST(OccluderMap, FrameOrderDoesNotChangeTheMap) {
+  OccluderMap forward = NewMap();
+  RunFrames(Range(0, kLast), &forward);
+  std::vector<int> shuffled = Range(0, kLast);
+  std::mt19937 rng(0);
+  std::shuffle(shuffled.begin(), shuffled.end(), rng);
+  OccluderMap other = NewMap();
+  RunFrames(shuffled, &other);
+  EXPECT_TRUE(other.SameState(forward));
+}
+
+TEST(OccluderMap, MergeOfDisjointFrameSetsEqualsOneRun) {
+  OccluderMap one = NewMap();
+  RunFrames(Range(0, kLast), &one);
+  OccluderMap even = NewMap(), odd = NewMap();
+  for (int f = 0; f <= kLast; ++f) RunFrames({f}, f % 2 ? &odd : &even);
+  even.Merge(odd);
+  EXPECT_TRUE(even.SameState(one));
+  EXPECT_EQ(even.frames(), Range(0, kLast));
+}
+
+TEST(OccluderMap, RejectsDoubleCountedFrames) {
+  OccluderMap a = NewMap(), b = NewMap();
+  RunFrames({0, 1}, &a);
+  RunFrames({1, 2}, &b);
+  const auto& walk = SharedPillarWalk();
+  EXPECT_THROW(Integrator().IntegrateLattice(walk.hull[1], walk.foreground_share[1], 1, &a), InputError);
+  EXPECT_THROW(a.Merge(b), InputError);
+  OccluderMapOptions other;
+  other.resolution_m = 0.08;
+  OccluderMap coarse(other, walk.scene.num_cameras);
+  EXPECT_THROW(a.Merge(coarse), InputError);
+  EXPECT_THROW(Integrator().IntegrateLattice(walk.hull[3], walk.foreground_share[3], 3, &coarse), InputError);
+}
+
+TEST(OccluderMap, LoadRejectsForeignAndCorruptFiles) {
+  const fs::path dir = TestDir();
+  { std::ofstream(dir / "garbage.ot") << "not an octree\n"; }
+  EXPECT_THROW(OccluderMap::Load(dir / "garbage.ot"), InputError);
+  EXPECT_THROW(OccluderMap::Load(dir / "missing.ot"), InputError);
+  octomap::OcTree plain(0.05);
+  plain.updateNode(octomap::point3d(0.1f, 0.1f, 0.1f), true);
+  plain.write((dir / "plain.ot").string());
+  EXPECT_THROW(OccluderMap::Load(dir / "plain.ot"), InputError);
+  OccluderMap map = NewMap();
+  RunFrames({0, 1}, &map);
+  map.Save(dir / "full.ot");
+  const auto size = fs::file_size(dir / "full.ot");
+  fs::copy_file(dir / "full.ot", dir / "cut.ot", fs::copy_options::overwrite_existing);
+  fs::resize_file(dir / "cut.ot", size / 2);
+  EXPECT_THROW(OccluderMap::Load(dir / "cut.ot"), InputError);
+}
+
+TEST(OccluderMap, EmptyMapRoundTripsWithItsMetadata) {
+  OccluderMap map = NewMap();
+  map.BeginFrame(7);
+  map.Save(TestDir() / "empty.ot");
+  const OccluderMap loaded = OccluderMap::Load(TestDir() / "empty.ot");
+  EXPECT_EQ(loaded.frames(), std::vector<int>{7});
+  EXPECT_EQ(loaded.NumVoxels(), 0);
+  EXPECT_DOUBLE_EQ(loaded.Probability(Eigen::Vector3i(1, 2, 3)), loaded.options().model.p_occluder_prior);
+}
+
+TEST(OccluderIntegrator, FloatGridAndLatticeInputsGiveTheSameMap) {
+  const auto& walk = SharedPillarWalk();
+  const double res = walk.scene.volume.voxel_size_m;
+  OccluderMap from_lattice = NewMap(), from_grid = NewMap();
+  for (int f : {0, 3}) {
+    Integrator().IntegrateLattice(walk.hull[f], walk.foreground_share[f], f, &from_lattice);
+    openvdb::initialize();
+    auto grid = openvdb::FloatGrid::create(0.0f);
+    grid->setTransform(openvdb::math::Transform::createLinearTransform(res));
+    auto acc = grid->getAccessor();
+    for (long idx = 0; idx < Integrator().NumVoxels(); ++idx)
+      if (walk.hull[f][idx] >= 0.01f) {
+        const Eigen::Vector3i ijk = Integrator().IjkOf(idx);
+        acc.setValue(openvdb::Coord(ijk.x(), ijk.y(), ijk.z()), walk.hull[f][idx]);
+      }
+    const OccluderUpdateSummary s = Integrator().Integrate(*grid, walk.foreground_share[f], f, &from_grid);
+    EXPECT_GT(s.voxels_updated, 0) << s.message;
+  }
+  EXPECT_TRUE(from_grid.SameState(from_lattice));
+}
+
+TEST(OccluderIntegrator, SerialAndThreadedRunsAgreeExactly) {
+  const auto& walk = SharedPillarWalk();
+  OccluderIntegratorOptions serial;
+  serial.threaded = false;
+  OccluderIntegrator one_thread(walk.scene.cameras, walk.scene.volume, walk.scene.volume.voxel_size_m, serial);
+  OccluderMap a = NewMap(), b = NewMap();
+  for (int f : {2, 5}) {
+    one_thread.IntegrateLattice(walk.hull[f], walk.foreground_share[f], f, &a);
+    Integrator().IntegrateLattice(walk.hull[f], walk.foreground_share[f], f, &b);
+  }
+  EXPECT_TRUE(a.SameState(b));
+}
+
+TEST(OccluderIntegrator, NothingDynamicMeansNoUpdate) {
+  const auto& walk = SharedPillarWalk();
+  OccluderMap map = NewMap();
+  const std::vector<float> empty(static_cast<size_t>(Integrator().NumVoxels()), 0.0f);
+  const OccluderUpdateSummary s = Integrator().IntegrateLattice(empty, walk.foreground_share[0], 0, &map);
+  EXPECT_EQ(s.voxels_updated, 0);
+  EXPECT_EQ(map.NumVoxels(), 0);
+  EXPECT_EQ(map.frames(), std::vector<int>{0});
+}
+
+TEST(OccluderIntegrator, VoxelsSeenByTooFewCamerasAreNotInferable) {
+  const auto& walk = SharedPillarWalk();
+  OccluderIntegratorOptions options;
+  options.min_views = walk.scene.num_cameras + 1;
+  OccluderIntegrator strict(walk.scene.cameras, walk.scene.volume, walk.scene.volume.voxel_size_m, options);
+  OccluderMap map = NewMap();
+  const auto s = strict.IntegrateLattice(walk.hull[0], walk.foreground_share[0], 0, &map);
+  EXPECT_EQ(s.inferable_voxels, 0);
+  EXPECT_EQ(map.NumVoxels(), 0);
+  // With the default (3), every updated voxel is seen by at least 3 cameras.
+  OccluderMap normal = NewMap();
+  RunFrames({0}, &normal);
+  normal.ForEachVoxel([](const Eigen::Vector3i&, const OccluderVoxelState& st) { EXPECT_GE(st.views_seen, 3); });
+}
+
+TEST(OccluderIntegrator, BadForegroundMapsThrowAndLeaveTheMapUntouched) {
+  const auto& walk = SharedPillarWalk();
+  OccluderMap map = NewMap();
+  std::vector<cv::Mat> shares = walk.foreground_share[0];
+  shares[2] = cv::Mat(10, 10, CV_32FC1, cv::Scalar(0));
+  EXPECT_THROW(Integrator().IntegrateLattice(walk.hull[0], shares, 0, &map), InputError);
+  shares.pop_back();
+  EXPECT_THROW(Integrator().IntegrateLattice(walk.hull[0], shares, 0, &map), InputError);
+  EXPECT_TRUE(map.frames().empty());
+  EXPECT_EQ(map.NumVoxels(), 0);
+}
+
+TEST(OccluderExport, BtOpensAsAPlainOcTreeWithTheOccupiedVoxels) {
+  OccluderMap map = NewMap();
+  RunFrames(Range(0, kLast), &map);
+  const fs::path path = TestDir() / "occluder.bt";
+  ExportOccluderBt(map, path);
+  octomap::OcTree tree(0.1);
+  ASSERT_TRUE(tree.readBinary(path.string()));
+  EXPECT_DOUBLE_EQ(tree.getResolution(), map.resolution_m());
+  long occupied_expected = 0, mismatches = 0;
+  map.ForEachVoxel([&](const Eigen::Vector3i& ijk, const OccluderVoxelState& s) {
+    const bool occ = s.p_occluder > 0.5;
+    occupied_expected += occ;
+    const octomap::OcTreeKey key(ijk.x() + 32768, ijk.y() + 32768, ijk.z() + 32768);
+    const octomap::OcTreeNode* node = tree.search(key);
+    if (!node || tree.isNodeOccupied(node) != occ) ++mismatches;
+  });
+  EXPECT_GT(occupied_expected, 0);
+  EXPECT_EQ(mismatches, 0);
+}
+
+TEST(OccluderExport, VdbHoldsPOccluderWithPriorBackgroundAndReliability) {
+  OccluderMap map = NewMap();
+  RunFrames(Range(0, kLast), &map);
+  const fs::path path = TestDir() / "occluder.vdb";
+  ExportOccluderVdb(map, path);
+  openvdb::initialize();
+  openvdb::io::File file(path.string());
+  file.open();
+  auto p = openvdb::gridPtrCast<openvdb::FloatGrid>(file.readGrid("p_occluder"));
+  auto r = openvdb::gridPtrCast<openvdb::FloatGrid>(file.readGrid("reliability"));
+  file.close();
+  ASSERT_TRUE(p && r);
+  EXPECT_FLOAT_EQ(p->background(), static_cast<float>(map.options().model.p_occluder_prior));
+  EXPECT_FLOAT_EQ(r->background(), 0.0f);
+  const openvdb::Vec3d w = p->indexToWorld(openvdb::Coord(3, -2, 5));
+  EXPECT_NEAR(w.x(), 3 * map.resolution_m(), 1e-12);
+  EXPECT_NEAR(w.y(), -2 * map.resolution_m(), 1e-12);
+  long checked = 0;
+  auto pa = p->getConstAccessor();
+  auto ra = r->getConstAccessor();
+  map.ForEachVoxel([&](const Eigen::Vector3i& ijk, const OccluderVoxelState& s) {
+    if (checked++ % 97) return;
+    const openvdb::Coord c(ijk.x(), ijk.y(), ijk.z());
+    EXPECT_FLOAT_EQ(pa.getValue(c), static_cast<float>(s.p_occluder));
+    EXPECT_FLOAT_EQ(ra.getValue(c), static_cast<float>(s.reliability));
+  });
+  EXPECT_FLOAT_EQ(pa.getValue(openvdb::Coord(5000, 5000, 5000)), p->background());
+}
+
+}  // namespace
+}  // namespace obscura

@@ -1,0 +1,165 @@
+// SPDX-License-Identifier: Apache-2.0
+/// @file occluder_model_test.cc
+/// @brief Eqs. (7)-(11) against a brute-force marginalization of the generative model (1)-(9):
+///        every configuration of (H, G, O) at X and (Ô, Ĥ, Ĝ, Ǒ, Ȟ, Ǧ, S) per view is enumerated.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "obscura/occluder/occluder_model.h"
+
+namespace obscura {
+namespace {
+
+struct PixelLikelihood {
+  double l_background;  // p(I | S = 0, B), any positive scale
+  double l_object;      // p(I | S = 1)
+};
+
+// p(S = 1 | first non-empty of (ô, ĝ), (o, g), (ǒ, ǧ)), eq. (7)-(9), written from the text.
+double SensorS1(const OccluderModelOptions& m, int oh, int gh, int o, int g, int oc, int gc) {
+  int fo = 0, fg = 0;
+  if (oh || gh) { fo = oh; fg = gh; }
+  else if (o || g) { fo = o; fg = g; }
+  else if (oc || gc) { fo = oc; fg = gc; }
+  if (!fg) return m.p_false_alarm;   // nothing, or an occluder first (eq. 8)
+  return fo ? 0.5 : m.p_detect;      // eq. (9)
+}
+
+// p(G = g | H = h, O = o), eqs. (3)-(5).
+double PGgivenHO(const OccluderModelOptions& m, int g, int h, int o, double p_dyn) {
+  const double p1 = (h == 1 && o == 1) ? m.p_dynamic_given_occluder : p_dyn;
+  return g ? p1 : 1 - p1;
+}
+
+// Σ over (O', H', G') of one line component: p(O') p(H') p(G' | H', O') f(o', g').
+template <typename F>
+double SumComponent(const OccluderModelOptions& m, double p_dyn, F f) {
+  double s = 0;
+  for (int o = 0; o < 2; ++o)
+    for (int h = 0; h < 2; ++h)
+      for (int g = 0; g < 2; ++g) {
+        const double w = (o ? m.p_occluder_prior : 1 - m.p_occluder_prior) *
+                         (h ? m.p_correlation : 1 - m.p_correlation) * PGgivenHO(m, g, h, o, p_dyn);
+        s += w * f(o, g);
+      }
+  return s;
+}
+
+struct BruteView {
+  double p_front, p_back;
+  PixelLikelihood pix;
+};
+
+// p(O = 1 | I) over several frames by full enumeration of the joint (1).
+double BruteForcePosterior(const OccluderModelOptions& m,
+                           const std::vector<std::pair<double, std::vector<BruteView>>>& frames) {
+  double joint[2];
+  for (int o = 0; o < 2; ++o) {
+    double prod_t = o ? m.p_occluder_prior : 1 - m.p_occluder_prior;
+    for (const auto& [p_here, views] : frames) {
+      double sum_hg = 0;
+      for (int h = 0; h < 2; ++h)
+        for (int g = 0; g < 2; ++g) {
+          double w = (h ? m.p_correlation : 1 - m.p_correlation) * PGgivenHO(m, g, h, o, p_here);
+          for (const BruteView& v : views) {
+            const double term = SumComponent(m, v.p_front, [&](int oh, int gh) {
+              return SumComponent(m, v.p_back, [&](int oc, int gc) {
+                const double s1 = SensorS1(m, oh, gh, o, g, oc, gc);
+                return (1 - s1) * v.pix.l_background + s1 * v.pix.l_object;  // Σ_S, eq. (6)
+              });
+            });
+            w *= term;
+          }
+          sum_hg += w;
+        }
+      prod_t *= sum_hg;
+    }
+    joint[o] = prod_t;
+  }
+  return joint[1] / (joint[0] + joint[1]);
+}
+
+TEST(FrameEvidence, MatchesBruteForceMarginalizationOnRandomViewingLines) {
+  std::mt19937 rng(0);
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  for (int trial = 0; trial < 200; ++trial) {
+    OccluderModelOptions m;
+    m.p_occluder_prior = 0.02 + 0.5 * u01(rng);
+    m.p_detect = 0.7 + 0.29 * u01(rng);
+    m.p_false_alarm = 0.01 + 0.2 * u01(rng);
+    m.p_correlation = u01(rng);
+    m.p_dynamic_given_occluder = 0.001 + 0.1 * u01(rng);
+    const int num_frames = 1 + trial % 3;
+    std::vector<std::pair<double, std::vector<BruteView>>> frames;
+    double evidence_sum = 0;
+    for (int t = 0; t < num_frames; ++t) {
+      const int num_views = 1 + (trial + t) % 4;
+      std::vector<BruteView> views;
+      std::vector<ViewObservation> obs;
+      for (int i = 0; i < num_views; ++i) {
+        BruteView v{u01(rng), u01(rng), {0.01 + 3 * u01(rng), 0.01 + 3 * u01(rng)}};
+        if (u01(rng) < 0.3) v.p_front = 0;
+        if (u01(rng) < 0.3) v.p_back = 1;
+        views.push_back(v);
+        obs.push_back({v.p_front, v.p_back, v.pix.l_object / (v.pix.l_object + v.pix.l_background)});
+      }
+      const double p_here = u01(rng) < 0.3 ? 0.0 : u01(rng);
+      frames.emplace_back(p_here, views);
+      evidence_sum += FrameEvidence(m, p_here, obs);
+    }
+    const double expected = BruteForcePosterior(m, frames);
+    const double got = Sigmoid(Logit(m.p_occluder_prior) + evidence_sum);
+    ASSERT_NEAR(got, expected, 1e-9 * std::max(1.0, expected)) << "trial " << trial;
+  }
+}
+
+TEST(PerViewTerm, ScaleOfPixelLikelihoodsCancelsInEvidence) {
+  const OccluderModelOptions m;
+  const std::vector<ViewObservation> a = {{0.1, 0.9, 0.2}, {0.0, 0.0, 0.7}, {0.5, 0.3, 0.05}};
+  const double e = FrameEvidence(m, 0.2, a);
+  EXPECT_TRUE(std::isfinite(e));
+  // Exact 0 / 1 shares (hard masks) stay finite.
+  const std::vector<ViewObservation> hard = {{0.0, 1.0, 0.0}, {0.0, 1.0, 1.0}, {1.0, 0.0, 1.0}};
+  EXPECT_TRUE(std::isfinite(FrameEvidence(m, 0.0, hard)));
+}
+
+TEST(FrameEvidence, PersonBehindButBackgroundSeenRaisesOccluderBelief) {
+  const OccluderModelOptions m;
+  // One view: a dynamic object behind X, nothing in front, the pixel shows background.
+  EXPECT_GT(FrameEvidence(m, 0.0, {{0.0, 1.0, 0.0}}), 1.0);
+  // Same, but the silhouette is seen: X is free space.
+  EXPECT_LT(FrameEvidence(m, 0.0, {{0.0, 1.0, 1.0}}), -1.0);
+  // Dynamic object in front of X: the view cannot tell (the front component decides, eq. 7).
+  EXPECT_NEAR(FrameEvidence(m, 0.0, {{1.0, 1.0, 1.0}}), 0.0, 0.02);
+  // X inside the visual hull: the occluder is unlikely there (eq. 5).
+  EXPECT_LT(FrameEvidence(m, 1.0, {{0.0, 0.0, 1.0}, {0.0, 0.0, 1.0}, {0.0, 0.0, 1.0}}), -1.0);
+}
+
+TEST(FrameEvidence, NothingDynamicOnAnyLineGivesOnlyTheBoundedCorrelationTerm) {
+  // With P_G = P_Ĝ = P_Ǧ = 0 in every view, eq. (10) reduces to
+  // log(1 - P_c P_Go + P_c P_Go Π_i 𝒫_i(1,1)/𝒫_i(0,0)): in [log(1 - P_c P_Go), +small]. The
+  // integrator adds nothing there (docs/occluder.md); this bounds what that skips per frame.
+  const OccluderModelOptions m;
+  const double bound = -std::log(1 - m.p_correlation * m.p_dynamic_given_occluder);
+  for (double share : {0.0, 0.02, 0.1}) {
+    const std::vector<ViewObservation> empty(9, {0.0, 0.0, share});
+    const double e = FrameEvidence(m, 0.0, empty);
+    EXPECT_LE(std::abs(e), bound * 1.001) << share;
+  }
+}
+
+TEST(OccluderModelOptions, RejectsOutOfRangeValues) {
+  OccluderModelOptions m;
+  std::string error;
+  EXPECT_TRUE(m.Check(&error)) << error;
+  m.p_occluder_prior = 1.0;
+  EXPECT_FALSE(m.Check(&error));
+  m = {};
+  m.p_detect = 0.01;  // below P_fa
+  EXPECT_FALSE(m.Check(&error));
+}
+
+}  // namespace
+}  // namespace obscura

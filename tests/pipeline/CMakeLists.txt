@@ -1,0 +1,4 @@
+obscura_add_test(pipeline/reconstruct_test SOURCES reconstruct_test.cc DEPS obscura_pipeline)
+obscura_add_test(pipeline/reprojection_test SOURCES reprojection_test.cc DEPS obscura_pipeline)
+obscura_add_test(pipeline/real_data_test SOURCES real_data_test.cc DEPS obscura_pipeline)
+obscura_add_test(pipeline/cli_reconstruct_test SOURCES cli_reconstruct_test.cc DEPS obscura_pipeline)

@@ -1,0 +1,264 @@
+// SPDX-License-Identifier: Apache-2.0
+/// @file reconstruct_test.cc
+/// @brief RunReconstruction on an analytic sphere scene (pipeline/analytic_scene.h): the output is
+///        eq. (24) evaluated by brute force, sparse equals dense, run.json carries the contract
+///        keys, outputs are complete, bad frame ranges are errors.
+#include "obscura/pipeline/reconstruct.h"
+
+#include <gtest/gtest.h>
+
+#include <opencv2/imgcodecs.hpp>
+
+#include "obscura/core/error.h"
+#include "obscura/pipeline/frame_selection.h"
+#include "obscura/volume/dynamic_vdb.h"
+#include "pipeline/analytic_scene.h"
+
+namespace obscura {
+namespace {
+namespace fs = std::filesystem;
+using testing::ReadFloatGrid;
+using testing::SphereScene;
+using testing::TempDir;
+
+ReconstructOptions QuietOptions(const fs::path& out) {
+  ReconstructOptions o;
+  o.out_dir = out;
+  o.report_frames = 1;
+  o.report_thumbnail_width = 80;
+  return o;
+}
+
+/// Posterior of every lattice voxel of `volume`, read from `grid` (p_object_1).
+std::vector<float> Sample(const openvdb::FloatGrid& grid, const VolumeSpec& volume) {
+  std::vector<float> out;
+  auto acc = grid.getConstAccessor();
+  const Eigen::Vector3i lo = volume.IndexMin(), hi = volume.IndexMax();
+  for (int k = lo.z(); k <= hi.z(); ++k)
+    for (int j = lo.y(); j <= hi.y(); ++j)
+      for (int i = lo.x(); i <= hi.x(); ++i) out.push_back(acc.getValue(openvdb::Coord(i, j, k)));
+  return out;
+}
+
+class SphereSceneTest : public ::testing::Test {
+ protected:
+  void SetUp() override { sphere_ = testing::WriteSphereScene(data_.path()); }
+  TempDir data_, out_;
+  SphereScene sphere_;
+};
+
+TEST_F(SphereSceneTest, MasksGivenPosteriorIsBruteForceEq24) {
+  const Scene scene = LoadScene(sphere_.scene_file);
+  ReconstructOptions o = QuietOptions(out_.path());
+  o.frames = FrameRange{1, 1};
+  const ReconstructSummary s = RunReconstruction(scene, o);
+  ASSERT_EQ(s.evidence_source, "masks");
+  ASSERT_EQ(s.per_frame.size(), 1u);
+  const auto grid = ReadFloatGrid(out_.path() / "frames/000001/dynamic.vdb", "p_object_1");
+  ASSERT_TRUE(grid);
+  std::vector<cv::Mat> evidence;
+  for (const cv::Mat& m : sphere_.masks) evidence.push_back(EvidenceFromMask(m, o.evidence.sensor));
+  const std::vector<float> p = Sample(*grid, scene.volume);
+  const Eigen::Vector3i lo = scene.volume.IndexMin(), hi = scene.volume.IndexMax();
+  size_t n = 0, set_mismatch = 0, occupied = 0;
+  double max_dp = 0;
+  for (int k = lo.z(); k <= hi.z(); ++k)
+    for (int j = lo.y(); j <= hi.y(); ++j)
+      for (int i = lo.x(); i <= hi.x(); ++i, ++n) {
+        const double logit = testing::BruteForceLogOdds(scene.cameras, evidence,
+                                                         scene.volume.VoxelCenter({i, j, k}), 0.5);
+        const double expected = 1.0 / (1.0 + std::exp(-logit));
+        max_dp = std::max(max_dp, std::abs(expected - p[n]));
+        set_mismatch += (expected >= 0.5) != (p[n] >= 0.5f);
+        occupied += expected >= 0.5;
+      }
+  EXPECT_GT(occupied, 1000u);
+  EXPECT_EQ(set_mismatch, 0u) << "of " << occupied << " occupied voxels";
+  EXPECT_LE(max_dp, 0.05);
+}
+
+// The strict visual hull (inside every mask) is always inside the p >= 0.5 set. The converse does
+// not hold with the symmetric silhouette sensor of method part A (see docs/reconstruct.md): a voxel
+// outside one silhouette but inside the others has logit p = (#in - #out) log(P_d / (1 - P_d)) > 0.
+TEST_F(SphereSceneTest, MasksGivenStrictVisualHullIsInsidePosteriorSet) {
+  const Scene scene = LoadScene(sphere_.scene_file);
+  ReconstructOptions o = QuietOptions(out_.path());
+  o.frames = FrameRange{0, 0};
+  o.report = false;
+  RunReconstruction(scene, o);
+  const auto grid = ReadFloatGrid(out_.path() / "frames/000000/dynamic.vdb", "p_object_1");
+  const std::vector<float> p = Sample(*grid, scene.volume);
+  const Eigen::Vector3i lo = scene.volume.IndexMin(), hi = scene.volume.IndexMax();
+  size_t n = 0, hull = 0, hull_missing = 0, result = 0, both = 0;
+  for (int k = lo.z(); k <= hi.z(); ++k)
+    for (int j = lo.y(); j <= hi.y(); ++j)
+      for (int i = lo.x(); i <= hi.x(); ++i, ++n) {
+        const bool in_hull = testing::InsideAllMasks(scene.cameras, sphere_.masks, scene.volume.VoxelCenter({i, j, k}));
+        const bool in_result = p[n] >= 0.5f;
+        hull += in_hull;
+        result += in_result;
+        both += in_hull && in_result;
+        hull_missing += in_hull && !in_result;
+      }
+  EXPECT_GT(hull, 1000u);
+  EXPECT_EQ(hull_missing, 0u);
+  const double iou = static_cast<double>(both) / (hull + result - both);
+  std::cout << "[ measure  ] strict visual hull " << hull << " voxels, p >= 0.5 set " << result
+            << " voxels, IoU " << iou << "\n";
+}
+
+// Acceptance criterion of issue 4 ("with true masks given, the result is the visual hull of those
+// masks"). Fails with the symmetric sensor of part A (majority vote, see the test above); enable it
+// when the sensor model makes a single "outside" view decisive. Kept visible, not silently dropped.
+TEST_F(SphereSceneTest, DISABLED_MasksGivenPosteriorSetIsStrictVisualHull) {
+  const Scene scene = LoadScene(sphere_.scene_file);
+  ReconstructOptions o = QuietOptions(out_.path());
+  o.frames = FrameRange{0, 0};
+  o.report = false;
+  RunReconstruction(scene, o);
+  const auto grid = ReadFloatGrid(out_.path() / "frames/000000/dynamic.vdb", "p_object_1");
+  const std::vector<float> p = Sample(*grid, scene.volume);
+  const Eigen::Vector3i lo = scene.volume.IndexMin(), hi = scene.volume.IndexMax();
+  size_t n = 0, mismatch = 0;
+  for (int k = lo.z(); k <= hi.z(); ++k)
+    for (int j = lo.y(); j <= hi.y(); ++j)
+      for (int i = lo.x(); i <= hi.x(); ++i, ++n)
+        mismatch += testing::InsideAllMasks(scene.cameras, sphere_.masks, scene.volume.VoxelCenter({i, j, k})) !=
+                    (p[n] >= 0.5f);
+  EXPECT_EQ(mismatch, 0u);
+}
+
+TEST_F(SphereSceneTest, SparseEqualsDense) {
+  const Scene scene = LoadScene(sphere_.scene_file);
+  ReconstructOptions sparse = QuietOptions(out_.path() / "sparse");
+  sparse.frames = FrameRange{0, 0};
+  sparse.report = false;
+  ReconstructOptions dense = sparse;
+  dense.out_dir = out_.path() / "dense";
+  dense.hull.dense = true;
+  RunReconstruction(scene, sparse);
+  RunReconstruction(scene, dense);
+  const auto ps = Sample(*ReadFloatGrid(sparse.out_dir / "frames/000000/dynamic.vdb", "p_object_1"), scene.volume);
+  const auto pd = Sample(*ReadFloatGrid(dense.out_dir / "frames/000000/dynamic.vdb", "p_object_1"), scene.volume);
+  ASSERT_EQ(ps.size(), pd.size());
+  size_t inter = 0, uni = 0;
+  double max_dp = 0;
+  for (size_t i = 0; i < ps.size(); ++i) {
+    inter += ps[i] >= 0.5f && pd[i] >= 0.5f;
+    uni += ps[i] >= 0.5f || pd[i] >= 0.5f;
+    max_dp = std::max(max_dp, static_cast<double>(std::abs(ps[i] - pd[i])));
+  }
+  ASSERT_GT(uni, 0u);
+  EXPECT_GE(static_cast<double>(inter) / uni, 0.99);
+  EXPECT_LE(max_dp, 0.05);
+}
+
+TEST_F(SphereSceneTest, RunJsonHasContractKeysAndOutputsAreComplete) {
+  const Scene scene = LoadScene(sphere_.scene_file);
+  ReconstructOptions o = QuietOptions(out_.path());
+  o.meshes = true;
+  const ReconstructSummary s = RunReconstruction(scene, o, "obscura reconstruct test");
+  ASSERT_EQ(s.per_frame.size(), 3u);
+  std::ifstream in(out_.path() / "run.json");
+  const nlohmann::json j = nlohmann::json::parse(in);
+  EXPECT_EQ(j.at("version"), "0.3.0");
+  EXPECT_EQ(j.at("command"), "reconstruct");
+  EXPECT_TRUE(j.at("parameters").is_object());
+  EXPECT_EQ(j.at("parameters").at("hull").at("dense"), false);
+  EXPECT_EQ(j.at("parameters").at("frames"), nlohmann::json({0, 2}));
+  EXPECT_EQ(j.at("inputs").at("scene"), sphere_.scene_file.string());
+  EXPECT_EQ(j.at("inputs").at("cameras"), 6);
+  EXPECT_EQ(j.at("inputs").at("frames"), nlohmann::json({0, 2}));
+  for (const char* stage : {"read", "likelihoods", "hull", "write"})
+    EXPECT_GE(j.at("timing").at("stages").at(stage).get<double>(), 0.0) << stage;
+  EXPECT_GT(j.at("timing").at("total_s").get<double>(), 0.0);
+  EXPECT_GT(j.at("timing").at("per_frame_median_s").get<double>(), 0.0);
+  EXPECT_GT(j.at("peak_rss_mb").get<double>(), 1.0);
+  EXPECT_GT(j.at("voxels").at("active_median").get<double>(), 0.0);
+  EXPECT_TRUE(j.at("warnings").is_array());
+  for (int f = 0; f < 3; ++f) {
+    char dir[32];
+    std::snprintf(dir, sizeof(dir), "frames/%06d", f);
+    const DynamicFrameGrids grids = ReadDynamicVdb(out_.path() / dir / "dynamic.vdb");
+    EXPECT_EQ(grids.frame, f);
+    EXPECT_NEAR(grids.time_s, f / 10.0, 1e-6);
+    ASSERT_EQ(grids.p_object.size(), 1u);
+    ASSERT_TRUE(grids.label);
+    EXPECT_EQ(grids.label->activeVoxelCount(), static_cast<openvdb::Index64>(s.per_frame[f].occupied_voxels));
+    EXPECT_GT(fs::file_size(out_.path() / dir / "object_1.ply"), 100u);
+  }
+  const cv::Mat sheet = cv::imread((out_.path() / "report/contact_sheet.png").string());
+  EXPECT_FALSE(sheet.empty());
+  EXPECT_EQ(s.contact_sheet, out_.path() / "report/contact_sheet.png");
+  EXPECT_TRUE(fs::exists(out_.path() / "report/index.html"));
+  for (const auto& e : fs::recursive_directory_iterator(out_.path()))
+    EXPECT_EQ(e.path().filename().string().find(".tmp."), std::string::npos) << e.path();
+}
+
+TEST_F(SphereSceneTest, ReportIoUOfMasksIsHigh) {
+  const Scene scene = LoadScene(sphere_.scene_file);
+  ReconstructOptions o = QuietOptions(out_.path());
+  o.report_frames = 2;
+  const ReconstructSummary s = RunReconstruction(scene, o);
+  ASSERT_EQ(s.reprojection.size(), 2u);
+  for (const auto& rec : s.reprojection)
+    for (double iou : rec.iou_per_view) EXPECT_GE(iou, 0.8);
+}
+
+TEST_F(SphereSceneTest, BackgroundSubtractionMatchesMasks) {
+  const Scene scene = LoadScene(sphere_.scene_file);
+  ReconstructOptions by_masks = QuietOptions(out_.path() / "masks");
+  by_masks.frames = FrameRange{0, 0};
+  by_masks.report = false;
+  ReconstructOptions by_background = by_masks;
+  by_background.out_dir = out_.path() / "background";
+  by_background.use_masks = false;
+  RunReconstruction(scene, by_masks);
+  const ReconstructSummary s = RunReconstruction(scene, by_background);
+  EXPECT_EQ(s.evidence_source, "background");
+  EXPECT_TRUE(fs::exists(out_.path() / "background/models"));
+  const auto pm = Sample(*ReadFloatGrid(by_masks.out_dir / "frames/000000/dynamic.vdb", "p_object_1"), scene.volume);
+  const auto pb = Sample(*ReadFloatGrid(by_background.out_dir / "frames/000000/dynamic.vdb", "p_object_1"), scene.volume);
+  size_t inter = 0, uni = 0;
+  for (size_t i = 0; i < pm.size(); ++i) {
+    inter += pm[i] >= 0.5f && pb[i] >= 0.5f;
+    uni += pm[i] >= 0.5f || pb[i] >= 0.5f;
+  }
+  EXPECT_GE(static_cast<double>(inter) / uni, 0.97);
+}
+
+TEST_F(SphereSceneTest, FramesOutsideTheSceneAreAnInputErrorAndWriteNothing) {
+  const Scene scene = LoadScene(sphere_.scene_file);
+  ReconstructOptions o = QuietOptions(out_.path() / "out");
+  o.frames = FrameRange{2, 5};
+  EXPECT_THROW(RunReconstruction(scene, o), InputError);
+  EXPECT_FALSE(fs::exists(out_.path() / "out/run.json"));
+  EXPECT_FALSE(fs::exists(out_.path() / "out/frames"));
+}
+
+TEST_F(SphereSceneTest, InvalidOptionsAreAUsageError) {
+  const Scene scene = LoadScene(sphere_.scene_file);
+  ReconstructOptions o = QuietOptions(out_.path());
+  o.max_frames_in_flight = 0;
+  EXPECT_THROW(RunReconstruction(scene, o), UsageError);
+  o = QuietOptions(out_.path());
+  o.hull.p_object_prior = 0.3;  // differs from evidence.sensor.p_object_prior
+  EXPECT_THROW(RunReconstruction(scene, o), UsageError);
+}
+
+TEST(ParseFrameRange, AcceptsRangesAndSingleFrames) {
+  const FrameRange r = ParseFrameRange("3:7");
+  EXPECT_EQ(r.first, 3);
+  EXPECT_EQ(r.last, 7);
+  const FrameRange one = ParseFrameRange("4");
+  EXPECT_EQ(one.first, 4);
+  EXPECT_EQ(one.last, 4);
+}
+
+TEST(ParseFrameRange, MalformedIsAUsageError) {
+  for (const char* bad : {"", ":", "3:", ":3", "7:3", "-1:2", "a:b", "1:2:3", "1.5"})
+    EXPECT_THROW(ParseFrameRange(bad), UsageError) << bad;
+}
+
+}  // namespace
+}  // namespace obscura

@@ -1,0 +1,5 @@
+# SPDX-License-Identifier: Apache-2.0
+obscura_add_test(synth/primitive SOURCES primitive_test.cc DEPS obscura_synth)
+obscura_add_test(synth/walker SOURCES walker_test.cc DEPS obscura_synth)
+obscura_add_test(synth/renderer SOURCES renderer_test.cc DEPS obscura_synth opencv_imgproc)
+obscura_add_test(synth/generator SOURCES generator_test.cc DEPS obscura_synth opencv_imgcodecs)

@@ -1,0 +1,95 @@
+// SPDX-License-Identifier: Apache-2.0
+/// @file projected_view_test.cc
+/// @brief Per-voxel projection against Camera::Project, and conservativeness of the cell bounds:
+///        every voxel of a random cell has its evidence inside the cell's [lo, hi].
+#include "volume/projected_view.h"
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "volume/sphere_scene.h"
+
+namespace obscura::volume_internal {
+namespace {
+
+using obscura::testing::LookAtCamera;
+
+// Evidence = a smooth pattern plus pixel noise: footprint bounds are tight (a few pixels wide),
+// so a footprint that missed a voxel's pixel would show.
+cv::Mat PatternEvidence(int w, int h, int seed) {
+  cv::Mat e(h, w, CV_32FC1);
+  cv::RNG rng(seed);
+  rng.fill(e, cv::RNG::UNIFORM, -0.3, 0.3);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) e.at<float>(y, x) += static_cast<float>(4.0 * std::sin(x / 7.0) * std::cos(y / 5.0) + 0.5);
+  return e;
+}
+
+void CheckCellBoundsContainVoxels(const Camera& cam, int seed) {
+  const cv::Mat e = PatternEvidence(cam.image_width, cam.image_height, seed);
+  const double voxel = 0.02;
+  const ProjectedView view(cam, e, voxel);
+  std::mt19937 gen(seed);
+  std::uniform_int_distribution<int> pos(-120, 120), size_log(0, 4);
+  int checked_voxels = 0, bounded_cells = 0;
+  for (int trial = 0; trial < 400; ++trial) {
+    const Eigen::Vector3i lo(pos(gen), pos(gen), pos(gen) / 2);
+    const int s = 1 << size_log(gen);
+    const Eigen::Vector3i hi = lo + Eigen::Vector3i::Constant(s - 1);
+    double blo, bhi;
+    view.CellBounds(lo, hi, &blo, &bhi);
+    if (bhi > blo && bhi - blo < 3.0) ++bounded_cells;  // a real, tight footprint
+    for (int i = lo.x(); i <= hi.x(); ++i)
+      for (int j = lo.y(); j <= hi.y(); ++j)
+        for (int k = lo.z(); k <= hi.z(); ++k) {
+          const Eigen::Vector3d rb = view.RowBase(i, j);
+          const float ev = view.EvidenceAt(rb.x() + view.a2().x() * k, rb.y() + view.a2().y() * k, rb.z() + view.a2().z() * k);
+          ASSERT_GE(ev, blo) << "voxel " << i << "," << j << "," << k << " cell size " << s;
+          ASSERT_LE(ev, bhi) << "voxel " << i << "," << j << "," << k << " cell size " << s;
+          ++checked_voxels;
+        }
+  }
+  EXPECT_GT(checked_voxels, 10000);
+  EXPECT_GT(bounded_cells, 20);  // the test exercised real footprints, not only global bounds
+}
+
+TEST(ProjectedView, EvidenceAtMatchesCameraProjectNearestPixel) {
+  Camera cam = LookAtCamera("c", Eigen::Vector3d(2.0, -1.5, 1.2), Eigen::Vector3d(0, 0, 0.3), 150, 160, 120);
+  cam.dist << -0.2, 0.05, 0.001, -0.002, 0.0;
+  const cv::Mat e = PatternEvidence(160, 120, 1);
+  const ProjectedView view(cam, e, 0.02);
+  int inside = 0;
+  for (int i = -60; i <= 60; i += 3)
+    for (int j = -60; j <= 60; j += 3)
+      for (int k = -10; k <= 60; k += 3) {
+        const Eigen::Vector3d rb = view.RowBase(i, j);
+        const float got = view.EvidenceAt(rb.x() + view.a2().x() * k, rb.y() + view.a2().y() * k, rb.z() + view.a2().z() * k);
+        Eigen::Vector2d px;
+        float want = 0.0f;
+        if (cam.Project(Eigen::Vector3d(i, j, k) * 0.02, &px) && cam.InImage(px)) {
+          want = e.at<float>(static_cast<int>(std::floor(px.y() + 0.5)), static_cast<int>(std::floor(px.x() + 0.5)));
+          ++inside;
+        }
+        ASSERT_EQ(got, want) << i << "," << j << "," << k;
+      }
+  EXPECT_GT(inside, 1000);
+}
+
+TEST(ProjectedView, CellBoundsContainEveryVoxelPinhole) {
+  CheckCellBoundsContainVoxels(LookAtCamera("c", Eigen::Vector3d(3.0, 0.5, 1.0), Eigen::Vector3d(0, 0, 0), 140, 160, 120), 11);
+}
+
+TEST(ProjectedView, CellBoundsContainEveryVoxelCameraInsideTheVolume) {
+  // Cells straddle the camera plane or lie behind it.
+  CheckCellBoundsContainVoxels(LookAtCamera("c", Eigen::Vector3d(0.3, 0.2, 0.5), Eigen::Vector3d(2, 1, 0), 100, 160, 120), 12);
+}
+
+TEST(ProjectedView, CellBoundsContainEveryVoxelWithLensDistortion) {
+  Camera cam = LookAtCamera("c", Eigen::Vector3d(-2.5, 1.5, 1.5), Eigen::Vector3d(0, 0, 0), 120, 160, 120);
+  cam.dist << -0.25, 0.08, 0.002, -0.001, -0.01;
+  CheckCellBoundsContainVoxels(cam, 13);
+}
+
+}  // namespace
+}  // namespace obscura::volume_internal
