@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
 /// @file appearance_benchmark.cc
 /// @brief Per-frame cost of the appearance maps on a 720x480 view: background log-likelihood
-///        (radius 0 and 1), gain estimation, GMM table lookup vs direct, and the full evidence.
+///        (radius 0 and 1), gain estimation, GMM table lookup vs direct, and the full evidence
+///        (default, with shadows, with one object GMM). OBSCURA_BENCH_THREADS=1: per-core cost.
 #include <benchmark/benchmark.h>
 
 #include <cstdlib>
@@ -76,6 +77,13 @@ void BM_ComputeForegroundEvidence(benchmark::State& state) {
 }
 BENCHMARK(BM_ComputeForegroundEvidence)->Unit(benchmark::kMillisecond);
 
+void BM_ComputeForegroundEvidenceWithShadows(benchmark::State& state) {
+  ForegroundEvidenceOptions options;
+  options.shadow.enabled = true;
+  for (auto _ : state) benchmark::DoNotOptimize(ComputeForegroundEvidence(F().frame, F().model, options));
+}
+BENCHMARK(BM_ComputeForegroundEvidenceWithShadows)->Unit(benchmark::kMillisecond);
+
 void BM_ComputeForegroundEvidenceWithGmm(benchmark::State& state) {
   ForegroundEvidenceOptions options;
   for (auto _ : state)
@@ -88,6 +96,7 @@ BENCHMARK(BM_ComputeForegroundEvidenceWithGmm)->Unit(benchmark::kMillisecond);
 // OBSCURA_BENCH_THREADS=n sets OpenCV's thread count (1 = per-core cost).
 int main(int argc, char** argv) {
   if (const char* t = std::getenv("OBSCURA_BENCH_THREADS")) cv::setNumThreads(std::atoi(t));
+  F();  // build the fixture (GMM training) outside the timed loops
   benchmark::Initialize(&argc, argv);
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();

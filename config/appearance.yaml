@@ -32,5 +32,11 @@ appearance:
       min_inlier_fraction: 0.05     # fewer inliers -> identity gain, valid = false
       sample_stride: 4              # sample every n-th row and column
     background_neighborhood_radius_px: 1  # misregistration tolerance of L_∅ (3x3 window); 0 = off
-    neighborhood_skip_margin: 8.0   # nats: skip the window where L_∅ already beats any foreground
+    neighborhood_skip_margin: 5.0   # nats: skip window + shadow where L_∅ already beats any foreground
+    shadow:                         # ShadowModelOptions (shadow_model.h): shadows as background
+      enabled: false                # opt-in: scene-dependent trade-off (docs/appearance.md)
+      min_attenuation: 0.5          # shadow brightness / background brightness, range
+      max_attenuation: 0.9
+      prior: 0.05                   # p_s: prior of a background pixel being shadowed
+      extra_sigma: 4.0              # levels: extra per-channel σ in shadow (ambient colour)
     uniform_weight: 0.5             # w_U of the foreground mixture when object GMMs exist

@@ -7,7 +7,8 @@ multiobject:
   sensor:
     p_detect: 0.9         # P_d of d_l(S)
   prior:                  # p(G), Sect. 4.2 cylindrical soft prior
-    p_dynamic: 0.5        # p(G != empty)
+    p_dynamic: 0.5        # p(G != empty) away from localized objects
+    p_dynamic_inside: 0.75  # p(G != empty) inside a localized object's cylinder
     radius_m: 0.4
     sigma_m: 0.2
     peak_weight: 4.0
@@ -17,7 +18,7 @@ multiobject:
   dominant:
     p_min: 0.01           # labels below this are not splatted into the dominant buffers
   refined:
-    dominant_p_max: 0.8   # cap on the prior P_i^k of a dominant voxel (eq. 14)
+    dominant_p_max: 0.9   # cap on the prior P_i^k of a dominant voxel (eq. 14)
     exclusion_m: 0        # 0 = 0.75 voxel: dominant voxels this close to X's depth are X itself
     p_min: 0.01
   localization:

@@ -20,7 +20,7 @@ bool AppearanceStoreOptions::Check(std::string* error) const {
 }
 
 fs::path BackgroundModelPath(const fs::path& cache_dir, const std::string& camera) {
-  return cache_dir / "background" / (camera + ".yml.gz");
+  return cache_dir / "background" / (camera + ".yml");
 }
 
 fs::path ObjectModelPath(const fs::path& cache_dir, int label, const std::string& camera) {

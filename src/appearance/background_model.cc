@@ -7,7 +7,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstdio>
 #include <opencv2/core/utility.hpp>
+#include <opencv2/imgcodecs.hpp>
 
 #include "obscura/core/atomic_file.h"
 #include "obscura/core/error.h"
@@ -127,7 +130,8 @@ BackgroundModel LearnBackgroundModel(const std::function<cv::Mat(int frame)>& re
 }
 
 cv::Mat BackgroundModel::LogLikelihood(const cv::Mat& bgr, const cv::Vec3f& gain_bgr,
-                                       int neighborhood_radius_px, float accept_log_likelihood) const {
+                                       int neighborhood_radius_px, float accept_log_likelihood,
+                                       const cv::Mat& accept_offset) const {
   CV_Assert(!Empty());
   if (bgr.type() != CV_8UC3 || bgr.size() != mean_.size())
     throw InputError("background model of camera '" + source_.camera_name + "' is " +
@@ -135,6 +139,7 @@ cv::Mat BackgroundModel::LogLikelihood(const cv::Mat& bgr, const cv::Vec3f& gain
                      " (8-bit BGR); got a " + std::to_string(bgr.cols) + "x" +
                      std::to_string(bgr.rows) + " image of type " + cv::typeToString(bgr.type()));
   if (neighborhood_radius_px < 0) throw std::invalid_argument("neighborhood_radius_px must be >= 0");
+  CV_Assert(accept_offset.empty() || (accept_offset.type() == CV_32FC1 && accept_offset.size() == bgr.size()));
   const int r = neighborhood_radius_px;
   const int w = bgr.cols, h = bgr.rows;
   const cv::Vec3f g = gain_bgr;
@@ -150,9 +155,10 @@ cv::Mat BackgroundModel::LogLikelihood(const cv::Mat& bgr, const cv::Vec3f& gain
     for (int y = rows.start; y < rows.end; ++y) {
       const cv::Vec3b* src = bgr.ptr<cv::Vec3b>(y);
       float* dst = out.ptr<float>(y);
+      const float* offset = accept_offset.empty() ? nullptr : accept_offset.ptr<float>(y);
       for (int x = 0; x < w; ++x) {
         float best = log_density(src[x], x, y);
-        if (r == 0 || best >= accept_log_likelihood) {
+        if (r == 0 || best >= accept_log_likelihood + (offset != nullptr ? offset[x] : 0.0f)) {
           dst[x] = best;
           continue;
         }
@@ -181,10 +187,55 @@ double BackgroundModel::LogLikelihoodAt(int x, int y, const cv::Vec3b& bgr,
   return log_density;
 }
 
+namespace {
+
+// FNV-1a 64 over the matrix bytes (continuous), as hex: detects a torn or mixed file set.
+std::string Checksum(const cv::Mat& m) {
+  CV_Assert(m.isContinuous());
+  uint64_t h = 1469598103934665603ull;
+  const uint8_t* p = m.ptr<uint8_t>();
+  const size_t n = m.total() * m.elemSize();
+  for (size_t i = 0; i < n; ++i) h = (h ^ p[i]) * 1099511628211ull;
+  char buf[17];
+  std::snprintf(buf, sizeof(buf), "%016llx", static_cast<unsigned long long>(h));
+  return buf;
+}
+
+fs::path WithSuffix(const fs::path& metadata, const std::string& suffix) {
+  std::string name = metadata.filename().string();
+  for (const char* ext : {".yml.gz", ".yaml.gz", ".yml", ".yaml"}) {
+    const std::string e(ext);
+    if (name.size() > e.size() && name.compare(name.size() - e.size(), e.size(), e) == 0) {
+      name.resize(name.size() - e.size());
+      break;
+    }
+  }
+  return metadata.parent_path() / (name + suffix);
+}
+
+}  // namespace
+
+fs::path BackgroundModel::MeanImagePath(const fs::path& path) { return WithSuffix(path, ".mean.tiff"); }
+fs::path BackgroundModel::VarianceImagePath(const fs::path& path) {
+  return WithSuffix(path, ".variance.tiff");
+}
+
 void BackgroundModel::Save(const fs::path& path) const {
   CV_Assert(!Empty());
+  const cv::Mat mean = mean_.isContinuous() ? mean_ : mean_.clone();
+  const cv::Mat variance = variance_.isContinuous() ? variance_ : variance_.clone();
+  auto write_image = [](const fs::path& target, const cv::Mat& image) {
+    WriteFileAtomically(target, [&](const fs::path& tmp) {
+      // LZW (5), lossless: OpenCV's default for 3-channel float TIFF is lossy SGILOG.
+      if (!cv::imwrite(tmp.string(), image, {cv::IMWRITE_TIFF_COMPRESSION, 5}))
+        throw std::runtime_error("cannot write " + tmp.string());
+    });
+  };
+  // Images first, metadata (with their checksums) last: a reader trusts only a complete set.
+  write_image(MeanImagePath(path), mean);
+  write_image(VarianceImagePath(path), variance);
   WriteFileAtomically(path, [&](const fs::path& tmp) {
-    cv::FileStorage out(tmp.string(), cv::FileStorage::WRITE | cv::FileStorage::BASE64);
+    cv::FileStorage out(tmp.string(), cv::FileStorage::WRITE);
     if (!out.isOpened()) throw std::runtime_error("cannot write " + tmp.string());
     out << "format" << kFormatName << "version" << kFormatVersion;
     out << "camera" << source_.camera_name << "image_width" << mean_.cols << "image_height"
@@ -192,7 +243,9 @@ void BackgroundModel::Save(const fs::path& path) const {
         << source_.first_frame << "last_frame" << source_.last_frame << "frame_stride"
         << source_.frame_stride << "frames_used" << frames_used_ << "variance_floor"
         << variance_floor_ << "colour_units" << "8-bit BGR levels";
-    out << "mean" << mean_ << "variance" << variance_;
+    out << "mean_file" << MeanImagePath(path).filename().string() << "mean_checksum" << Checksum(mean);
+    out << "variance_file" << VarianceImagePath(path).filename().string() << "variance_checksum"
+        << Checksum(variance);
     out.release();
   });
 }
@@ -219,7 +272,7 @@ BackgroundModel BackgroundModel::Load(const fs::path& path, const std::string& e
   BackgroundModelSource source;
   int width = 0, height = 0, frames_used = 0;
   double floor = 0;
-  cv::Mat mean, variance;
+  std::string mean_file, variance_file, mean_sum, variance_sum;
   try {
     in["camera"] >> source.camera_name;
     in["image_width"] >> width;
@@ -230,26 +283,39 @@ BackgroundModel BackgroundModel::Load(const fs::path& path, const std::string& e
     in["frame_stride"] >> source.frame_stride;
     in["frames_used"] >> frames_used;
     in["variance_floor"] >> floor;
-    in["mean"] >> mean;
-    in["variance"] >> variance;
+    in["mean_file"] >> mean_file;
+    in["mean_checksum"] >> mean_sum;
+    in["variance_file"] >> variance_file;
+    in["variance_checksum"] >> variance_sum;
   } catch (const cv::Exception& e) {
     throw InputError(where + ": malformed (" + e.msg + ")");
   }
-  if (mean.type() != CV_32FC3 || variance.type() != CV_32FC3 || mean.cols != width ||
-      mean.rows != height || variance.size() != mean.size() || !(floor > 0))
-    throw InputError(where + ": malformed: 'mean' and 'variance' must be " +
-                     std::to_string(width) + "x" + std::to_string(height) +
-                     " CV_32FC3 matrices and 'variance_floor' > 0");
-  if (!cv::checkRange(mean) || !cv::checkRange(variance))
-    throw InputError(where + ": malformed: non-finite mean or variance");
   if (!expected_camera.empty() && source.camera_name != expected_camera)
     throw InputError(where + ": learned for camera '" + source.camera_name + "', expected '" +
                      expected_camera + "'");
-  if (expected_size.area() > 0 && mean.size() != expected_size)
+  if (expected_size.area() > 0 && cv::Size(width, height) != expected_size)
     throw InputError(where + ": image size " + std::to_string(width) + "x" +
                      std::to_string(height) + " but camera '" + expected_camera + "' is " +
                      std::to_string(expected_size.width) + "x" +
                      std::to_string(expected_size.height));
+  if (mean_file.empty() || variance_file.empty() || !(floor > 0))
+    throw InputError(where + ": malformed: needs mean_file, variance_file and variance_floor > 0");
+  auto read_image = [&](const std::string& name, const std::string& checksum, const char* what) {
+    const fs::path file = path.parent_path() / name;
+    cv::Mat image = fs::exists(file) ? cv::imread(file.string(), cv::IMREAD_UNCHANGED) : cv::Mat();
+    if (image.empty()) throw InputError(where + ": " + what + " image " + file.string() + " missing or unreadable");
+    if (image.type() != CV_32FC3 || image.cols != width || image.rows != height)
+      throw InputError(where + ": " + what + " image " + file.string() + " must be " +
+                       std::to_string(width) + "x" + std::to_string(height) + " 32-bit float BGR");
+    if (Checksum(image) != checksum)
+      throw InputError(where + ": " + what + " image " + file.string() +
+                       " does not match the metadata (checksum): a stale or torn model");
+    return image;
+  };
+  cv::Mat mean = read_image(mean_file, mean_sum, "mean");
+  cv::Mat variance = read_image(variance_file, variance_sum, "variance");
+  if (!cv::checkRange(mean) || !cv::checkRange(variance))
+    throw InputError(where + ": malformed: non-finite mean or variance");
   return BackgroundModel(source, mean, variance, frames_used, floor);
 }
 

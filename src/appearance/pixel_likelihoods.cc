@@ -27,14 +27,22 @@ bool PixelLikelihoodOptions::Check(std::string* error) const {
 
 cv::Mat BackgroundLogLikelihood(const cv::Mat& bgr, const BackgroundModel& background,
                                 const cv::Vec3f& gain_bgr, const PixelLikelihoodOptions& options,
-                                double max_log_foreground) {
+                                double max_log_foreground, const cv::Mat& max_log_foreground_map) {
   std::string error;
   if (!options.Check(&error)) throw std::invalid_argument(error);
-  cv::Mat log_gauss = background.LogLikelihood(
-      bgr, gain_bgr, options.background_neighborhood_radius_px,
-      static_cast<float>(max_log_foreground + options.neighborhood_skip_margin));
+  const bool per_pixel = !max_log_foreground_map.empty();
+  const float margin = static_cast<float>(options.neighborhood_skip_margin);
+  const float accept = per_pixel ? margin : static_cast<float>(max_log_foreground) + margin;
+  cv::Mat log_gauss = background.LogLikelihood(bgr, gain_bgr, options.background_neighborhood_radius_px,
+                                               accept, max_log_foreground_map);
   if (!options.shadow.enabled) return log_gauss;
-  const cv::Mat log_shadow = ShadowLogLikelihood(bgr, background, gain_bgr, options.shadow);
+  // Where the Gaussian alone beats every foreground model by the margin, adding the shadow term
+  // cannot change the evidence: skipped (same rule as the window search).
+  const float skip_at = accept - static_cast<float>(std::log1p(-options.shadow.prior));
+  const cv::Mat log_shadow =
+      per_pixel ? ShadowLogLikelihood(bgr, background, gain_bgr, options.shadow,
+                                      log_gauss - max_log_foreground_map, skip_at)
+                : ShadowLogLikelihood(bgr, background, gain_bgr, options.shadow, log_gauss, skip_at);
   // L_∅ = (1 - p_s) L_gauss + p_s L_sh, by log-sum-exp.
   const float log_keep = static_cast<float>(std::log1p(-options.shadow.prior));
   const float log_ps = static_cast<float>(std::log(options.shadow.prior));
@@ -43,8 +51,8 @@ cv::Mat BackgroundLogLikelihood(const cv::Mat& bgr, const BackgroundModel& backg
       float* g = log_gauss.ptr<float>(y);
       const float* sh = log_shadow.ptr<float>(y);
       for (int x = 0; x < bgr.cols; ++x) {
-        const float a = log_keep + g[x], b = log_ps + sh[x];
-        g[x] = a > b ? a + std::log1p(std::exp(b - a)) : b + std::log1p(std::exp(a - b));
+        const float a = log_keep + g[x], b = log_ps + sh[x];  // b may be -inf (skipped)
+        g[x] = a >= b ? a + std::log1p(std::exp(b - a)) : b + std::log1p(std::exp(a - b));
       }
     }
   });
@@ -59,15 +67,17 @@ PixelLikelihoods ComputePixelLikelihoods(const cv::Mat& bgr, const BackgroundMod
   PixelLikelihoods out;
   out.compensation = EstimateColorCompensation(bgr, background, options.compensation);
   // L_∅(I) = N(I; g ⊙ μ_B, Σ_B) (method "Inputs", with the gain of color_compensation.h).
-  double max_log_foreground = out.log_uniform;
+  out.log_objects.reserve(objects.size());
+  cv::Mat max_log_foreground;  // max(log L_U, log L_k) per pixel, only with object models
   for (const ColorGmm* gmm : objects) {
     if (gmm == nullptr) throw std::invalid_argument("ComputePixelLikelihoods: null object model");
-    max_log_foreground = std::max(max_log_foreground, gmm->LogDensityUpperBound());
+    out.log_objects.push_back(gmm->LogLikelihood(bgr));  // L_k(I) = C_i^k(I)
+    max_log_foreground = max_log_foreground.empty()
+                             ? cv::max(out.log_objects.back(), out.log_uniform)
+                             : cv::max(max_log_foreground, out.log_objects.back());
   }
-  out.log_background =
-      BackgroundLogLikelihood(bgr, background, out.compensation.gain_bgr, options, max_log_foreground);
-  out.log_objects.reserve(objects.size());
-  for (const ColorGmm* gmm : objects) out.log_objects.push_back(gmm->LogLikelihood(bgr));  // L_k = C_i^k
+  out.log_background = BackgroundLogLikelihood(bgr, background, out.compensation.gain_bgr, options,
+                                               out.log_uniform, max_log_foreground);
 
   return out;
 }

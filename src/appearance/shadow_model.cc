@@ -29,15 +29,17 @@ bool ShadowModelOptions::Check(std::string* error) const {
 }
 
 cv::Mat ShadowLogLikelihood(const cv::Mat& bgr, const BackgroundModel& background,
-                            const cv::Vec3f& gain_bgr, const ShadowModelOptions& options) {
+                            const cv::Vec3f& gain_bgr, const ShadowModelOptions& options,
+                            const cv::Mat& skip_map, float skip_at_least) {
   if (bgr.type() != CV_8UC3 || bgr.size() != background.Size())
     throw InputError("shadow model of camera '" + background.Source().camera_name +
                      "': frame must be 8-bit BGR of the model's size");
+  CV_Assert(skip_map.empty() || (skip_map.type() == CV_32FC1 && skip_map.size() == bgr.size()));
   const float a0 = static_cast<float>(options.min_attenuation);
   const float a1 = static_cast<float>(options.max_attenuation);
   const float s2 = static_cast<float>(options.extra_sigma * options.extra_sigma);
-  const float log_sqrt_2pi_over_range =
-      static_cast<float>(0.5 * std::log(2 * M_PI) - std::log(options.max_attenuation - options.min_attenuation));
+  // min(1, √(2π) σ_α / Δα) = 1 / √max(1, fisher Δα² / 2π), fisher = 1 / σ_α².
+  const float range_factor = static_cast<float>(std::pow(options.max_attenuation - options.min_attenuation, 2) / (2 * M_PI));
   constexpr float kLog2Pi = 1.8378770664f;
   const cv::Mat& mean = background.Mean();
   const cv::Mat& var = background.Variance();
@@ -48,7 +50,12 @@ cv::Mat ShadowLogLikelihood(const cv::Mat& bgr, const BackgroundModel& backgroun
       const cv::Vec3f* mu = mean.ptr<cv::Vec3f>(y);
       const cv::Vec3f* v = var.ptr<cv::Vec3f>(y);
       float* dst = out.ptr<float>(y);
+      const float* skip = skip_map.empty() ? nullptr : skip_map.ptr<float>(y);
       for (int x = 0; x < bgr.cols; ++x) {
+        if (skip != nullptr && skip[x] >= skip_at_least) {
+          dst[x] = -INFINITY;
+          continue;
+        }
         float m[3], num = 0, den = 0;
         for (int c = 0; c < 3; ++c) {
           m[c] = gain_bgr[c] * mu[x][c];
@@ -58,17 +65,16 @@ cv::Mat ShadowLogLikelihood(const cv::Mat& bgr, const BackgroundModel& backgroun
           den += w * m[c] * m[c];
         }
         const float alpha = den > 0 ? std::clamp(num / den, a0, a1) : a0;
-        float maha = 0, log_det = 0, fisher = 0;  // at α*: Σ* = α*² Σ + s² 1
+        float maha = 0, det = 1, fisher = 0;  // at α*: Σ* = α*² Σ + s² 1
         for (int c = 0; c < 3; ++c) {
           const float vs = alpha * alpha * v[x][c] + s2;
           const float d = src[x][c] - alpha * m[c];
           maha += d * d / vs;
-          log_det += std::log(vs);
+          det *= vs;
           fisher += m[c] * m[c] / vs;
         }
-        // log N(I; α* m, Σ*) + log min(1, √(2π) σ_α / Δα), σ_α = fisher^-1/2.
-        const float occam = std::min(0.0f, log_sqrt_2pi_over_range - 0.5f * std::log(std::max(fisher, 1e-12f)));
-        dst[x] = -0.5f * (3 * kLog2Pi + log_det + maha) + occam;
+        // log N(I; α* m, Σ*) + log min(1, √(2π) σ_α / Δα), with one log per pixel.
+        dst[x] = -0.5f * (3 * kLog2Pi + maha + std::log(det * std::max(1.0f, fisher * range_factor)));
       }
     }
   });

@@ -2,6 +2,7 @@
 #include "obscura/core/camera.h"
 
 #include <Eigen/LU>
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -19,10 +20,47 @@ Eigen::Vector2d Camera::Distort(const Eigen::Vector2d& n) const {
   return {xd, yd};
 }
 
+namespace {
+
+/// Central-difference Jacobian of Camera::Distort at n.
+Eigen::Matrix2d DistortJacobian(const Camera& cam, const Eigen::Vector2d& n) {
+  const double h = 1e-7;
+  Eigen::Matrix2d J;
+  J.col(0) = (cam.Distort(n + Eigen::Vector2d(h, 0)) - cam.Distort(n - Eigen::Vector2d(h, 0))) / (2 * h);
+  J.col(1) = (cam.Distort(n + Eigen::Vector2d(0, h)) - cam.Distort(n - Eigen::Vector2d(0, h))) / (2 * h);
+  return J;
+}
+
+/// Newton steps on Distort(n) = nd that only accept steps which reduce the residual and stay on
+/// the orientation-preserving sheet (det J > 0). Returns the best point found.
+Eigen::Vector2d PolishUndistort(const Camera& cam, const Eigen::Vector2d& nd, Eigen::Vector2d n, int iterations) {
+  double r = (cam.Distort(n) - nd).norm();
+  for (int it = 0; it < iterations && r > 1e-15; ++it) {
+    const Eigen::Matrix2d J = DistortJacobian(cam, n);
+    if (!(J.determinant() > 1e-12)) break;
+    const Eigen::Vector2d step = J.inverse() * (cam.Distort(n) - nd);
+    bool improved = false;
+    for (double damping = 1.0; damping > 1e-4; damping *= 0.5) {
+      const Eigen::Vector2d candidate = n - damping * step;
+      const double rc = (cam.Distort(candidate) - nd).norm();
+      if (candidate.allFinite() && rc < r && DistortJacobian(cam, candidate).determinant() > 0) {
+        n = candidate;
+        r = rc;
+        improved = true;
+        break;
+      }
+    }
+    if (!improved) break;
+  }
+  return n;
+}
+
+}  // namespace
+
 Eigen::Vector2d Camera::Undistort(const Eigen::Vector2d& nd) const {
   if (!HasDistortion()) return nd;
-  // Fixed-point iteration as in cv::undistortPoints, followed by Newton polishing with a
-  // numerical Jacobian so that Distort(Undistort(p)) == p to ~1e-12 within the image.
+  // Fast path: fixed-point iteration as in cv::undistortPoints, then Newton polishing, so that
+  // Distort(Undistort(p)) == p to ~1e-12 within the image.
   Eigen::Vector2d n = nd;
   const double k1 = dist[0], k2 = dist[1], p1 = dist[2], p2 = dist[3], k3 = dist[4];
   for (int it = 0; it < 20; ++it) {
@@ -34,17 +72,42 @@ Eigen::Vector2d Camera::Undistort(const Eigen::Vector2d& nd) const {
     if (std::abs(radial) < 1e-12) break;
     n = {(nd.x() - dx) / radial, (nd.y() - dy) / radial};
   }
-  for (int it = 0; it < 5; ++it) {
-    const Eigen::Vector2d r = Distort(n) - nd;
-    if (r.norm() < 1e-14) break;
-    const double h = 1e-7;
-    Eigen::Matrix2d J;
-    J.col(0) = (Distort(n + Eigen::Vector2d(h, 0)) - Distort(n - Eigen::Vector2d(h, 0))) / (2 * h);
-    J.col(1) = (Distort(n + Eigen::Vector2d(0, h)) - Distort(n - Eigen::Vector2d(0, h))) / (2 * h);
-    if (std::abs(J.determinant()) < 1e-12) break;
-    n -= J.inverse() * r;
+  if (n.allFinite()) n = PolishUndistort(*this, nd, n, 5);
+  // Accept only a true inverse on the inner sheet of the distortion (det J > 0): beyond the fold
+  // of a strong barrel distortion (e.g. image corners of a calibration extrapolated past its
+  // data) the fixed-point iteration diverges or lands on the outer sheet.
+  if (n.allFinite() && (Distort(n) - nd).norm() < 1e-12 && DistortJacobian(*this, n).determinant() > 0) return n;
+
+  // Safeguarded path: march outwards from the centre along nd's direction while the distortion
+  // still grows, bracket the crossing of |nd| (or stop at the fold, the closest reachable point),
+  // bisect, then polish in 2D with residual-decreasing steps.
+  const double target = nd.norm();
+  if (target == 0.0) return Eigen::Vector2d::Zero();
+  const Eigen::Vector2d dir = nd / target;
+  auto reach = [&](double s) { return Distort(s * dir).dot(dir); };
+  const double h = 1e-3 * std::max(target, 1e-6);
+  double lo = 0.0, hi = 0.0, g_prev = 0.0;
+  bool crossed = false;
+  for (int k = 1; k <= 100000; ++k) {
+    const double s = k * h, g = reach(s);
+    if (!std::isfinite(g) || g <= g_prev) break;  // the fold: distortion stops growing
+    lo = (k - 1) * h;
+    hi = s;
+    g_prev = g;
+    if (g >= target) {
+      crossed = true;
+      break;
+    }
   }
-  return n;
+  double s = hi;
+  if (crossed) {
+    for (int it = 0; it < 60; ++it) {
+      const double mid = 0.5 * (lo + hi);
+      (reach(mid) < target ? lo : hi) = mid;
+    }
+    s = 0.5 * (lo + hi);
+  }
+  return PolishUndistort(*this, nd, s * dir, 20);
 }
 
 bool Camera::ProjectFromCamera(const Eigen::Vector3d& p, Eigen::Vector2d* pixel) const {

@@ -6,6 +6,7 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
+#include <algorithm>
 #include <cmath>
 
 namespace obscura::multiobject {
@@ -16,6 +17,8 @@ bool SoftPriorOptions::Check(std::string* error) const {
     return false;
   };
   if (!(p_dynamic > 0 && p_dynamic < 1)) return fail("prior.p_dynamic must be in (0, 1)");
+  if (!(p_dynamic_inside >= p_dynamic && p_dynamic_inside < 1))
+    return fail("prior.p_dynamic_inside must be in [p_dynamic, 1)");
   if (!(radius_m >= 0)) return fail("prior.radius_m must be >= 0");
   if (!(sigma_m > 0)) return fail("prior.sigma_m must be > 0");
   if (!(floor_weight > 0 && peak_weight >= floor_weight))
@@ -25,11 +28,13 @@ bool SoftPriorOptions::Check(std::string* error) const {
   return true;
 }
 
+double CylinderProfile(double d, const SoftPriorOptions& o) {
+  return d <= o.radius_m ? 1.0
+                         : std::exp(-(d - o.radius_m) * (d - o.radius_m) / (2.0 * o.sigma_m * o.sigma_m));
+}
+
 double CylinderWeight(double d, const SoftPriorOptions& o) {
-  const double g = d <= o.radius_m ? 1.0
-                                   : std::exp(-(d - o.radius_m) * (d - o.radius_m) /
-                                              (2.0 * o.sigma_m * o.sigma_m));
-  return o.floor_weight + (o.peak_weight - o.floor_weight) * g;
+  return o.floor_weight + (o.peak_weight - o.floor_weight) * CylinderProfile(d, o);
 }
 
 LabelDistributions ComputeLabelPriors(const ActiveVoxels& active,
@@ -44,19 +49,23 @@ LabelDistributions ComputeLabelPriors(const ActiveVoxels& active,
                       std::vector<double> w(L);
                       for (size_t v = r.begin(); v != r.end(); ++v) {
                         const Eigen::Vector2d xy = active.Center(v).head<2>();
-                        double sum = 0;
+                        double sum = 0, g_max = 0;
                         for (int k = 0; k < m; ++k) {
-                          w[k + 1] = objects[k].localized
-                                         ? CylinderWeight((xy - objects[k].xy_m).norm(), o)
-                                         : o.unlocalized_weight;
+                          if (objects[k].localized) {
+                            const double g = CylinderProfile((xy - objects[k].xy_m).norm(), o);
+                            g_max = std::max(g_max, g);
+                            w[k + 1] = o.floor_weight + (o.peak_weight - o.floor_weight) * g;
+                          } else {
+                            w[k + 1] = o.unlocalized_weight;
+                          }
                           sum += w[k + 1];
                         }
+                        const double p_dyn = o.p_dynamic + (o.p_dynamic_inside - o.p_dynamic) * g_max;
                         w[L - 1] = o.unknown_weight;
                         sum += w[L - 1];
                         float* row = prior.Row(v);
-                        row[0] = static_cast<float>(1.0 - o.p_dynamic);
-                        for (int l = 1; l < L; ++l)
-                          row[l] = static_cast<float>(o.p_dynamic * w[l] / sum);
+                        row[0] = static_cast<float>(1.0 - p_dyn);
+                        for (int l = 1; l < L; ++l) row[l] = static_cast<float>(p_dyn * w[l] / sum);
                       }
                     });
   return prior;

@@ -353,12 +353,13 @@ ReconstructSummary RunReconstruction(const Scene& scene, const ReconstructOption
     nlohmann::json per_frame = nlohmann::json::array();
     std::vector<std::vector<double>> by_view(n_views);
     for (const auto& rec : rr.reprojection) {
-      nlohmann::json iou;
+      nlohmann::json iou, coverage;
       for (size_t v = 0; v < n_views; ++v) {
         iou[scene.cameras[v].name] = rec.iou_per_view[v];
+        coverage[scene.cameras[v].name] = rec.coverage_per_view[v];
         by_view[v].push_back(rec.iou_per_view[v]);
       }
-      per_frame.push_back({{"frame", rec.frame}, {"iou", iou}});
+      per_frame.push_back({{"frame", rec.frame}, {"iou", iou}, {"coverage", coverage}});
     }
     reprojection_json["frames"] = per_frame;
     nlohmann::json mean = nlohmann::json::object();

@@ -47,6 +47,7 @@ ReportResult WriteReport(const fs::path& report_dir, const std::vector<Camera>& 
     for (size_t v = 0; v < cameras.size(); ++v) {
       const double iou = MaskIoU(reprojected[v], f.reference[v]);
       rec.iou_per_view.push_back(iou);
+      rec.coverage_per_view.push_back(MaskCoverage(reprojected[v], f.reference[v]));
       ContactSheetCell cell;
       cell.image_bgr = f.images[v];
       cell.silhouette = reprojected[v];

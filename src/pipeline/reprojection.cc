@@ -76,6 +76,15 @@ std::vector<cv::Mat> ReprojectOccupancy(const openvdb::FloatGrid& grid, float th
   return out;
 }
 
+double MaskCoverage(const cv::Mat& covered, const cv::Mat& reference) {
+  CV_Assert(covered.type() == CV_8UC1 && reference.type() == CV_8UC1 && covered.size() == reference.size());
+  const cv::Mat ref = reference >= 128;
+  const int total = cv::countNonZero(ref);
+  if (total == 0) return 1.0;
+  const cv::Mat both = (covered >= 128) & ref;
+  return static_cast<double>(cv::countNonZero(both)) / total;
+}
+
 double MaskIoU(const cv::Mat& a, const cv::Mat& b) {
   CV_Assert(a.type() == CV_8UC1 && b.type() == CV_8UC1 && a.size() == b.size());
   long inter = 0, uni = 0;

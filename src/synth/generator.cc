@@ -9,6 +9,7 @@
 #include <Eigen/Geometry>
 #include <atomic>
 #include <chrono>
+#include <memory>
 #include <cmath>
 #include <mutex>
 #include <nlohmann/json.hpp>
@@ -242,8 +243,13 @@ SynthSummary GenerateDataset(const SynthSpec& spec_in, const fs::path& out_dir, 
   const int n_cams = static_cast<int>(cameras.size());
   int n_appearance_objects = 0;
   for (const auto& p : spec.people) n_appearance_objects += (!p.distractor && spec.appearance_frames > 0);
-  ProgressBar progress("synth " + spec.name,
-                       static_cast<long>(n_cams) * (spec.frames + 1 + n_appearance_objects * spec.appearance_frames));
+  std::unique_ptr<ProgressBar> progress_bar;
+  if (opt.progress)
+    progress_bar = std::make_unique<ProgressBar>(
+        "synth " + spec.name, static_cast<long>(n_cams) * (spec.frames + 1 + n_appearance_objects * spec.appearance_frames));
+  auto tick = [&](long n) {
+    if (progress_bar) progress_bar->Tick(n);
+  };
   std::atomic<std::uint64_t> total_rays{static_rays};
   std::atomic<std::int64_t> images{0};
   auto noise_seed = [&](std::uint32_t stream, int index, int cam) {
@@ -277,7 +283,7 @@ SynthSummary GenerateDataset(const SynthSpec& spec_in, const fs::path& out_dir, 
         WritePng(out_dir / "background" / cameras[c].name / (Frame6(b) + ".png"), img);
         ++images;
       }
-      progress.Tick();
+      tick(1);
     });
   }
 
@@ -314,7 +320,7 @@ SynthSummary GenerateDataset(const SynthSpec& spec_in, const fs::path& out_dir, 
       images += 3;
       if (sheet) keep_thumb(row, c, img);
       if (f == spec.frames / 2) overlay[c] = MaskOverlay(img, view.visible_label, view.silhouette_label);
-      progress.Tick();
+      tick(1);
     });
     if (f == spec.frames / 2)
       for (int c = 0; c < n_cams; ++c) keep_thumb(static_cast<int>(sheet_frames.size()), c, overlay[c]);
@@ -349,7 +355,7 @@ SynthSummary GenerateDataset(const SynthSpec& spec_in, const fs::path& out_dir, 
       const int label = static_cast<int>(i) + 1;
       if (pool.empty()) {
         spdlog::warn("synth: person {} never appears; no appearance data for it", label);
-        progress.Tick(static_cast<long>(n_cams) * spec.appearance_frames);
+        tick(static_cast<long>(n_cams) * spec.appearance_frames);
         continue;
       }
       appearance_labels.push_back(label);
@@ -367,13 +373,13 @@ SynthSummary GenerateDataset(const SynthSpec& spec_in, const fs::path& out_dir, 
           cv::Mat mask = (view.visible_label == label);  // 255 inside, 0 outside
           WritePng(dir / (Frame6(f) + ".mask.png"), mask);
           images += 2;
-          progress.Tick();
+          tick(1);
         });
       }
     }
   }
   const double render_wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_render).count();
-  progress.Finish();
+  if (progress_bar) progress_bar->Finish();
 
   // ---- Static ground truth. ----
   std::vector<std::vector<Primitive>> occluder_parts;

@@ -105,7 +105,7 @@ PersonPose PoseAt(const PersonSpec& p, double height_m, double t) {
   add(pelvis + 0.49 * s * up + 0.16 * s * left, pelvis + 0.49 * s * up - 0.16 * s * left, 0.065 * s, BodyPart::kShoulders);
   add(pelvis + 0.50 * s * up, pelvis + 0.62 * s * up, 0.05 * s, BodyPart::kNeck);
   const Eigen::Vector3d head = pelvis + 0.70 * s * up;
-  add(head, head, 0.105 * s, BodyPart::kHead);
+  add(head, head, 0.10 * s, BodyPart::kHead);  // top at 0.95 + 0.70 + 0.10 = 1.75 (standing)
   const double arm_amp = standing ? 0.0 : 0.35;
   for (int i = 0; i < 2; ++i) {
     const double side = i == 0 ? 1.0 : -1.0;

@@ -52,14 +52,28 @@ class HullEvaluator {
         logit_min_stored_(Logit(options.p_min_stored)) {}
 
   /// Bounds of logit p over the voxels of `box` (eq. 24 with per-view min / max of the evidence
-  /// over the box's footprint) and the resulting decision; *tile_value for kTile.
-  Decision Classify(const Box& box, float* tile_value) const {
+  /// over the box's footprint) and the resulting decision; *tile_value for kTile. view_lo / view_hi
+  /// receive the per-view bounds. With the bounds of an enclosing cell (parent_lo / parent_hi), a
+  /// view that was uniform over the parent is uniform over the box with the same value (no
+  /// projection), and the others are intersected with the parent's (both bound the same voxels).
+  Decision Classify(const Box& box, const double* parent_lo, const double* parent_hi, double* view_lo,
+                    double* view_hi, float* tile_value, double* tile_p_lo = nullptr, double* tile_p_hi = nullptr) const {
     double lo = logit_prior_, hi = logit_prior_;
-    for (const ProjectedView& view : views_) {
+    for (size_t v = 0; v < views_.size(); ++v) {
       double vlo, vhi;
-      view.CellBounds(box.lo, box.hi, &vlo, &vhi);
+      if (parent_lo && parent_lo[v] == parent_hi[v]) {
+        vlo = vhi = parent_lo[v];
+      } else {
+        views_[v].CellBounds(box.lo, box.hi, &vlo, &vhi);
+        if (parent_lo) {
+          vlo = std::max(vlo, parent_lo[v]);
+          vhi = std::min(vhi, parent_hi[v]);
+        }
+      }
       lo += vlo;
       hi += vhi;
+      view_lo[v] = vlo;
+      view_hi[v] = vhi;
     }
     lo -= kBoundMargin;
     hi += kBoundMargin;
@@ -69,17 +83,32 @@ class HullEvaluator {
     if (p_lo >= options_.p_uncertain_high || p_hi <= options_.p_uncertain_low ||
         p_hi - p_lo <= 2.0 * options_.max_tile_error_p) {
       *tile_value = static_cast<float>(0.5 * (p_lo + p_hi));
+      if (tile_p_lo) {
+        *tile_p_lo = p_lo;
+        *tile_p_hi = p_hi;
+      }
       return Decision::kTile;
     }
     return Decision::kSplit;
   }
 
   /// Exact eq. (24) at every voxel centre of `box` (inside one leaf): acc[LeafOffset] = logit p.
-  void EvaluateExact(const Box& box, double* acc) const {
+  /// With per-view bounds of this box (from Classify), a view whose bounds coincide (lo == hi: a
+  /// uniform footprint, or not seen at all) gives every voxel that same value and is added as a
+  /// constant without projecting; only views whose footprint straddles an evidence change are
+  /// projected per voxel. Without bounds (dense oracle) every view is projected.
+  void EvaluateExact(const Box& box, double* acc, const double* view_lo = nullptr,
+                     const double* view_hi = nullptr) const {
+    double base = logit_prior_;
+    if (view_lo)
+      for (size_t v = 0; v < views_.size(); ++v)
+        if (view_lo[v] == view_hi[v]) base += view_lo[v];
     for (int i = box.lo.x(); i <= box.hi.x(); ++i)
       for (int j = box.lo.y(); j <= box.hi.y(); ++j)
-        for (int k = box.lo.z(); k <= box.hi.z(); ++k) acc[LeafOffset(i, j, k)] = logit_prior_;
-    for (const ProjectedView& view : views_) {
+        for (int k = box.lo.z(); k <= box.hi.z(); ++k) acc[LeafOffset(i, j, k)] = base;
+    for (size_t v = 0; v < views_.size(); ++v) {
+      if (view_lo && view_lo[v] == view_hi[v]) continue;
+      const ProjectedView& view = views_[v];
       const Eigen::Vector3d& a2 = view.a2();
       for (int i = box.lo.x(); i <= box.hi.x(); ++i) {
         for (int j = box.lo.y(); j <= box.hi.y(); ++j) {
@@ -93,6 +122,8 @@ class HullEvaluator {
       }
     }
   }
+
+  size_t view_count() const { return views_.size(); }
 
   double logit_prior() const { return logit_prior_; }
 
@@ -122,42 +153,62 @@ class SparseBuilder {
       : eval_(eval), volume_(volume), options_(options), top_level_(top_level) {}
 
   /// Refines one leaf-aligned 8^3 cell (clipped to the volume), starting at cell size
-  /// min(2^top_level, 8).
-  void RefineLeaf(const Eigen::Vector3i& origin, LeafResult* out, LevelCounts* counts) const {
+  /// min(2^top_level, 8). parent_lo / parent_hi: per-view bounds of the enclosing coarser cell, or
+  /// null.
+  void RefineLeaf(const Eigen::Vector3i& origin, const double* parent_lo, const double* parent_hi, LeafResult* out,
+                  LevelCounts* counts) const {
     const Box leaf_box = Intersect({origin, origin + Eigen::Vector3i::Constant(kLeafDim - 1)}, volume_);
     if (leaf_box.Empty()) return;
     const int start = std::min(top_level_, 3);
+    const size_t n = eval_.view_count();
     double acc[512];
+    // Per-view bounds of the cell being refined at each level (2 arrays of n per level <= 3).
+    std::vector<double> bounds(8 * n);
+    auto lo_of = [&](int level) { return bounds.data() + 2 * n * level; };
+    auto hi_of = [&](int level) { return bounds.data() + 2 * n * level + n; };
     auto leaf_of = [&]() -> LeafT* {
       if (!out->leaf) out->leaf = std::make_unique<LeafT>(openvdb::Coord(origin.x(), origin.y(), origin.z()), 0.0f, false);
       return out->leaf.get();
     };
-    auto store_exact = [&](const Box& b) {
-      eval_.EvaluateExact(b, acc);
+    // Range of the exact posteriors of the leaf's stored voxels (tiles contribute their interval).
+    double leaf_p_lo = 1.0, leaf_p_hi = 0.0;
+    auto store_exact = [&](const Box& b, const double* lo, const double* hi) {
+      eval_.EvaluateExact(b, acc, lo, hi);
       counts->count[0] += b.Voxels();
       for (int i = b.lo.x(); i <= b.hi.x(); ++i)
         for (int j = b.lo.y(); j <= b.hi.y(); ++j)
           for (int k = b.lo.z(); k <= b.hi.z(); ++k) {
             const int off = LeafOffset(i, j, k);
             const double p = Sigmoid(acc[off]);  // eq. (24): p = sigmoid(logit prior + Σ_i E_i)
-            if (p >= options_.p_min_stored) leaf_of()->setValueOn(off, static_cast<float>(p));
+            if (p >= options_.p_min_stored) {
+              leaf_of()->setValueOn(off, static_cast<float>(p));
+              leaf_p_lo = std::min(leaf_p_lo, p);
+              leaf_p_hi = std::max(leaf_p_hi, p);
+            }
           }
     };
-    auto fill = [&](const Box& b, float value) {
+    auto fill = [&](const Box& b, float value, double p_lo, double p_hi) {
+      leaf_p_lo = std::min(leaf_p_lo, p_lo);
+      leaf_p_hi = std::max(leaf_p_hi, p_hi);
       LeafT* leaf = leaf_of();
       for (int i = b.lo.x(); i <= b.hi.x(); ++i)
         for (int j = b.lo.y(); j <= b.hi.y(); ++j)
           for (int k = b.lo.z(); k <= b.hi.z(); ++k) leaf->setValueOn(LeafOffset(i, j, k), value);
     };
-    // Depth-first refinement inside the leaf.
-    std::function<void(const Box&, int)> refine = [&](const Box& cell, int level) {
+    // Depth-first refinement inside the leaf; plo / phi are the enclosing cell's per-view bounds.
+    std::function<void(const Box&, int, const double*, const double*)> refine = [&](const Box& cell, int level,
+                                                                                  const double* plo,
+                                                                                  const double* phi) {
       if ((1 << level) < kMinBoundedCell) {
-        store_exact(cell);
+        store_exact(cell, plo, phi);
         return;
       }
       ++counts->count[level];
       float value;
-      const Decision d = eval_.Classify(cell, &value);
+      double p_lo = 0, p_hi = 0;
+      double* lo = lo_of(level);
+      double* hi = hi_of(level);
+      const Decision d = eval_.Classify(cell, plo, phi, lo, hi, &value, &p_lo, &p_hi);
       if (d == Decision::kEmpty) return;
       if (d == Decision::kTile) {
         if (level == 3) {
@@ -165,12 +216,12 @@ class SparseBuilder {
           out->tile_value = value;
           out->tile_box = cell;
         } else {
-          fill(cell, value);
+          fill(cell, value, p_lo, p_hi);
         }
         return;
       }
       if ((1 << level) == kMinBoundedCell) {
-        store_exact(cell);
+        store_exact(cell, lo, hi);
         return;
       }
       const int half = 1 << (level - 1);
@@ -178,7 +229,7 @@ class SparseBuilder {
       for (int c = 0; c < 8; ++c) {
         const Eigen::Vector3i o = base + Eigen::Vector3i((c & 1) ? half : 0, (c & 2) ? half : 0, (c & 4) ? half : 0);
         const Box child = Intersect({o, o + Eigen::Vector3i::Constant(half - 1)}, cell);
-        if (!child.Empty()) refine(child, level - 1);
+        if (!child.Empty()) refine(child, level - 1, lo, hi);
       }
     };
     const int size = 1 << start;
@@ -187,9 +238,18 @@ class SparseBuilder {
         for (int k = 0; k < kLeafDim; k += size) {
           const Eigen::Vector3i o = origin + Eigen::Vector3i(i, j, k);
           const Box cell = Intersect({o, o + Eigen::Vector3i::Constant(size - 1)}, leaf_box);
-          if (!cell.Empty()) refine(cell, start);
+          if (!cell.Empty()) refine(cell, start, parent_lo, parent_hi);
         }
     if (out->leaf && out->leaf->isEmpty()) out->leaf.reset();
+    // A full leaf whose exact posteriors lie in a narrow interval that does not straddle 0.5
+    // becomes a tile like any coarse cell (same rule, same error bound).
+    if (out->leaf && out->leaf->isValueMaskOn() && (leaf_p_lo >= 0.5 || leaf_p_hi < 0.5) &&
+        leaf_p_hi - leaf_p_lo <= 2.0 * options_.max_tile_error_p) {
+      out->leaf.reset();
+      out->tile = true;
+      out->tile_value = static_cast<float>(0.5 * (leaf_p_lo + leaf_p_hi));
+      out->tile_box = leaf_box;
+    }
   }
 
   static Eigen::Vector3i AlignedOrigin(const Eigen::Vector3i& p, int size) {
@@ -271,9 +331,15 @@ HullResult ComputeProbabilisticHull(const std::vector<Camera>& cameras, const st
   const auto t0 = std::chrono::steady_clock::now();
   ValidateInputs(cameras, evidence, volume, options);
 
+  // Per-view preparation (min/max pyramid, validity radius), one task per view.
+  std::vector<std::unique_ptr<ProjectedView>> prepared(cameras.size());
+  ForEachIndex(cameras.size(), options.threaded, 1, [&](size_t i) {
+    prepared[i] = std::make_unique<ProjectedView>(cameras[i], evidence[i], volume.voxel_size_m);
+  });
   std::vector<ProjectedView> views;
   views.reserve(cameras.size());
-  for (size_t i = 0; i < cameras.size(); ++i) views.emplace_back(cameras[i], evidence[i], volume.voxel_size_m);
+  for (auto& v : prepared) views.push_back(std::move(*v));
+  prepared.clear();
   const HullEvaluator eval(views, options);
 
   // Levels: cell size 2^level voxels, level 0 = finest.
@@ -315,19 +381,28 @@ HullResult ComputeProbabilisticHull(const std::vector<Camera>& cameras, const st
     totals.count[0] = evaluated;
   } else if (!vol.Empty()) {
     const SparseBuilder builder(eval, vol, options, top_level);
-    // Levels above leaf size, breadth first.
+    // Levels above leaf size, breadth first. Each cell keeps its per-view bounds (2 n doubles)
+    // for its children.
+    const size_t nv = views.size();
+    std::vector<double> parent_bounds;   // bounds of the previous level's cells
+    std::vector<int> parent_of;          // per cell: index into the previous level (-1: none)
     if (top_level > 3) {
       std::vector<Eigen::Vector3i> cells = AlignedCells(vol, 1 << top_level);
+      parent_of.assign(cells.size(), -1);
       for (int level = top_level; level > 3; --level) {
         const int size = 1 << level;
         std::vector<Decision> decisions(cells.size());
         std::vector<float> values(cells.size());
+        std::vector<double> cell_bounds(2 * nv * cells.size());
         ForEachIndex(cells.size(), options.threaded, 1, [&](size_t n) {
           const Box b = Intersect({cells[n], cells[n] + Eigen::Vector3i::Constant(size - 1)}, vol);
-          decisions[n] = eval.Classify(b, &values[n]);
+          const double* plo = parent_of[n] < 0 ? nullptr : &parent_bounds[2 * nv * parent_of[n]];
+          decisions[n] = eval.Classify(b, plo, plo ? plo + nv : nullptr, &cell_bounds[2 * nv * n],
+                                       &cell_bounds[2 * nv * n + nv], &values[n]);
         });
         totals.count[level] += static_cast<long>(cells.size());
         std::vector<Eigen::Vector3i> children;
+        std::vector<int> children_parent;
         const int half = size / 2;
         for (size_t n = 0; n < cells.size(); ++n) {
           const Box b = Intersect({cells[n], cells[n] + Eigen::Vector3i::Constant(size - 1)}, vol);
@@ -335,24 +410,29 @@ HullResult ComputeProbabilisticHull(const std::vector<Camera>& cameras, const st
           if (decisions[n] != Decision::kSplit) continue;
           for (int c = 0; c < 8; ++c) {
             const Eigen::Vector3i o = cells[n] + Eigen::Vector3i((c & 1) ? half : 0, (c & 2) ? half : 0, (c & 4) ? half : 0);
-            if (!Intersect({o, o + Eigen::Vector3i::Constant(half - 1)}, vol).Empty()) children.push_back(o);
+            if (Intersect({o, o + Eigen::Vector3i::Constant(half - 1)}, vol).Empty()) continue;
+            children.push_back(o);
+            children_parent.push_back(static_cast<int>(n));
           }
         }
         cells = std::move(children);
+        parent_of = std::move(children_parent);
+        parent_bounds = std::move(cell_bounds);
       }
       leaf_cells = std::move(cells);
     } else {
       leaf_cells = AlignedCells(vol, kLeafDim);
+      parent_of.assign(leaf_cells.size(), -1);
     }
     // Leaf-sized cells, each refined independently (results by index: thread-count independent).
     leaf_results.resize(leaf_cells.size());
     const size_t n_levels = totals.count.size();
-    std::vector<LevelCounts> per_leaf_counts;  // summed below without atomics
     std::vector<std::atomic<long>> counts(n_levels);
     for (auto& c : counts) c = 0;
     ForEachIndex(leaf_cells.size(), options.threaded, 8, [&](size_t n) {
       LevelCounts local(n_levels);
-      builder.RefineLeaf(leaf_cells[n], &leaf_results[n], &local);
+      const double* plo = parent_of[n] < 0 ? nullptr : &parent_bounds[2 * nv * parent_of[n]];
+      builder.RefineLeaf(leaf_cells[n], plo, plo ? plo + nv : nullptr, &leaf_results[n], &local);
       for (size_t l = 0; l < n_levels; ++l)
         if (local.count[l]) counts[l] += local.count[l];
     });

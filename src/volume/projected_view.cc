@@ -12,18 +12,19 @@ namespace {
 // Normalized radius^2 beyond which a distorted camera is treated as not seeing a point.
 double ValidRadius2(const Camera& camera) {
   if (!camera.HasDistortion()) return std::numeric_limits<double>::infinity();
-  // Largest undistorted radius on the image border (sampled every 4 px), plus 10% in radius.
+  // Largest undistorted radius on the image border (~128 samples per side pair), plus 10% in radius.
   double r2_border = 0;
   const int w = camera.image_width, h = camera.image_height;
   auto visit = [&](double u, double v) {
     const Eigen::Vector2d n = camera.UndistortPixel(Eigen::Vector2d(u, v));
     r2_border = std::max(r2_border, n.squaredNorm());
   };
-  for (int x = 0; x <= w; x += 4) {
+  const int step = std::max(4, (w + h) / 64);
+  for (int x = 0; x < w + step; x += step) {
     visit(std::min(x, w) - 0.5, -0.5);
     visit(std::min(x, w) - 0.5, h - 0.5);
   }
-  for (int y = 0; y <= h; y += 4) {
+  for (int y = 0; y < h + step; y += step) {
     visit(-0.5, std::min(y, h) - 0.5);
     visit(w - 0.5, std::min(y, h) - 0.5);
   }
@@ -40,6 +41,17 @@ double ValidRadius2(const Camera& camera) {
     }
   }
   return r_valid * r_valid;
+}
+
+// Bound of the second derivatives of the distortion map inside the valid disc, with a factor 2 of
+// safety: x r^2 k1 has second derivatives <= 6 |k1| r, x r^4 k2 <= 20 |k2| r^3, x r^6 k3 <= 42 |k3| r^5,
+// and the tangential terms <= 6 (|p1| + |p2|).
+double DistortionCurvature(const Camera& camera, double r2_valid) {
+  if (!camera.HasDistortion()) return 0.0;
+  const double r = std::sqrt(r2_valid);
+  const double k1 = std::abs(camera.dist[0]), k2 = std::abs(camera.dist[1]), k3 = std::abs(camera.dist[4]);
+  const double p = std::abs(camera.dist[2]) + std::abs(camera.dist[3]);
+  return 2.0 * (6.0 * k1 * r + 20.0 * k2 * r * r * r + 42.0 * k3 * std::pow(r, 5) + 6.0 * p);
 }
 
 }  // namespace
@@ -61,6 +73,7 @@ ProjectedView::ProjectedView(const Camera& camera, const cv::Mat& evidence, doub
       k3_(camera.dist[4]),
       distorted_(camera.HasDistortion()),
       r2_valid_(ValidRadius2(camera)),
+      distortion_curvature_(DistortionCurvature(camera, r2_valid_)),
       width_(camera.image_width),
       height_(camera.image_height),
       evidence_(evidence.ptr<float>(0)),
@@ -144,7 +157,13 @@ void ProjectedView::CellBounds(const Eigen::Vector3i& lo_ijk, const Eigen::Vecto
     return;
   }
   double pad = 1e-6;
-  if (distorted_) pad += 1.0 + 0.02 * std::max(umax - umin, vmax - vmin);
+  if (distorted_) {
+    // Chord error of the distortion map D over the cube's (convex) normalized image: a point of
+    // the hull is a convex combination of corners, and |D(Σ λ q) - Σ λ D(q)| <= M diam^2 with M a
+    // bound of D's second derivatives inside the valid disc (see distortion_curvature_).
+    const double dx = nx_max - nx_min, dy = ny_max - ny_min;
+    pad += distortion_curvature_ * (dx * dx + dy * dy) * std::max(fx_, fy_) + 1e-3;
+  }
   umin -= pad;
   vmin -= pad;
   umax += pad;

@@ -15,8 +15,9 @@
 /// convex hull of its corners, so the nearest pixel of every contained voxel centre lies in the
 /// nearest-pixel rectangle of the corners' bounding box (exact, padded by 1e-6 px for rounding).
 /// With distortion the image of a cube is only approximately its corners' bounding box: the box is
-/// padded by 1 px + 2% of its extent (straight edges bow by well under 2% of their length under the
-/// mild distortion of real lenses). A cell partly outside the image, or partly outside r2_valid,
+/// padded by the chord error of the distortion map, M * diam^2 * f + 0.001 px, diam the cube's
+/// normalized image diameter and M a bound (x2 safety) of the distortion's second derivatives
+/// inside the valid disc; this is a Taylor bound, not an exact one. A cell partly outside the image, or partly outside r2_valid,
 /// includes 0 in its bounds; a cell straddling the camera plane gets the view's global bounds.
 #pragma once
 
@@ -55,6 +56,7 @@ class ProjectedView {
   double k1_, k2_, p1_, p2_, k3_;
   bool distorted_;
   double r2_valid_;
+  double distortion_curvature_;  // M of the footprint padding
   int width_, height_;
   const float* evidence_;
   size_t stride_;  // floats per row

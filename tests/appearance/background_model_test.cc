@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <random>
 #include <vector>
 
@@ -144,10 +145,24 @@ TEST(BackgroundModel, SaveLoadRoundTripIsExact) {
   EXPECT_DOUBLE_EQ(loaded.VarianceFloor(), 9.0);
   EXPECT_EQ(cv::norm(loaded.Mean(), model.Mean(), cv::NORM_INF), 0.0);
   EXPECT_EQ(cv::norm(loaded.Variance(), model.Variance(), cv::NORM_INF), 0.0);
-  // No temporary left behind.
+  // Metadata plus two images, no temporary left behind.
   int files = 0;
   for (const auto& e : std::filesystem::directory_iterator(path.parent_path())) files += e.is_regular_file();
-  EXPECT_EQ(files, 1);
+  EXPECT_EQ(files, 3);
+  EXPECT_TRUE(std::filesystem::exists(BackgroundModel::MeanImagePath(path)));
+  EXPECT_TRUE(std::filesystem::exists(BackgroundModel::VarianceImagePath(path)));
+}
+
+TEST(BackgroundModel, TornOrMixedFileSetIsInputError) {
+  testing::TempDir dir;
+  const auto a = dir.path() / "a.yml", b = dir.path() / "b.yml";
+  LearnFrom(RandomFrames(3, cv::Size(8, 6), 1), 16.0).Save(a);
+  LearnFrom(RandomFrames(3, cv::Size(8, 6), 2), 16.0).Save(b);
+  std::filesystem::copy_file(BackgroundModel::MeanImagePath(b), BackgroundModel::MeanImagePath(a),
+                             std::filesystem::copy_options::overwrite_existing);
+  EXPECT_THROW(BackgroundModel::Load(a), InputError);  // checksum of the mean does not match
+  std::filesystem::remove(BackgroundModel::VarianceImagePath(b));
+  EXPECT_THROW(BackgroundModel::Load(b), InputError);  // image missing
 }
 
 TEST(BackgroundModel, LoadRejectsForeignCameraSizeAndGarbage) {
@@ -210,6 +225,13 @@ TEST(BackgroundModel, NeighborhoodToleratesOnePixelShiftAndEqualsBruteForceMax) 
       const float own = strict.at<float>(y, x);
       EXPECT_FLOAT_EQ(early.at<float>(y, x), own >= accept ? own : tolerant.at<float>(y, x));
     }
+  // A per-pixel offset: +inf on even columns forces the exact search there.
+  cv::Mat offset(20, 40, CV_32FC1, cv::Scalar(0));
+  for (int x = 0; x < 40; x += 2) offset.col(x).setTo(std::numeric_limits<float>::infinity());
+  const cv::Mat mixed = model.LogLikelihood(shifted, {1, 1, 1}, 1, accept, offset);
+  for (int y = 0; y < 20; ++y)
+    for (int x = 0; x < 40; ++x)
+      EXPECT_FLOAT_EQ(mixed.at<float>(y, x), x % 2 == 0 ? tolerant.at<float>(y, x) : early.at<float>(y, x));
 }
 
 TEST(BackgroundModel, WrongFrameSizeForLikelihoodIsInputError) {

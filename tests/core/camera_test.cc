@@ -9,6 +9,7 @@
 #include <opencv2/core/eigen.hpp>
 
 #include "core/test_dataset.h"
+#include "obscura/core/calibration_io.h"
 #include "obscura/core/camera.h"
 #include "obscura/core/error.h"
 
@@ -105,6 +106,51 @@ TEST(CameraUndistort, InvertsDistortAcrossTheImage) {
       const Eigen::Vector2d back = cam.Undistort(cam.Distort(n));
       EXPECT_NEAR((back - n).norm(), 0.0, 1e-10) << "n = " << n.transpose();
     }
+  }
+}
+
+TEST(CameraUndistort, BeyondTheFoldOfABarrelDistortionReturnsTheFold) {
+  // Pure k1 = -0.3: r_d(r) = r - 0.3 r^3 grows up to r = 1/sqrt(0.9) (r_d = 0.7027) and folds
+  // back. A distorted radius beyond that maximum has no preimage; the closest reachable point is
+  // the fold, in the same direction.
+  Camera cam;
+  cam.dist << -0.3, 0, 0, 0, 0;
+  const double fold_r = 1.0 / std::sqrt(0.9), fold_rd = fold_r - 0.3 * fold_r * fold_r * fold_r;
+  for (double angle : {0.0, 0.7, 2.0, -2.5}) {
+    const Eigen::Vector2d dir(std::cos(angle), std::sin(angle));
+    const Eigen::Vector2d beyond = cam.Undistort(0.8 * dir);
+    ASSERT_TRUE(beyond.allFinite());
+    EXPECT_NEAR(beyond.norm(), fold_r, 2e-3);
+    EXPECT_NEAR(beyond.normalized().dot(dir), 1.0, 1e-9);
+    // Just inside the maximum there is a preimage on the inner sheet (r < fold_r): find it exactly.
+    const Eigen::Vector2d inside = cam.Undistort(0.999 * fold_rd * dir);
+    EXPECT_NEAR((cam.Distort(inside) - 0.999 * fold_rd * dir).norm(), 0.0, 1e-12);
+    EXPECT_LT(inside.norm(), fold_r);
+  }
+}
+
+TEST(CameraPixelRay, RealCalibrationWithStrongDistortionGivesFiniteRaysEverywhere) {
+  // The UU cameras' distortion folds before the image corners (a calibration extrapolated past
+  // its checkerboard data): corner pixels have no exact preimage. Their rays must still be the
+  // closest reachable ones, and every pixel within 380 px of the principal point must be exact.
+  const std::filesystem::path calib =
+      std::filesystem::path(OBSCURA_SHARED_DIR) / "data/real/uu-infomcv-1person/contract/calib/cameras.yaml";
+  if (!std::filesystem::exists(calib)) GTEST_SKIP() << calib << " not found";
+  for (const Camera& cam : ReadCamerasOpenCv(calib)) {
+    double worst_inner = 0, worst = 0;
+    for (int v = 0; v < cam.image_height; v += 7)
+      for (int u = 0; u < cam.image_width; u += 7) {
+        const Eigen::Vector2d px(u, v);
+        const Ray ray = cam.PixelRay(px);
+        ASSERT_TRUE(ray.direction_in_world.allFinite()) << cam.name << " " << px.transpose();
+        Eigen::Vector2d back;
+        ASSERT_TRUE(cam.Project(ray.origin_in_world + 2.0 * ray.direction_in_world, &back));
+        const double err = (back - px).norm();
+        worst = std::max(worst, err);
+        if ((px - cam.K.block<2, 1>(0, 2)).norm() < 380) worst_inner = std::max(worst_inner, err);
+      }
+    EXPECT_LT(worst_inner, 1e-6) << cam.name;
+    EXPECT_LT(worst, 40.0) << cam.name << ": unreachable corners must map to the fold, not diverge";
   }
 }
 

@@ -71,17 +71,20 @@ TEST(SoftPrior, CylinderWeightHasTheDocumentedShape) {
 
 TEST(SoftPrior, PriorsSplitTheDynamicMassByTheWeights) {
   SoftPriorOptions o;
-  const ActiveVoxels active = ActiveVoxelsInBox(Eigen::Vector3i(-30, 0, 0), Eigen::Vector3i(30, 0, 0), 0.05);
+  const ActiveVoxels active = ActiveVoxelsInBox(Eigen::Vector3i(-60, 0, 0), Eigen::Vector3i(60, 0, 0), 0.05);
   std::vector<ObjectPriorState> objects = {{true, Eigen::Vector2d(0, 0)}, {false, Eigen::Vector2d(0, 0)}};
   const LabelDistributions p = ComputeLabelPriors(active, objects, o);
   for (size_t v = 0; v < active.size(); ++v) {
     const float* r = p.Row(v);
     EXPECT_NEAR(r[0] + r[1] + r[2] + r[3], 1.0, 1e-6);
-    EXPECT_NEAR(r[0], 1 - o.p_dynamic, 1e-6);
     const double d = std::abs(active.Center(v).x());
+    const double p_dyn = o.p_dynamic + (o.p_dynamic_inside - o.p_dynamic) * CylinderProfile(d, o);
+    EXPECT_NEAR(r[0], 1 - p_dyn, 1e-6);
+    if (d <= o.radius_m) EXPECT_NEAR(r[0], 1 - o.p_dynamic_inside, 1e-6);
+    if (d > 2.0) EXPECT_NEAR(r[0], 1 - o.p_dynamic, 1e-4);
     const double w1 = CylinderWeight(d, o), sum = w1 + o.unlocalized_weight + o.unknown_weight;
-    EXPECT_NEAR(r[1], o.p_dynamic * w1 / sum, 1e-6);
-    EXPECT_NEAR(r[2], o.p_dynamic * o.unlocalized_weight / sum, 1e-6);
+    EXPECT_NEAR(r[1], p_dyn * w1 / sum, 1e-6);
+    EXPECT_NEAR(r[2], p_dyn * o.unlocalized_weight / sum, 1e-6);
   }
 }
 

@@ -72,7 +72,7 @@ Scores Score(const testing::SceneInputs& s, const LabelDistributions& p) {
 
 TEST(RefinedInference, TwoPeopleSideBySideGetTheirLabelsAndLoseTheGhost) {
   // Eight cameras still leave ghost regions in the single-label hull between and beside the people.
-  const testing::SceneInputs s = BuildScene(TwoPeopleSideBySide(), 8, 0.04, 640, 480, 400);
+  const testing::SceneInputs s = BuildScene(TwoPeopleSideBySide(), 12, 0.04, 320, 240, 200);
   double hull_ghost_m3 = 0;
   for (size_t v = 0; v < s.active.size(); ++v)
     if (s.hull.Row(v)[1] >= 0.5f && DistanceToPersons(s.persons, s.active.Center(v)) > 0.1)
@@ -86,10 +86,17 @@ TEST(RefinedInference, TwoPeopleSideBySideGetTheirLabelsAndLoseTheGhost) {
   for (int k = 1; k <= 2; ++k) {
     const Localization loc = LocalizeLabel(s.active, coarse, k, LocalizationOptions{});
     located.push_back({loc.present, loc.xy_m});
+    std::printf("coarse localization of %d: %d (%.3f, %.3f) volume %.3f\n", k, loc.present, loc.xy_m.x(), loc.xy_m.y(), loc.volume_m3);
   }
   const LabelDistributions priors = ComputeLabelPriors(s.active, located, SoftPriorOptions{});
-  const LabelDistributions refined = ComputeRefinedPosteriors(
+  LabelDistributions refined = ComputeRefinedPosteriors(
       s.projections, s.terms, buffers, priors, RefinedInferenceOptions{}, s.active.voxel_size_m);
+  for (int it = 0; it < 3; ++it) {
+    const Scores q = Score(s, refined);
+    std::printf("pass %d: precision %.3f recall %.3f ghost %.4f\n", it, q.precision, q.recall, q.ghost_m3);
+    const auto b2 = BuildDominantBuffers(s.cameras, s.active, s.projections, refined, {});
+    refined = ComputeRefinedPosteriors(s.projections, s.terms, b2, priors, RefinedInferenceOptions{}, s.active.voxel_size_m);
+  }
   const Scores c = Score(s, coarse), r = Score(s, refined);
   {
     long conf[3][5] = {};
@@ -97,6 +104,13 @@ TEST(RefinedInference, TwoPeopleSideBySideGetTheirLabelsAndLoseTheGhost) {
       const int t = TrueLabelAt(s.persons, s.active.Center(v));
       conf[t][ArgmaxLabel(refined.Row(v), refined.num_labels) + 1]++;
     }
+    long hist[6] = {};
+    for (size_t v = 0; v < s.active.size(); ++v) {
+      const int l = ArgmaxLabel(refined.Row(v), refined.num_labels);
+      const double d = DistanceToPersons(s.persons, s.active.Center(v));
+      if (l >= 1 && d > 0) hist[std::min(5, static_cast<int>(d / 0.01))]++;
+    }
+    std::printf("outside labelled by distance (cm bins): %ld %ld %ld %ld %ld %ld+\n", hist[0], hist[1], hist[2], hist[3], hist[4], hist[5]);
     for (int t = 0; t < 3; ++t)
       std::printf("truth %d: none %ld empty %ld l1 %ld l2 %ld U %ld\n", t, conf[t][0], conf[t][1], conf[t][2], conf[t][3], conf[t][4]);
   }

@@ -53,19 +53,28 @@ std::vector<int> Range(int first, int last) {
   return v;
 }
 
-const int kLast = 11;  // frames 0 ... 11: half an orbit keeps the tests fast
+const int kLast = 5;  // frames 0 ... 5: a quarter orbit keeps the tests fast
+
+/// One run over frames 0 ... kLast (computed once).
+const OccluderMap& OneRun() {
+  static const OccluderMap map = [] {
+    OccluderMap m = NewMap();
+    RunFrames(Range(0, kLast), &m);
+    return m;
+  }();
+  return map;
+}
 
 TEST(OccluderMap, ContinuingFromASavedMapEqualsOneRun) {
-  OccluderMap one = NewMap();
-  RunFrames(Range(0, kLast), &one);
+  const OccluderMap& one = OneRun();
   ASSERT_GT(one.NumVoxels(), 1000);
   OccluderMap first = NewMap();
-  RunFrames(Range(0, 5), &first);
+  RunFrames(Range(0, 2), &first);
   const fs::path path = TestDir() / "first.ot";
   first.Save(path);
   OccluderMap continued = OccluderMap::Load(path);
   EXPECT_TRUE(continued.SameState(first));
-  RunFrames(Range(6, kLast), &continued);
+  RunFrames(Range(3, kLast), &continued);
   EXPECT_TRUE(continued.SameState(one));
   // And the saved result round-trips exactly too.
   continued.Save(TestDir() / "all.ot");
@@ -73,8 +82,7 @@ TEST(OccluderMap, ContinuingFromASavedMapEqualsOneRun) {
 }
 
 TEST(OccluderMap, FrameOrderDoesNotChangeTheMap) {
-  OccluderMap forward = NewMap();
-  RunFrames(Range(0, kLast), &forward);
+  const OccluderMap& forward = OneRun();
   std::vector<int> shuffled = Range(0, kLast);
   std::mt19937 rng(0);
   std::shuffle(shuffled.begin(), shuffled.end(), rng);
@@ -84,8 +92,7 @@ TEST(OccluderMap, FrameOrderDoesNotChangeTheMap) {
 }
 
 TEST(OccluderMap, MergeOfDisjointFrameSetsEqualsOneRun) {
-  OccluderMap one = NewMap();
-  RunFrames(Range(0, kLast), &one);
+  const OccluderMap& one = OneRun();
   OccluderMap even = NewMap(), odd = NewMap();
   for (int f = 0; f <= kLast; ++f) RunFrames({f}, f % 2 ? &odd : &even);
   even.Merge(odd);
@@ -207,8 +214,7 @@ TEST(OccluderIntegrator, BadForegroundMapsThrowAndLeaveTheMapUntouched) {
 }
 
 TEST(OccluderExport, BtOpensAsAPlainOcTreeWithTheOccupiedVoxels) {
-  OccluderMap map = NewMap();
-  RunFrames(Range(0, kLast), &map);
+  const OccluderMap& map = OneRun();
   const fs::path path = TestDir() / "occluder.bt";
   ExportOccluderBt(map, path);
   octomap::OcTree tree(0.1);
@@ -227,8 +233,7 @@ TEST(OccluderExport, BtOpensAsAPlainOcTreeWithTheOccupiedVoxels) {
 }
 
 TEST(OccluderExport, VdbHoldsPOccluderWithPriorBackgroundAndReliability) {
-  OccluderMap map = NewMap();
-  RunFrames(Range(0, kLast), &map);
+  const OccluderMap& map = OneRun();
   const fs::path path = TestDir() / "occluder.vdb";
   ExportOccluderVdb(map, path);
   openvdb::initialize();

@@ -5,7 +5,6 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
-
 #include <cmath>
 #include <limits>
 
@@ -179,6 +178,18 @@ const PillarWalk& SharedPillarWalk() {
         shares.push_back(ForegroundShareFromMask(mask));
       }
       w.hull.push_back(DenseHull(w.scene.cameras, evidence, w.scene.volume));
+      // The exact dynamic occupancy (p = 0.99 inside the person), isolating the occluder model
+      // from the visual-hull overestimate.
+      std::vector<float> exact(w.hull.back().size(), 0.0f);
+      const Eigen::Vector3i lo = w.scene.volume.IndexMin(), dims = w.scene.volume.Dims();
+      for (int k = 0; k < dims.z(); ++k)
+        for (int j = 0; j < dims.y(); ++j)
+          for (int i = 0; i < dims.x(); ++i) {
+            const Eigen::Vector3d x = w.scene.volume.VoxelCenter(lo + Eigen::Vector3i(i, j, k));
+            if (w.scene.InsidePerson(x, person))
+              exact[(static_cast<size_t>(k) * dims.y() + j) * dims.x() + i] = 0.99f;
+          }
+      w.exact_occupancy.push_back(std::move(exact));
       w.foreground_share.push_back(shares);
       w.person.push_back(person);
     }

@@ -68,6 +68,7 @@ namespace obscura::testing {
 struct PillarWalk {
   PillarScene scene;
   std::vector<std::vector<float>> hull;               // per frame, dense on scene.volume
+  std::vector<std::vector<float>> exact_occupancy;    // per frame: 0.99 inside the person, else 0
   std::vector<std::vector<cv::Mat>> foreground_share;  // per frame, per view
   std::vector<Eigen::Vector3d> person;                // per frame
 };

@@ -62,19 +62,24 @@ TEST_F(SphereSceneTest, MasksGivenPosteriorIsBruteForceEq24) {
   const Eigen::Vector3i lo = scene.volume.IndexMin(), hi = scene.volume.IndexMax();
   size_t n = 0, set_mismatch = 0, occupied = 0;
   double max_dp = 0;
+  std::string worst;
   for (int k = lo.z(); k <= hi.z(); ++k)
     for (int j = lo.y(); j <= hi.y(); ++j)
       for (int i = lo.x(); i <= hi.x(); ++i, ++n) {
         const double logit = testing::BruteForceLogOdds(scene.cameras, evidence,
                                                          scene.volume.VoxelCenter({i, j, k}), 0.5);
         const double expected = 1.0 / (1.0 + std::exp(-logit));
-        max_dp = std::max(max_dp, std::abs(expected - p[n]));
+        if (std::abs(expected - p[n]) > max_dp) {
+          max_dp = std::abs(expected - p[n]);
+          worst = "voxel (" + std::to_string(i) + ", " + std::to_string(j) + ", " + std::to_string(k) +
+                  "): brute-force logit " + std::to_string(logit) + ", got p " + std::to_string(p[n]);
+        }
         set_mismatch += (expected >= 0.5) != (p[n] >= 0.5f);
         occupied += expected >= 0.5;
       }
   EXPECT_GT(occupied, 1000u);
   EXPECT_EQ(set_mismatch, 0u) << "of " << occupied << " occupied voxels";
-  EXPECT_LE(max_dp, 0.05);
+  EXPECT_LE(max_dp, 0.05) << worst;
 }
 
 // The strict visual hull (inside every mask) is always inside the p >= 0.5 set. The converse does

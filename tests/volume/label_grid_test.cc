@@ -53,6 +53,20 @@ TEST(LabelGrid, ArgmaxOverObjectsAndUnknownAboveHalf) {
   EXPECT_EQ(la.getValue(openvdb::Coord(20, 5, 12)), 2.0f);
 }
 
+TEST(LabelGrid, LargeTilesStayTilesWhereTheOtherGridsAreEmpty) {
+  // 512^3 voxels of tiles (e.g. unseen space at the prior): voxelizing them would take gigabytes.
+  auto p1 = openvdb::FloatGrid::create(0.0f);
+  p1->tree().fill(openvdb::CoordBBox(openvdb::Coord(0), openvdb::Coord(511)), 0.6f, true);
+  auto pu = openvdb::FloatGrid::create(0.0f);
+  pu->tree().setValue(openvdb::Coord(3, 4, 5), 0.9f);  // splits only the tile around one voxel
+  const auto label = BuildLabelGrid({p1}, pu);
+  EXPECT_EQ(label->activeVoxelCount(), 512ull * 512 * 512);
+  EXPECT_LE(label->tree().leafCount(), 1u);
+  EXPECT_EQ(label->tree().getValue(openvdb::Coord(3, 4, 5)), -1.0f);
+  EXPECT_EQ(label->tree().getValue(openvdb::Coord(3, 4, 6)), 1.0f);
+  EXPECT_EQ(label->tree().getValue(openvdb::Coord(400, 500, 300)), 1.0f);
+}
+
 TEST(LabelGrid, NoInputsGiveAnEmptyGrid) {
   const auto label = BuildLabelGrid({}, nullptr);
   EXPECT_EQ(label->activeVoxelCount(), 0u);

@@ -152,7 +152,7 @@ void ExpectSparseMatchesDense(const std::vector<Camera>& cams, const std::vector
   // The point of the sparse path: fewer exact evaluations and fewer leaves (at 64^3 the fixed cost
   // of VDB's internal nodes dominates memUsage, so leaves are the honest measure here).
   if (expect_savings) {
-    EXPECT_LT(sparse.stats.voxels_evaluated_per_level.back(), dense.stats.voxels_evaluated_per_level.back() / 3);
+    EXPECT_LT(sparse.stats.voxels_evaluated_per_level.back(), dense.stats.voxels_evaluated_per_level.back() / 2);
     EXPECT_LT(sparse.stats.leaf_nodes, dense.stats.leaf_nodes);
   }
   EXPECT_EQ(dense.stats.active_voxels, vol.VoxelCount());

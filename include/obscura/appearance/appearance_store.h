@@ -3,7 +3,7 @@
 /// @brief Learn-or-load of a scene's appearance models, so that later runs reuse saved models.
 ///
 /// Layout under `cache_dir` (any folder, e.g. <out>/models):
-///   background/<camera>.yml.gz          BackgroundModel of each camera
+///   background/<camera>.yml (+ .mean.tiff, .variance.tiff)   BackgroundModel of each camera
 ///   objects/<label>/<camera>.yml.gz     ColorGmm of each known object (Scene::objects) and view
 /// A saved model is reused only if it matches what would be learned now: camera name and image
 /// size, and for backgrounds the scene's `background` pattern, background_range, frame stride and

@@ -16,9 +16,12 @@
 ///  - Colour units are 8-bit values everywhere (0..255 per channel), so densities are per
 ///    (8-bit level)^3 and the uniform model U is 1/256^3 (log = -16.636).
 ///
-/// Saved models are OpenCV FileStorage files (`.yml.gz`, matrices base64-encoded), written
-/// atomically, and carry the camera name, image size, background source and frame range, so that
-/// a stale or foreign file is detected on load (InputError).
+/// A saved model is three standard files: `<base>.yml` (OpenCV FileStorage metadata: camera name,
+/// image size, background source and frame range, floor, and a checksum of each image),
+/// `<base>.mean.tiff` and `<base>.variance.tiff` (32-bit float BGR TIFF, lossless). FileStorage
+/// alone would be simpler but parses a 720x480 float model in ~1 s; TIFF loads in milliseconds.
+/// Each file is written atomically, images first and the metadata last, and Load verifies the
+/// checksums, so a torn, stale or foreign set is detected (InputError).
 #pragma once
 
 #include <filesystem>
@@ -93,17 +96,22 @@ class BackgroundModel {
   /// best over the models of the (2r+1)^2 pixels x' around x, max_x' N(I(x); g ⊙ μ(x'), Σ(x')).
   /// Without it every strong image edge turns into a thin false silhouette when the image moves by
   /// a pixel. r = 0 is the plain per-pixel model. A pixel whose own model already gives at least
-  /// `accept_log_likelihood` keeps that value without searching the window (a lower bound of the
-  /// windowed maximum; the default +inf always searches, i.e. is exact).
+  /// `accept_log_likelihood` (plus `accept_offset(x)` if that CV_32FC1 map is given) keeps that
+  /// value without searching the window (a lower bound of the windowed maximum; the default +inf
+  /// always searches, i.e. is exact).
   cv::Mat LogLikelihood(const cv::Mat& bgr, const cv::Vec3f& gain_bgr = cv::Vec3f(1, 1, 1),
                         int neighborhood_radius_px = 0,
-                        float accept_log_likelihood = std::numeric_limits<float>::infinity()) const;
+                        float accept_log_likelihood = std::numeric_limits<float>::infinity(),
+                        const cv::Mat& accept_offset = cv::Mat()) const;
   /// The same density at one pixel (reference implementation for tests and tools).
   double LogLikelihoodAt(int x, int y, const cv::Vec3b& bgr,
                          const cv::Vec3f& gain_bgr = cv::Vec3f(1, 1, 1)) const;
 
-  /// Writes the model atomically (OpenCV FileStorage; `.yml.gz` recommended).
+  /// Writes the model: `path` is the metadata file (`<base>.yml`), the images go next to it.
   void Save(const std::filesystem::path& path) const;
+  /// The two image files that belong to metadata file `path`.
+  static std::filesystem::path MeanImagePath(const std::filesystem::path& path);
+  static std::filesystem::path VarianceImagePath(const std::filesystem::path& path);
   /// Reads a model; throws InputError naming the file if it is unreadable or malformed, or if it
   /// was learned for another camera or image size than expected (an empty expected name or
   /// a zero size skips that check).

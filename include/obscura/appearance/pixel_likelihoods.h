@@ -26,12 +26,13 @@ struct PixelLikelihoodOptions {
   /// Misregistration tolerance of L_∅ in pixels (BackgroundModel::LogLikelihood): default 1,
   /// a 3x3 window. 0 = strictly per pixel.
   int background_neighborhood_radius_px = 1;
-  /// The window search is skipped where the pixel's own background density already exceeds the
-  /// largest possible foreground density (max of L_U and of every object GMM's bound) by this
-  /// margin, in nats: there the evidence is within (1-P_d)/P_d · e^-margin of saturation either
-  /// way (8 -> < 0.0004 nats at P_d = 0.9). +inf: always search (exact windowed maximum).
-  double neighborhood_skip_margin = 8.0;
-  /// Cast shadows belong to the background label (shadow_model.h).
+  /// The window search (and the shadow term) is skipped where the pixel's own background density
+  /// already exceeds the largest possible foreground density (max of L_U and of every object
+  /// GMM's bound) by this margin t, in nats. Both can only raise L_∅, and the evidence there is
+  /// already within (P_d/(1-P_d) - (1-P_d)/P_d) e^-t of its negative saturation (0.06 nats at
+  /// t = 5, P_d = 0.9, against a saturation of 2.2). +inf: always evaluate (exact).
+  double neighborhood_skip_margin = 5.0;
+  /// Cast shadows as part of the background label (shadow_model.h; off by default).
   ShadowModelOptions shadow;
   bool Check(std::string* error) const;
 };
@@ -51,11 +52,14 @@ struct PixelLikelihoods {
 /// log L_∅ of an 8UC3 BGR frame with the gain `gain_bgr` on the mean: the background Gaussian
 /// with the misregistration window, mixed with the shadow model if enabled,
 ///   L_∅ = (1 - p_s) max_window N(I; g ⊙ μ, Σ) + p_s L_sh(I).
-/// `max_log_foreground` (the largest density any foreground model can give) sets where the
-/// window search may be skipped (see neighborhood_skip_margin).
+/// The window search and the shadow term are skipped where the Gaussian already beats the
+/// largest foreground density by neighborhood_skip_margin: that density is
+/// `max_log_foreground_map` per pixel (CV_32FC1, e.g. max(log L_U, log L_k)) if given, else the
+/// constant `max_log_foreground`.
 cv::Mat BackgroundLogLikelihood(const cv::Mat& bgr, const BackgroundModel& background,
                                 const cv::Vec3f& gain_bgr, const PixelLikelihoodOptions& options,
-                                double max_log_foreground = kLogUniformColorDensity);
+                                double max_log_foreground = kLogUniformColorDensity,
+                                const cv::Mat& max_log_foreground_map = cv::Mat());
 
 /// Computes the maps of one 8UC3 BGR frame of one view. With `compensation.enabled` the gain is
 /// estimated from this frame (EstimateColorCompensation) and applied to the background mean;

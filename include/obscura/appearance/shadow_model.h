@@ -17,6 +17,7 @@
 /// other views still see it (the hull multiplies evidence over views).
 #pragma once
 
+#include <limits>
 #include <opencv2/core.hpp>
 #include <string>
 
@@ -25,23 +26,33 @@ namespace obscura {
 class BackgroundModel;
 
 struct ShadowModelOptions {
-  /// Include shadows in the background label.
-  bool enabled = true;
-  /// Attenuation range of a shadow (I / background brightness). Sun shadows outdoors keep
-  /// 20-60 % of the light (ambient / (ambient + direct)); < 10 % darkening is left to the Gaussian
-  /// and the gain compensation.
-  double min_attenuation = 0.3;
+  /// Include shadows in the background label. Off by default: on uu-infomcv-1person it removes
+  /// the floor shadows around the person but also eats into the dark, low-saturation horse mask
+  /// and shirt (see docs/appearance.md); whether it pays off is scene-dependent, so it is opt-in.
+  bool enabled = false;
+  /// Attenuation range of a shadow (I / background brightness); < 10 % darkening is left to the
+  /// Gaussian and the gain compensation. The lower bound trades shadow depth against confusing
+  /// dark objects with shadows: at 0.3, dark clothes in front of a white wall read as shadow in
+  /// uu-infomcv-1person; at 0.5 the person stays whole and the soft floor shadows are removed.
+  /// Deep outdoor sun shadows (ambient / (ambient + direct) < 0.5 before the camera's gamma) stay
+  /// foreground.
+  double min_attenuation = 0.5;
   double max_attenuation = 0.9;
   /// p_s: prior probability that a background pixel is shadowed by a dynamic object.
   double prior = 0.05;
-  /// Extra per-channel standard deviation in shadow, 8-bit levels (colour of the ambient light).
-  double extra_sigma = 6.0;
+  /// Extra per-channel standard deviation in shadow, 8-bit levels (colour of the ambient light;
+  /// the order of the variance floor).
+  double extra_sigma = 4.0;
   bool Check(std::string* error) const;
 };
 
 /// log L_sh per pixel of an 8UC3 BGR frame (CV_32FC1, natural log per level^3), with the gain
-/// `gain_bgr` on the background mean. Row-parallel.
+/// `gain_bgr` on the background mean. Row-parallel. If `skip_map` (CV_32FC1, e.g. the
+/// background Gaussian's log density) is given, pixels where it is >= `skip_at_least` are not
+/// evaluated and get -inf (used where the shadow term cannot change the outcome).
 cv::Mat ShadowLogLikelihood(const cv::Mat& bgr, const BackgroundModel& background,
-                            const cv::Vec3f& gain_bgr, const ShadowModelOptions& options);
+                            const cv::Vec3f& gain_bgr, const ShadowModelOptions& options,
+                            const cv::Mat& skip_map = cv::Mat(),
+                            float skip_at_least = std::numeric_limits<float>::infinity());
 
 }  // namespace obscura

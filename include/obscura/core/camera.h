@@ -43,7 +43,9 @@ struct Camera {
 
   /// Applies distortion to normalized image coordinates (x/z, y/z).
   Eigen::Vector2d Distort(const Eigen::Vector2d& normalized) const;
-  /// Inverts Distort iteratively (as cv::undistortPoints); returns normalized coordinates.
+  /// Inverts Distort iteratively (as cv::undistortPoints); returns normalized coordinates. Where
+  /// a strong barrel distortion folds back before the point (no preimage on the inner sheet),
+  /// returns the closest reachable point, the fold, in the same direction.
   Eigen::Vector2d Undistort(const Eigen::Vector2d& normalized_distorted) const;
 
   /// Projects a world point. Returns false (and leaves *pixel untouched) if the point is behind

@@ -35,7 +35,7 @@ namespace obscura::multiobject {
 
 struct RefinedInferenceOptions {
   /// Upper bound on the prior P_i^k of a dominant voxel (see the file comment). In (0, 1].
-  double dominant_p_max = 0.8;
+  double dominant_p_max = 0.95;
   /// Dominant voxels closer than this to X's depth (metres along the camera axis) are X's own
   /// neighbourhood. Default: 0 = 0.75 voxel sizes (set at use).
   double exclusion_m = 0;

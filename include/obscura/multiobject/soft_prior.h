@@ -3,13 +3,17 @@
 /// @brief The per-voxel label prior p(G) of eqs. (13), (20) and (24): a cylindrical soft prior
 ///        around each localized object (Sect. 4.2), the compactness constraint for the next frame.
 ///
-/// p(G = ∅) = 1 − p_dynamic everywhere. The dynamic mass p_dynamic is split over the non-empty
-/// labels in proportion to weights:
+/// p(G ≠ ∅ | X) = p_dyn(X) = p_dynamic + (p_dynamic_inside − p_dynamic) · max_k g(d_k): the
+/// voxels inside a localized object's cylinder are a priori more likely occupied (compactness),
+/// elsewhere the single-label hull's prior p_dynamic holds; p(G = ∅) = 1 − p_dyn(X). The dynamic
+/// mass is split over the non-empty labels in proportion to weights:
 ///   object k localized at c_k:  w_k(X) = floor + (peak − floor) · g(d),  d = |X_xy − c_k|,
 ///                               g(d) = 1 for d <= radius, exp(−(d − radius)² / (2 σ²)) beyond;
 ///   object k not localized (new, lost or never seen): w_k = unlocalized_weight;
 ///   U: w_U = unknown_weight.
-/// With the defaults a voxel inside a tracked person's cylinder gives that person 4/(4 + 1 + ...)
+/// The raised p_dyn inside cylinders decides the voxels that no view can observe: a voxel inside
+/// object k, hidden behind k's own front surface in every view, has f_i(k) = f_i(∅) in all views
+/// (eqs. 15, 23), so its posterior is its prior. With the defaults a voxel inside a tracked person's cylinder gives that person 4/(4 + 1 + ...)
 /// of the dynamic mass, and almost none (floor 0.1) to tracked persons far away, so a label cannot
 /// jump across the scene, while U and unlocalized labels stay possible everywhere (new objects,
 /// re-identification of returning ones).
@@ -26,6 +30,8 @@ namespace obscura::multiobject {
 struct SoftPriorOptions {
   /// p(G ≠ ∅) before any view (the single-label hull's prior).
   double p_dynamic = 0.5;
+  /// p(G ≠ ∅) inside the cylinder (d <= radius) of a localized object.
+  double p_dynamic_inside = 0.75;
   /// Cylinder radius (m) around a localized object's ground position, and the σ (m) of its
   /// Gaussian fall-off. The radius covers a person's half-width plus one frame of motion.
   double radius_m = 0.4;
@@ -44,6 +50,8 @@ struct ObjectPriorState {
   Eigen::Vector2d xy_m = Eigen::Vector2d::Zero();
 };
 
+/// g(d): 1 inside the radius, Gaussian fall-off beyond.
+double CylinderProfile(double distance_m, const SoftPriorOptions& options);
 /// w_k at ground distance d from a localized object's centre.
 double CylinderWeight(double distance_m, const SoftPriorOptions& options);
 

@@ -97,7 +97,8 @@ struct FrameRecord {
 /// Per-view reprojection IoU of one frame (report frames only).
 struct ReprojectionRecord {
   int frame = 0;
-  std::vector<double> iou_per_view;  // in scene camera order
+  std::vector<double> iou_per_view;       // in scene camera order
+  std::vector<double> coverage_per_view;  // fraction of the reference silhouette covered
 };
 
 struct ReconstructSummary {

@@ -36,6 +36,10 @@ cv::Mat RasterizeVoxels(const std::vector<openvdb::Coord>& voxels, double voxel_
 std::vector<cv::Mat> ReprojectOccupancy(const openvdb::FloatGrid& grid, float threshold,
                                         const std::vector<Camera>& cameras);
 
+/// Fraction of {reference >= 128} that {covered >= 128} covers (recall). Returns 1 if the
+/// reference is empty.
+double MaskCoverage(const cv::Mat& covered, const cv::Mat& reference);
+
 /// Intersection over union of {a >= 128} and {b >= 128} (8-bit masks of the same size). Returns 1
 /// if both are empty.
 double MaskIoU(const cv::Mat& a, const cv::Mat& b);

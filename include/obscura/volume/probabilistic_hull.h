@@ -21,7 +21,9 @@
 ///   - sigmoid(hi) < p_min_stored                         -> empty (background, the common case);
 ///   - the bounds do not straddle p = 0.5 and the implied posterior interval is narrow (see
 ///     HullOptions) -> a tile (active, one value: the midpoint of the posterior interval);
-///   - otherwise the cell is split into 8 children, down to 4^3 blocks that are evaluated exactly.
+///   - otherwise the cell is split into 8 children, down to 4^3 blocks that are evaluated exactly
+///     (views whose footprint over the block is uniform add a constant; only the others are
+///     projected per voxel). A full leaf whose exact values satisfy the tile rule becomes a tile.
 /// Hence sparse and dense agree exactly on the set p >= 0.5 (for pinhole cameras) and to within
 /// the tile error elsewhere. `dense = true` evaluates and stores every finest voxel: the oracle.
 ///
@@ -49,8 +51,10 @@ struct HullOptions {
   double coarsest_voxel_size_m = 1.28;
   /// Prior p(G = 1) of a voxel being occupied before any view, in (0, 1).
   double p_object_prior = 0.5;
-  /// Posterior probabilities below this are stored as background (0) to keep the grid sparse.
-  double p_min_stored = 0.01;
+  /// Posterior probabilities below this are stored as background (0) to keep the grid sparse
+  /// (0.05: the sensor's false-alarm level; 0.01 keeps the faint "inside 3-4 of 9 views" region
+  /// and costs ~1.4x the memory on plaza, see docs/volume.md).
+  double p_min_stored = 0.05;
   /// Refinement band: a cell whose posterior interval lies entirely above p_uncertain_high
   /// (surely inside) or entirely below p_uncertain_low (surely almost empty) becomes a tile; one
   /// that reaches into [p_uncertain_low, p_uncertain_high] is refined unless its interval is

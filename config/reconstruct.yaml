@@ -1,0 +1,55 @@
+# Defaults of `obscura reconstruct`, mirroring obscura::ReconstructOptions
+# (include/obscura/pipeline/reconstruct.h). Every effective value is written to run.json "parameters".
+out_dir: ""                  # required (--out)
+frames: null                 # [first, last] inclusive (--frames a:b); default: the scene's frame_range
+use_masks: true              # silhouettes from the scene's masks when it has them (--no-masks: background subtraction)
+models_dir: ""               # background / colour model cache (--models); default <out_dir>/models
+meshes: false                # --meshes: frames/NNNNNN/object_1.ply
+mesh:                        # MeshExportOptions (volume/mesh_export.h)
+  isovalue: 0.5
+  adaptivity: 0.0
+  binary: true
+label_threshold: 0.5         # `label` grid and report: p >= 0.5 (outputs.md)
+max_frames_in_flight: 2      # --frames-in-flight: frames in the TBB pipeline at once
+report: true                 # --no-report
+report_frames: 3             # --report-frames: frames in the contact sheet, evenly spaced
+report_thumbnail_width: 320  # pixels per camera image in the contact sheet
+evidence:                    # ForegroundEvidenceOptions (appearance/foreground_evidence.h)
+  sensor:                    # SilhouetteSensorOptions
+    p_detect: 0.9            # --p-detect: P_d of the silhouette sensor (method part A)
+    p_object_prior: 0.5      # --prior: p(G = 1), also hull.p_object_prior (must be equal)
+  uniform_weight: 0.5        # weight of U in the foreground mixture when object GMMs exist
+  compensation:              # ColorCompensationOptions; enabled: false = --no-gain-compensation
+    enabled: true
+    iterations: 2
+    inlier_mahalanobis: 3.5
+    min_level: 10
+    max_level: 245
+    min_gain: 0.33
+    max_gain: 3.0
+    min_inlier_fraction: 0.05
+    sample_stride: 2
+appearance:                  # AppearanceStoreOptions (appearance/appearance_store.h)
+  reuse: true
+  background:                # BackgroundModelOptions
+    variance_floor: 16.0
+    min_frames: 2
+    frame_stride: 1
+  gmm:                       # ColorGmmOptions
+    components: 5
+    covariance_floor: 16.0
+    max_iterations: 100
+    epsilon: 1.0e-4
+    max_training_samples: 20000
+    min_samples_per_component: 10
+    lut_bins: 32
+    seed: 1
+hull:                        # HullOptions (volume/probabilistic_hull.h)
+  dense: false               # --dense: evaluate every finest voxel (oracle)
+  coarsest_voxel_size_m: 1.28  # --coarsest-voxel
+  p_object_prior: 0.5
+  p_min_stored: 0.01
+  p_uncertain_low: 0.05
+  p_uncertain_high: 0.95
+  max_tile_error_p: 0.025
+  threaded: true

@@ -1,0 +1,18 @@
+# Defaults of the volume module (include/obscura/volume/*.h), 1:1 with its options structs.
+# See docs/volume.md for the design and the measured trade-offs.
+volume:
+  hull:                           # HullOptions (probabilistic_hull.h), method part A, eq. (24)
+    coarsest_voxel_size_m: 1.28   # coarsest cell (rounded to 2^n finest voxels); levels halve it down to voxel_size
+    p_object_prior: 0.5           # p(G = 1) before any view (the pipeline sets it from the sensor's prior)
+    p_min_stored: 0.05            # posteriors below are background (0): the sensor's false-alarm level
+    p_uncertain_low: 0.05         # refinement band: cells entirely below become tiles ...
+    p_uncertain_high: 0.95        # ... or entirely above; inside the band only narrow cells do
+    max_tile_error_p: 0.025       # max |p_tile - p_voxel| of a tile made inside the band
+    dense: false                  # evaluate and store every finest voxel (test oracle / baseline)
+    threaded: true                # TBB; the result is identical with false
+  mesh:                           # MeshExportOptions (mesh_export.h)
+    isovalue: 0.5                 # iso-surface p = 0.5 of p_object_k
+    adaptivity: 0.0               # openvdb volumeToMesh adaptivity, 0 = every voxel
+    binary: true                  # binary little-endian PLY (false: ASCII)
+  label:                          # BuildLabelGrid (label_grid.h)
+    threshold: 0.5                # argmax label where its posterior >= threshold (outputs.md)
