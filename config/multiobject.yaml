@@ -1,7 +1,7 @@
 # Defaults of obscura::multiobject::MultiObjectOptions (include/obscura/multiobject/*.h), 1:1.
 # See docs/multiobject.md for the meaning of each value and why it has this default.
 multiobject:
-  p_active: 0.05          # voxels where the single-label hull p >= this are evaluated
+  p_active: 0.55          # voxels where the single-label hull p >= this are evaluated (majority of views)
   p_min_stored: 0.01      # output grids: smaller posteriors are background (0)
   discover: true          # create labels from U (Sect. 4.3)
   sensor:
@@ -18,9 +18,10 @@ multiobject:
   dominant:
     p_min: 0.01           # labels below this are not splatted into the dominant buffers
   refined:
-    dominant_p_max: 0.9   # cap on the prior P_i^k of a dominant voxel (eq. 14)
+    dominant_p_max: 0.95  # cap on the prior P_i^k of a dominant voxel (eq. 14)
     exclusion_m: 0        # 0 = 0.75 voxel: dominant voxels this close to X's depth are X itself
     p_min: 0.01
+    passes: 3             # dominant voxels re-extracted from the previous refined pass
   localization:
     window_m: 0.5         # sliding window side
     p_label: 0.5

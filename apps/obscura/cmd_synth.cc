@@ -38,9 +38,10 @@ void SetupSynth(CLI::App& root) {
     options.contact_sheet = !*no_sheet;
     const auto summary = obscura::synth::GenerateDataset(s, *out, options);
     std::cout << "synth: wrote " << *out << ": " << summary.frames << " frames x " << summary.cameras << " cameras, "
-              << summary.images_written << " images in " << summary.total_s << " s; "
-              << summary.rays / 1e6 << " Mrays in " << summary.render_wall_s << " s = " << summary.mrays_per_s
-              << " Mrays/s (primary + shadow + silhouette rays, all threads, including image writing)\n";
+              << summary.images_written << " images in " << summary.total_s << " s (CPU " << summary.cpu_s << " s)\n"
+              << "synth: " << summary.rays / 1e6 << " Mrays (pixel + shadow rays) in " << summary.render_wall_s
+              << " s of rendering and writing = " << summary.mrays_per_s << " Mrays/s wall, "
+              << summary.mrays_per_cpu_s << " Mrays per CPU second\n";
   });
 }
 

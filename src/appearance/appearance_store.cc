@@ -115,7 +115,7 @@ std::vector<std::vector<ColorGmm>> LearnOrLoadObjectModels(const Scene& scene, c
   const std::string options_summary = SummarizeColorGmmOptions(options.gmm);
   ProgressBar progress("learning object colour models",
                        static_cast<long>(scene.objects.size() * scene.cameras.size()));
-  int learned = 0, reused = 0;
+  int learned = 0, reused = 0, missing = 0;
   for (size_t o = 0; o < scene.objects.size(); ++o) {
     const SceneObject& object = scene.objects[o];
     models[o].resize(scene.cameras.size());
@@ -142,15 +142,23 @@ std::vector<std::vector<ColorGmm>> LearnOrLoadObjectModels(const Scene& scene, c
         }
       }
       if (!done) {
-        models[o][c] = ColorGmm::TrainFromAppearanceDir(dir, {cam, object.label, "", ""}, options.gmm);
-        if (!path.empty()) models[o][c].Save(path);
-        ++learned;
+        try {
+          models[o][c] = ColorGmm::TrainFromAppearanceDir(dir, {cam, object.label, "", ""}, options.gmm);
+          if (!path.empty()) models[o][c].Save(path);
+          ++learned;
+        } catch (const TooFewSamplesError& e) {
+          // The object is (nearly) invisible in this view: no model, it contributes nothing here.
+          spdlog::warn("{}; no colour model for this view", e.what());
+          models[o][c] = ColorGmm();
+          ++missing;
+        }
       }
       progress.Tick();
     }
   }
   progress.Finish();
-  spdlog::info("object colour models: {} learned, {} reused", learned, reused);
+  spdlog::info("object colour models: {} learned, {} reused, {} views without enough pixels", learned,
+               reused, missing);
   return models;
 }
 

@@ -1,9 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
 /// @file background_model.cc
-/// @brief Welford accumulation, floored diagonal Gaussian log density, FileStorage save/load.
+/// @brief Welford accumulation, floored diagonal Gaussian log density (with the misregistration
+///        window), save/load as FileStorage metadata + lossless float TIFFs.
 #include "obscura/appearance/background_model.h"
-
-#include <spdlog/spdlog.h>
 
 #include <algorithm>
 #include <cmath>

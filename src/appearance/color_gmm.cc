@@ -144,6 +144,7 @@ void ColorGmm::Precompute() {
 }
 
 double ColorGmm::LogDensity(const cv::Vec3d& bgr) const {
+  if (Empty()) return -INFINITY;
   // log Σ_j w_j N(I; μ_j, Σ_j) by log-sum-exp.
   double terms[64];
   std::vector<double> heap;
@@ -166,6 +167,7 @@ double ColorGmm::LogDensity(const cv::Vec3d& bgr) const {
 }
 
 double ColorGmm::LogDensityUpperBound() const {
+  if (Empty()) return -INFINITY;
   double best = -INFINITY;
   for (double c : log_coef_) best = std::max(best, c);
   double sum = 0;
@@ -174,8 +176,8 @@ double ColorGmm::LogDensityUpperBound() const {
 }
 
 cv::Mat ColorGmm::LogLikelihood(const cv::Mat& bgr) const {
-  CV_Assert(!Empty());
   if (bgr.type() != CV_8UC3) throw InputError("ColorGmm::LogLikelihood: image must be 8-bit BGR");
+  if (Empty()) return cv::Mat(bgr.size(), CV_32FC1, cv::Scalar(-INFINITY));
   cv::Mat out(bgr.size(), CV_32FC1);
   if (lut_.empty()) {
     cv::parallel_for_(cv::Range(0, bgr.rows), [&](const cv::Range& rows) {
@@ -229,7 +231,7 @@ ColorGmm ColorGmm::Train(const cv::Mat& samples_bgr, const ColorGmmSource& sourc
   const std::string who = "colour model of object " + std::to_string(source.label) + ", camera '" +
                           source.camera_name + "'";
   if (rows.rows < needed)
-    throw InputError(who + ": " + std::to_string(rows.rows) + " training pixels, at least " +
+    throw TooFewSamplesError(who + ": " + std::to_string(rows.rows) + " training pixels, at least " +
                      std::to_string(needed) + " needed (" + std::to_string(options.components) +
                      " components x " + std::to_string(options.min_samples_per_component) + ")");
   cv::RNG rng(options.seed);
@@ -254,7 +256,7 @@ ColorGmm ColorGmm::Train(const cv::Mat& samples_bgr, const ColorGmmSource& sourc
   em->setTermCriteria(cv::TermCriteria(cv::TermCriteria::COUNT + cv::TermCriteria::EPS,
                                        options.max_iterations, options.epsilon));
   const uint64 saved_state = cv::theRNG().state;
-  cv::theRNG().state = options.seed;  // EM's k-means start draws from theRNG()
+  cv::theRNG().state = options.seed != 0 ? options.seed : 0xffffffffu;  // EM's k-means start draws from theRNG()
   bool ok = false;
   try {
     ok = em->trainEM(rows);

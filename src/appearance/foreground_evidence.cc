@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <opencv2/core/utility.hpp>
+#include <stdexcept>
 
 namespace obscura {
 
@@ -30,6 +31,8 @@ cv::Mat ForegroundEvidence(const cv::Mat& bgr, const BackgroundModel& background
 
 cv::Mat ForegroundEvidence(const PixelLikelihoods& likelihoods, const SilhouetteSensorOptions& sensor,
                            double uniform_weight) {
+  if (!(uniform_weight > 0 && uniform_weight <= 1))
+    throw std::invalid_argument("uniform_weight must be in (0, 1], got " + std::to_string(uniform_weight));
   if (likelihoods.log_objects.empty() || uniform_weight >= 1.0)
     return EvidenceFromLogLikelihoods(likelihoods.log_background, likelihoods.LogUniformMap(), sensor);
   // log L_1 = log(w_U L_U + (1 - w_U)/m Σ_k L_k), by log-sum-exp per pixel.

@@ -133,14 +133,31 @@ MultiObjectFrameResult MultiObjectTracker::ProcessFrame(const MultiObjectFrameIn
     for (const Object& o : objects_) states.push_back(o.prior);
     const LabelDistributions priors = ComputeLabelPriors(r.active, states, options_.prior);
     r.coarse = ComputeCoarsePosteriors(proj, terms, priors);  // eq. (24)
+    // Sect. 4.1-4.2: labels without a location from the previous frame (first frame, new or lost
+    // labels) are localized from the coarse result, which gives the refined inference its p(G).
+    bool relocalized = false;
+    for (size_t k = 0; k < objects_.size(); ++k) {
+      if (states[k].localized) continue;
+      const Localization loc = LocalizeLabel(r.active, r.coarse, static_cast<int>(k) + 1, options_.localization);
+      if (loc.present) {
+        states[k] = {true, loc.xy_m};
+        relocalized = true;
+      }
+    }
+    const LabelDistributions refined_priors =
+        relocalized ? ComputeLabelPriors(r.active, states, options_.prior) : priors;
     r.timing.coarse_s += Since(t);
     t = Clock::now();
-    buffers = BuildDominantBuffers(cameras_, r.active, proj, r.coarse, options_.dominant);
-    r.timing.buffers_s += Since(t);
-    t = Clock::now();
-    r.refined = ComputeRefinedPosteriors(proj, terms, buffers, priors, options_.refined,
-                                         r.active.voxel_size_m);  // eqs. (13)-(23)
-    r.timing.refined_s += Since(t);
+    const RefinedInferenceOptions& refined = options_.refined;
+    double buffer_s = 0;
+    for (int pass = 0; pass < refined.passes; ++pass) {  // eqs. (13)-(23), see RefinedInferenceOptions::passes
+      const auto tb = Clock::now();
+      buffers = BuildDominantBuffers(cameras_, r.active, proj, pass == 0 ? r.coarse : r.refined, options_.dominant);
+      buffer_s += Since(tb);
+      r.refined = ComputeRefinedPosteriors(proj, terms, buffers, refined_priors, refined, r.active.voxel_size_m);
+    }
+    r.timing.buffers_s += buffer_s;
+    r.timing.refined_s += Since(t) - buffer_s;
   };
   t0 = Clock::now();
   compute_object_maps(0);

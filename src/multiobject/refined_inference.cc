@@ -25,6 +25,10 @@ bool RefinedInferenceOptions::Check(std::string* error) const {
     if (error) *error = "refined.p_min must be in [0, 1)";
     return false;
   }
+  if (passes < 1) {
+    if (error) *error = "refined.passes must be >= 1";
+    return false;
+  }
   return true;
 }
 
@@ -125,6 +129,25 @@ LabelDistributions ComputeRefinedPosteriors(const VoxelProjections& projections,
       RefineVoxel(v, projections, terms, priors, options, excl, get, post.Row(v));
   });
   return post;
+}
+
+LabelDistributions ComputeRefinedPosteriorsIterated(const std::vector<Camera>& cameras,
+                                                    const ActiveVoxels& active,
+                                                    const VoxelProjections& projections,
+                                                    const std::vector<MixedPixelTerms>& terms,
+                                                    const LabelDistributions& coarse,
+                                                    const LabelDistributions& priors,
+                                                    const RefinedInferenceOptions& options,
+                                                    const DominantBufferOptions& dominant_options,
+                                                    std::vector<DominantBuffer>* last_buffers) {
+  LabelDistributions current = coarse;
+  std::vector<DominantBuffer> buffers;
+  for (int pass = 0; pass < options.passes; ++pass) {
+    buffers = BuildDominantBuffers(cameras, active, projections, current, dominant_options);
+    current = ComputeRefinedPosteriors(projections, terms, buffers, priors, options, active.voxel_size_m);
+  }
+  if (last_buffers) *last_buffers = std::move(buffers);
+  return current;
 }
 
 LabelDistributions ComputeRefinedPosteriorsBruteForce(

@@ -295,7 +295,7 @@ OccluderUpdateSummary OccluderIntegrator::IntegrateLattice(const std::vector<flo
           uint8_t* rel = s.reliability_q.data() + static_cast<size_t>(idx) * n;
           std::fill(rel, rel + n, uint8_t{0});
           for (int c = 0; c < count; ++c)  // eq. (12): per-view (1 - P_Ĝ) P_Ǧ
-            rel[obs_view[c]] = static_cast<uint8_t>(std::lround(255.0 * ReliabilityTerm(obs[c])));
+            rel[obs_view[c]] = static_cast<uint8_t>(255.0 * ReliabilityTerm(obs[c]) + 0.5);
         }
       }
     });
@@ -305,13 +305,16 @@ OccluderUpdateSummary OccluderIntegrator::IntegrateLattice(const std::vector<flo
   // --- 4. serial accumulation in lattice order ------------------------------------------
   t1 = Clock::now();
   map->BeginFrame(frame);
-  for (long idx = 0; idx < num_voxels; ++idx) {
-    if (views_seen_[idx] >= options_.min_views) ++summary.inferable_voxels;
-    if (!s.has_evidence[idx]) continue;
-    map->AddEvidence(IjkOf(idx), s.evidence_q[idx], views_seen_[idx],
-                     s.reliability_q.data() + static_cast<size_t>(idx) * n);
-    ++summary.voxels_updated;
-  }
+  long idx = 0;
+  for (int k = 0; k < dims_.z(); ++k)
+    for (int j = 0; j < dims_.y(); ++j)
+      for (int i = 0; i < dims_.x(); ++i, ++idx) {
+        if (views_seen_[idx] >= options_.min_views) ++summary.inferable_voxels;
+        if (!s.has_evidence[idx]) continue;
+        map->AddEvidence(index_min_ + Eigen::Vector3i(i, j, k), s.evidence_q[idx], views_seen_[idx],
+                         s.reliability_q.data() + static_cast<size_t>(idx) * n);
+        ++summary.voxels_updated;
+      }
   summary.seconds_tree = Since(t1);
   summary.seconds_total = Since(t0);
   std::ostringstream msg;

@@ -139,14 +139,12 @@ int64_t OccluderMap::QuantizeLogOdds(double log_odds) {
 
 void OccluderMap::AddEvidence(const Eigen::Vector3i& ijk, int64_t evidence_q, int views_seen,
                               const uint8_t* view_reliability_q) {
-  OccluderOcTreeNode* node = tree_->TouchLeaf(KeyOf(ijk));
-  OccluderVoxelData d = node->getValue();
+  OccluderVoxelData& d = tree_->TouchLeaf(KeyOf(ijk))->data();
   d.log_odds_q += evidence_q;
   d.frames_with_evidence += 1;
   d.views_seen = static_cast<uint8_t>(std::max<int>(d.views_seen, views_seen));
   for (int i = 0; i < num_views_; ++i)
     d.view_reliability_max[i] = std::max(d.view_reliability_max[i], view_reliability_q[i]);
-  node->setValue(d);
 }
 
 std::optional<OccluderVoxelState> OccluderMap::Find(const Eigen::Vector3i& ijk) const {

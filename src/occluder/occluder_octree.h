@@ -35,7 +35,12 @@ struct OccluderVoxelData {
 };
 static_assert(sizeof(OccluderVoxelData) == 16 + OccluderMap::kMaxViews, "packed payload");
 
-using OccluderOcTreeNode = octomap::OcTreeDataNode<OccluderVoxelData>;
+/// The tree node: OctoMap's data node with in-place access to the payload.
+class OccluderOcTreeNode : public octomap::OcTreeDataNode<OccluderVoxelData> {
+ public:
+  OccluderVoxelData& data() { return value; }
+  const OccluderVoxelData& data() const { return value; }
+};
 
 /// Tree-level state written before the nodes.
 struct OccluderTreeMetadata {

@@ -11,6 +11,7 @@
 #include <chrono>
 #include <memory>
 #include <cmath>
+#include <ctime>
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -171,6 +172,7 @@ bool SynthOptions::Check(std::string* error) const {
 
 SynthSummary GenerateDataset(const SynthSpec& spec_in, const fs::path& out_dir, const SynthOptions& opt) {
   const auto t_start = std::chrono::steady_clock::now();
+  const std::clock_t cpu_start = std::clock();
   std::string error;
   if (!opt.Check(&error)) throw UsageError(error);
   SynthSpec spec = spec_in;
@@ -457,6 +459,8 @@ SynthSummary GenerateDataset(const SynthSpec& spec_in, const fs::path& out_dir, 
   summary.render_wall_s = render_wall_s;
   summary.mrays_per_s = render_wall_s > 0 ? total_rays / render_wall_s / 1e6 : 0.0;
   summary.total_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+  summary.cpu_s = static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC;
+  summary.mrays_per_cpu_s = summary.cpu_s > 0 ? total_rays / summary.cpu_s / 1e6 : 0.0;
   const json info{{"source", spec.source}, {"seed", spec.seed}, {"frames", spec.frames}, {"cameras", n_cams},
                   {"images_written", summary.images_written}, {"rays", summary.rays},
                   {"occluder_voxels", summary.occluder_voxels}};

@@ -11,7 +11,11 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <functional>
+#include <limits>
 #include <memory>
+#include <string>
+#include <vector>
 
 #include "obscura/core/error.h"
 #include "volume/projected_view.h"
@@ -25,6 +29,7 @@ using LeafT = openvdb::FloatTree::LeafNodeType;
 constexpr int kLeafDim = 8;          // voxels per axis of a VDB leaf
 constexpr int kMinBoundedCell = 4;   // smaller cells are evaluated exactly (a 4^3 block)
 constexpr double kBoundMargin = 1e-6;  // log-odds slack for floating-point summation order
+constexpr size_t kMaxViewsForPruning = 256;  // per-voxel early drop needs a small stack array
 
 inline int FloorDiv(int a, int b) { return (a >= 0) ? a / b : -((-a + b - 1) / b); }
 inline int LeafOffset(int i, int j, int k) { return ((i & 7) << 6) | ((j & 7) << 3) | (k & 7); }
@@ -96,18 +101,32 @@ class HullEvaluator {
   /// With per-view bounds of this box (from Classify), a view whose bounds coincide (lo == hi: a
   /// uniform footprint, or not seen at all) gives every voxel that same value and is added as a
   /// constant without projecting; only views whose footprint straddles an evidence change are
-  /// projected per voxel. Without bounds (dense oracle) every view is projected.
+  /// projected per voxel, and a voxel whose partial sum plus the remaining views' upper bounds is
+  /// already below logit(p_min_stored) is dropped (acc = -inf; it would not be stored anyway).
+  /// Without bounds (dense oracle) every view is projected at every voxel.
   void EvaluateExact(const Box& box, double* acc, const double* view_lo = nullptr,
                      const double* view_hi = nullptr) const {
+    const size_t n = views_.size();
     double base = logit_prior_;
-    if (view_lo)
-      for (size_t v = 0; v < views_.size(); ++v)
+    // suffix_hi[v]: Σ of the upper bounds of the non-constant views from v on.
+    double suffix_hi[kMaxViewsForPruning + 1];
+    const bool prune = view_lo != nullptr && n <= kMaxViewsForPruning;
+    if (view_lo) {
+      for (size_t v = 0; v < n; ++v)
         if (view_lo[v] == view_hi[v]) base += view_lo[v];
+    }
+    if (prune) {
+      suffix_hi[n] = 0.0;
+      for (size_t v = n; v-- > 0;) suffix_hi[v] = suffix_hi[v + 1] + (view_lo[v] == view_hi[v] ? 0.0 : view_hi[v]);
+    }
     for (int i = box.lo.x(); i <= box.hi.x(); ++i)
       for (int j = box.lo.y(); j <= box.hi.y(); ++j)
         for (int k = box.lo.z(); k <= box.hi.z(); ++k) acc[LeafOffset(i, j, k)] = base;
-    for (size_t v = 0; v < views_.size(); ++v) {
+    constexpr double kDropped = -std::numeric_limits<double>::infinity();
+    for (size_t v = 0; v < n; ++v) {
       if (view_lo && view_lo[v] == view_hi[v]) continue;
+      // A voxel below this cannot reach p_min_stored any more (bounds of the remaining views).
+      const double alive_min = prune ? logit_min_stored_ - kBoundMargin - suffix_hi[v] : kDropped;
       const ProjectedView& view = views_[v];
       const Eigen::Vector3d& a2 = view.a2();
       for (int i = box.lo.x(); i <= box.hi.x(); ++i) {
@@ -115,8 +134,13 @@ class HullEvaluator {
           const Eigen::Vector3d rb = view.RowBase(i, j);
           double* row = acc + LeafOffset(i, j, 0);
           for (int k = box.lo.z(); k <= box.hi.z(); ++k) {
+            double& a = row[k & 7];
+            if (prune && a < alive_min) {
+              a = kDropped;
+              continue;
+            }
             const double x = rb.x() + a2.x() * k, y = rb.y() + a2.y() * k, z = rb.z() + a2.z() * k;
-            row[k & 7] += view.EvidenceAt(x, y, z);
+            a += view.EvidenceAt(x, y, z);
           }
         }
       }

@@ -65,7 +65,8 @@ class ProjectedView {
 
 inline float ProjectedView::EvidenceAt(double x, double y, double z) const {
   if (!(z > Camera::kMinDepthM)) return 0.0f;
-  const double nx = x / z, ny = y / z;
+  const double inv_z = 1.0 / z;
+  const double nx = x * inv_z, ny = y * inv_z;
   double dx = nx, dy = ny;
   if (distorted_) {
     // Camera::Distort, term by term.

@@ -120,6 +120,26 @@ TEST(AppearanceStore, ObjectModelsLearnedPerViewAndReused) {
   EXPECT_THROW(LearnOrLoadObjectModels(scene, cache, options), InputError);
 }
 
+TEST(AppearanceStore, ViewWithTooFewObjectPixelsGetsAnEmptyModel) {
+  testing::TempDir dir;
+  const Scene scene = WriteScene(dir.path() / "scene");
+  cv::Mat mask(24, 32, CV_8UC1, cv::Scalar(0));
+  mask(cv::Rect(0, 0, 2, 2)).setTo(255);  // 4 pixels: the object is barely visible in camB
+  cv::imwrite((scene.root_dir / "appearance" / "1" / "camB" / "a.mask.png").string(), mask);
+  const auto models = LearnOrLoadObjectModels(scene, dir.path() / "cache", {});
+  EXPECT_FALSE(models[0][0].Empty());
+  ASSERT_TRUE(models[0][1].Empty());
+  // An empty model explains nothing: the evidence equals the mixture with L_k = 0.
+  const cv::Mat frame(24, 32, CV_8UC3, cv::Scalar(20, 200, 110));
+  const auto backgrounds = LearnOrLoadBackgroundModels(scene, "", {});
+  ForegroundEvidenceOptions options;
+  const cv::Mat ev = ComputeForegroundEvidence(frame, backgrounds[1], options, {&models[0][1]}).evidence;
+  EXPECT_TRUE(cv::checkRange(ev));
+  PixelLikelihoods pl = ComputePixelLikelihoods(frame, backgrounds[1], {}, options.Likelihood());
+  pl.log_uniform += std::log(options.uniform_weight);  // w_U L_U alone
+  EXPECT_LT(cv::norm(ev, ForegroundEvidence(pl, options.sensor, 1.0), cv::NORM_INF), 1e-4);
+}
+
 TEST(AppearanceStore, SceneWithoutBackgroundIsInputError) {
   testing::TempDir dir;
   Scene scene = WriteScene(dir.path() / "scene");

@@ -123,7 +123,15 @@ TEST(ColorGmm, CovarianceFloorBoundsEigenvalues) {
 }
 
 TEST(ColorGmm, TooFewSamplesIsInputError) {
-  EXPECT_THROW(ColorGmm::Train(TwoGaussianSamples(8, 1), {"cam0", 1}, ColorGmmOptions{}), InputError);
+  EXPECT_THROW(ColorGmm::Train(TwoGaussianSamples(8, 1), {"cam0", 1}, ColorGmmOptions{}), TooFewSamplesError);
+}
+
+TEST(ColorGmm, EmptyModelExplainsNothing) {
+  const ColorGmm empty;
+  EXPECT_EQ(empty.LogDensity({1, 2, 3}), -INFINITY);
+  EXPECT_EQ(empty.LogDensityUpperBound(), -INFINITY);
+  const cv::Mat map = empty.LogLikelihood(cv::Mat(2, 3, CV_8UC3, cv::Scalar::all(9)));
+  EXPECT_EQ(map.at<float>(1, 2), -INFINITY);
 }
 
 TEST(ColorGmm, TrainsFromAppearanceFolderOnlyUnderTheMask) {

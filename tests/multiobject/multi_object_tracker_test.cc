@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include "obscura/core/error.h"
 #include "obscura/multiobject/analytic_scene.h"
 
 namespace obscura::multiobject {

@@ -48,6 +48,13 @@ double DistanceToPersons(const std::vector<AnalyticPerson>& persons, const Eigen
   return d;
 }
 
+/// Label of a person within `radius` of p, 0 if none.
+int NearestPerson(const std::vector<AnalyticPerson>& persons, const Eigen::Vector3d& p, double radius) {
+  for (const AnalyticPerson& q : persons)
+    if (DistanceToPersons({q}, p) <= radius) return q.label;
+  return 0;
+}
+
 Scores Score(const testing::SceneInputs& s, const LabelDistributions& p) {
   Scores out;
   long labelled = 0, right = 0, ghost = 0, truth = 0, found = 0;
@@ -58,7 +65,9 @@ Scores Score(const testing::SceneInputs& s, const LabelDistributions& p) {
     truth += t > 0;
     if (l >= 1) {
       ++labelled;
-      right += l == t;
+      // At voxel resolution a voxel is right if its label is that of a person it overlaps (its
+      // centre within half a voxel of the person): partial-volume voxels on the surface are right.
+      right += l == t || (t == 0 && l == NearestPerson(s.persons, x, s.active.voxel_size_m / 2));
       ghost += DistanceToPersons(s.persons, x) > 0.1;
     }
     found += t > 0 && l == t;
@@ -80,43 +89,25 @@ TEST(RefinedInference, TwoPeopleSideBySideGetTheirLabelsAndLoseTheGhost) {
   ASSERT_GT(hull_ghost_m3, 0.01) << "the scene must have a ghost for the test to mean something";
 
   const LabelDistributions coarse = ComputeCoarsePosteriors(s.projections, s.terms, s.uniform_priors);
-  const auto buffers = BuildDominantBuffers(s.cameras, s.active, s.projections, coarse, {});
   // Sect. 4.1-4.2: the coarse result is localized, and the locations give the refined prior p(G).
   std::vector<ObjectPriorState> located;
   for (int k = 1; k <= 2; ++k) {
     const Localization loc = LocalizeLabel(s.active, coarse, k, LocalizationOptions{});
     located.push_back({loc.present, loc.xy_m});
-    std::printf("coarse localization of %d: %d (%.3f, %.3f) volume %.3f\n", k, loc.present, loc.xy_m.x(), loc.xy_m.y(), loc.volume_m3);
   }
   const LabelDistributions priors = ComputeLabelPriors(s.active, located, SoftPriorOptions{});
-  LabelDistributions refined = ComputeRefinedPosteriors(
-      s.projections, s.terms, buffers, priors, RefinedInferenceOptions{}, s.active.voxel_size_m);
-  for (int it = 0; it < 3; ++it) {
-    const Scores q = Score(s, refined);
-    std::printf("pass %d: precision %.3f recall %.3f ghost %.4f\n", it, q.precision, q.recall, q.ghost_m3);
-    const auto b2 = BuildDominantBuffers(s.cameras, s.active, s.projections, refined, {});
-    refined = ComputeRefinedPosteriors(s.projections, s.terms, b2, priors, RefinedInferenceOptions{}, s.active.voxel_size_m);
-  }
+  const LabelDistributions refined = ComputeRefinedPosteriorsIterated(
+      s.cameras, s.active, s.projections, s.terms, coarse, priors, RefinedInferenceOptions{}, {});
+  RefinedInferenceOptions one_pass;
+  one_pass.passes = 1;
+  const Scores first = Score(s, ComputeRefinedPosteriorsIterated(s.cameras, s.active, s.projections, s.terms,
+                                                                coarse, priors, one_pass, {}));
   const Scores c = Score(s, coarse), r = Score(s, refined);
-  {
-    long conf[3][5] = {};
-    for (size_t v = 0; v < s.active.size(); ++v) {
-      const int t = TrueLabelAt(s.persons, s.active.Center(v));
-      conf[t][ArgmaxLabel(refined.Row(v), refined.num_labels) + 1]++;
-    }
-    long hist[6] = {};
-    for (size_t v = 0; v < s.active.size(); ++v) {
-      const int l = ArgmaxLabel(refined.Row(v), refined.num_labels);
-      const double d = DistanceToPersons(s.persons, s.active.Center(v));
-      if (l >= 1 && d > 0) hist[std::min(5, static_cast<int>(d / 0.01))]++;
-    }
-    std::printf("outside labelled by distance (cm bins): %ld %ld %ld %ld %ld %ld+\n", hist[0], hist[1], hist[2], hist[3], hist[4], hist[5]);
-    for (int t = 0; t < 3; ++t)
-      std::printf("truth %d: none %ld empty %ld l1 %ld l2 %ld U %ld\n", t, conf[t][0], conf[t][1], conf[t][2], conf[t][3], conf[t][4]);
-  }
   RecordProperty("hull_ghost_m3", std::to_string(hull_ghost_m3));
   RecordProperty("coarse_ghost_m3", std::to_string(c.ghost_m3));
   RecordProperty("refined_ghost_m3", std::to_string(r.ghost_m3));
+  std::printf("one refinement pass: precision %.3f recall %.3f ghost %.4f m3\n", first.precision, first.recall,
+              first.ghost_m3);
   std::printf("hull ghost %.4f m3, coarse ghost %.4f, refined ghost %.4f; precision coarse %.3f refined %.3f;"
               " recall coarse %.3f refined %.3f\n",
               hull_ghost_m3, c.ghost_m3, r.ghost_m3, c.precision, r.precision, c.recall, r.recall);

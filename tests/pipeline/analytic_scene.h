@@ -5,7 +5,7 @@
 ///        background frames; plus the brute-force references the pipeline is checked against.
 ///
 /// Scene: sphere of radius 0.3 m centred at (0, 0, 0.5); `cameras` cameras on a ring of radius
-/// 3 m at height 1.5 m looking at (0, 0, 0.5) (core/test_dataset.h RingCameras); volume
+/// 3 m at height ~1.5 m looking at ~(0, 0, 0.5); volume
 /// [-0.4, 0.4]^2 x [0.1, 0.9] at 2 cm. A pixel is inside the silhouette iff its viewing ray passes
 /// within the radius of the centre (exact ray-sphere test). Colour frames: a fixed random texture
 /// (the background) with the sphere's pixels painted a flat colour far from every background
@@ -63,7 +63,13 @@ inline cv::Mat SphereMask(const Camera& cam, const Eigen::Vector3d& c, double r)
 /// Writes the dataset into `dir` and returns its description.
 inline SphereScene WriteSphereScene(const std::filesystem::path& dir, const SphereSceneOptions& o = {}) {
   SphereScene s;
-  s.cameras = RingCameras(o.cameras, o.width, o.height);
+  // A ring of cameras (radius 3 m, about 1.5 m high, looking near (0, 0, 0.5)), slightly irregular
+  // so that lattice points do not project exactly onto pixel boundaries by symmetry.
+  for (int i = 0; i < o.cameras; ++i) {
+    const double a = 2 * M_PI * i / o.cameras + 0.1;
+    s.cameras.push_back(LookAtCamera("cam" + std::to_string(i), {3 * std::cos(a), 3 * std::sin(a), 1.5 + 0.03 * i},
+                                     {0.013, -0.007, 0.5}, o.width, o.height, 1.013 * o.width));
+  }
   s.volume.min_m = Eigen::Vector3d(-0.4, -0.4, 0.1);
   s.volume.max_m = Eigen::Vector3d(0.4, 0.4, 0.9);
   s.volume.voxel_size_m = 0.02;
@@ -122,13 +128,18 @@ inline SphereScene WriteSphereScene(const std::filesystem::path& dir, const Sphe
 }
 
 /// Brute-force eq. (24) at one voxel: logit p = logit prior + Σ_i evidence_i(nearest pixel of the
-/// projected centre); views the centre does not project into contribute nothing.
+/// projected centre); views the centre does not project into contribute nothing. `*ambiguous` is set
+/// when a projection lies within 1e-4 pixel of a rounding boundary (x.5), where another correct
+/// implementation (float arithmetic, another operation order) may pick the neighbouring pixel.
 inline double BruteForceLogOdds(const std::vector<Camera>& cameras, const std::vector<cv::Mat>& evidence,
-                                const Eigen::Vector3d& x, double prior) {
+                                const Eigen::Vector3d& x, double prior, bool* ambiguous = nullptr) {
   double logit = std::log(prior / (1 - prior));
+  if (ambiguous) *ambiguous = false;
   for (size_t i = 0; i < cameras.size(); ++i) {
     Eigen::Vector2d px;
     if (!cameras[i].Project(x, &px)) continue;
+    auto near_half = [](double c) { return std::abs(c - std::floor(c) - 0.5) < 1e-4; };
+    if (ambiguous && (near_half(px.x()) || near_half(px.y()))) *ambiguous = true;
     const long u = std::lround(px.x()), v = std::lround(px.y());
     if (u < 0 || v < 0 || u >= cameras[i].image_width || v >= cameras[i].image_height) continue;
     logit += evidence[i].at<float>(static_cast<int>(v), static_cast<int>(u));

@@ -120,8 +120,9 @@ TEST(GenerateDataset, ObjectsJsonRecordsCapsulesThatMatchTheOccupancy) {
   EXPECT_EQ(obj["label"], 1);
   EXPECT_TRUE(obj["in_volume"].get<bool>());
   std::vector<Primitive> caps;
+  auto vec3 = [](const nlohmann::json& a) { return Eigen::Vector3d(a[0].get<double>(), a[1].get<double>(), a[2].get<double>()); };
   for (const auto& c : obj["capsules"])
-    caps.push_back(Primitive::Capsule({c["a"][0], c["a"][1], c["a"][2]}, {c["b"][0], c["b"][1], c["b"][2]}, c["radius"]));
+    caps.push_back(Primitive::Capsule(vec3(c["a"]), vec3(c["b"]), c["radius"].get<double>()));
   VolumeSpec vol;
   vol.min_m = {-1.5, -1.5, 0};
   vol.max_m = {1.5, 1.5, 2.0};

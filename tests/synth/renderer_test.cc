@@ -50,8 +50,8 @@ std::vector<cv::Point2f> LimbPolygon(const Camera& cam, const Eigen::Vector3d& S
   const double rho = r * std::sqrt(1 - r * r / (d * d));
   const Eigen::Vector3d e1 = axis.unitOrthogonal(), e2 = axis.cross(e1);
   std::vector<cv::Point2f> poly;
-  for (int k = 0; k < 4000; ++k) {
-    const double t = 2 * kPi * k / 4000;
+  for (int k = 0; k < 1500; ++k) {  // chord error < 1e-3 px for limbs up to 100 px in radius
+    const double t = 2 * kPi * k / 1500;
     const auto px = cam.Project(center + rho * (std::cos(t) * e1 + std::sin(t) * e2));
     EXPECT_TRUE(px.has_value());
     poly.emplace_back(static_cast<float>(px->x()), static_cast<float>(px->y()));
@@ -68,16 +68,18 @@ void ExpectSilhouetteMatchesLimb(double k1, double k2) {
     const std::vector<cv::Point2f> poly = LimbPolygon(cam, S, r);
     int inside = 0, mismatched = 0;
     double worst = 0;
+    const cv::Rect box = cv::boundingRect(poly);
     for (int v = 0; v < cam.image_height; ++v)
       for (int u = 0; u < cam.image_width; ++u) {
-        const double dist = cv::pointPolygonTest(poly, cv::Point2f(u, v), true);  // > 0 inside
-        const bool analytic = dist > 0;
+        // Outside the polygon's bounding box (+2 px) the analytic answer is "outside".
+        const bool near_box = u >= box.x - 2 && v >= box.y - 2 && u <= box.x + box.width + 2 && v <= box.y + box.height + 2;
+        const bool analytic = near_box && cv::pointPolygonTest(poly, cv::Point2f(u, v), false) > 0;
         const bool rendered = view.silhouette_label.at<uchar>(v, u) == 7;
         EXPECT_EQ(view.visible_label.at<uchar>(v, u), view.silhouette_label.at<uchar>(v, u)) << "no occluder";
         inside += analytic;
         if (analytic != rendered) {
           ++mismatched;
-          worst = std::max(worst, std::abs(dist));
+          worst = std::max(worst, std::abs(cv::pointPolygonTest(poly, cv::Point2f(u, v), true)));
         }
       }
     EXPECT_GT(inside, 500) << cam.name << ": the sphere must be well inside the view";

@@ -8,9 +8,12 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 
 #include "obscura/appearance/silhouette_sensor.h"
 #include "obscura/core/error.h"
+#include "obscura/core/frame_source.h"
+#include "obscura/core/scene.h"
 #include "volume/sphere_scene.h"
 
 namespace obscura {
@@ -242,6 +245,28 @@ TEST(ProbabilisticHull, CoarsestLevelAtLeafSizeGivesTheSameResult) {
   const Agreement a = Compare(*coarse.p_object, *leaf.p_object, s.volume);
   EXPECT_EQ(a.mismatched_inside, 0);
   EXPECT_LE(a.max_abs_dp, 0.05);
+}
+
+TEST(ProbabilisticHull, RealDinoSparseRingSparseMatchesDense) {
+  // Middlebury dinoSparseRing: 16 real calibrated views with given masks, 0.86 M voxels at 1 mm.
+  const std::filesystem::path file =
+      std::filesystem::path(OBSCURA_SHARED_DIR) / "data/real/middlebury-dinoSparseRing/contract/scene.yaml";
+  if (!std::filesystem::exists(file)) GTEST_SKIP() << "real data not available: " << file;
+  const Scene scene = LoadScene(file);
+  ASSERT_TRUE(scene.masks.has_value());
+  const FrameSource masks(scene, *scene.masks, "masks", FrameSource::Kind::kMask);
+  std::vector<cv::Mat> m;
+  for (size_t c = 0; c < scene.cameras.size(); ++c) m.push_back(masks.Read(static_cast<int>(c), scene.frame_range.first));
+  const auto ev = Evidence(m);
+  HullOptions options;
+  options.coarsest_voxel_size_m = 64 * scene.volume.voxel_size_m;
+  const HullResult sparse = ComputeProbabilisticHull(scene.cameras, ev, scene.volume, options);
+  options.dense = true;
+  const HullResult dense = ComputeProbabilisticHull(scene.cameras, ev, scene.volume, options);
+  const Agreement a = Compare(*sparse.p_object, *dense.p_object, scene.volume);
+  EXPECT_GE(a.iou, 0.99);
+  EXPECT_LE(a.max_abs_dp, 0.05);
+  EXPECT_GT(sparse.stats.active_voxels, 100000);  // the dino is there
 }
 
 TEST(ProbabilisticHull, RejectsInconsistentInputsNamingTheCamera) {

@@ -43,7 +43,9 @@ std::vector<BackgroundModel> LearnOrLoadBackgroundModels(const Scene& scene,
                                                          const AppearanceStoreOptions& options);
 
 /// models[o][c]: colour model of Scene::objects[o] in camera c, trained from
-/// <appearance_dir>/<camera>/. Empty if the scene lists no objects.
+/// <appearance_dir>/<camera>/. Empty if the scene lists no objects. A view with too few object
+/// pixels (TooFewSamplesError) gets an empty model (a warning; it contributes nothing there);
+/// a missing folder, image or mask is an InputError.
 std::vector<std::vector<ColorGmm>> LearnOrLoadObjectModels(const Scene& scene,
                                                            const std::filesystem::path& cache_dir,
                                                            const AppearanceStoreOptions& options);

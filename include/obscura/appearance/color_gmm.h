@@ -23,12 +23,22 @@
 ///    (camera, label, options), written atomically; Load validates it (InputError).
 #pragma once
 
+#include <cstdint>
 #include <filesystem>
 #include <opencv2/core.hpp>
 #include <string>
 #include <vector>
 
+#include "obscura/core/error.h"
+
 namespace obscura {
+
+/// Too few training pixels for a model (e.g. an object barely visible in one view): an InputError
+/// that callers may downgrade to "no model for this view".
+class TooFewSamplesError : public InputError {
+ public:
+  using InputError::InputError;
+};
 
 struct ColorGmmOptions {
   /// Mixture components k (default 5).
@@ -77,7 +87,7 @@ class ColorGmm {
            std::vector<cv::Matx33d> covariances, int lut_bins = 32);
 
   /// Trains from N x 3 samples (CV_32FC1 or CV_64FC1 rows, or N x 1 CV_8UC3 / CV_32FC3), B G R.
-  /// Throws InputError if there are fewer than components * min_samples_per_component samples.
+  /// Throws TooFewSamplesError if there are fewer than components * min_samples_per_component.
   static ColorGmm Train(const cv::Mat& samples_bgr, const ColorGmmSource& source,
                         const ColorGmmOptions& options);
   /// Trains from the pixels of 8UC3 `bgr` images where the 8UC1 mask is >= mask_threshold.
@@ -91,7 +101,9 @@ class ColorGmm {
                                          const ColorGmmSource& source,
                                          const ColorGmmOptions& options);
 
-  /// Direct evaluation: log C(I) at one colour (B G R, 8-bit units).
+  /// Direct evaluation: log C(I) at one colour (B G R, 8-bit units). An empty (default) model
+  /// explains nothing: -inf here and in LogLikelihood / LogDensityUpperBound, so a view without a
+  /// model of an object simply gets no contribution from it.
   double LogDensity(const cv::Vec3d& bgr) const;
   /// An upper bound of LogDensity over all colours: log Σ_j w_j N_j(μ_j).
   double LogDensityUpperBound() const;

@@ -57,8 +57,12 @@ struct MultiObjectOptions {
   /// The single-label hull that selects the active voxels (its p_object_prior is set to
   /// prior.p_dynamic at use).
   HullOptions hull;
-  /// Voxels where the hull's p >= p_active are evaluated (the rest is surely empty).
-  double p_active = 0.05;
+  /// Voxels where the hull's p >= p_active are evaluated. With the symmetric sensor every view
+  /// adds ±log(P_d / (1 − P_d)) to the hull's log-odds, so a voxel inside the silhouettes of exactly
+  /// half the views has p = 0.5: 0.55 keeps the voxels that a majority of views see as foreground
+  /// (every voxel of a person, also one hidden by a static occluder in a minority of views) and
+  /// drops the even-split ties, which outnumber the objects about 10:1 at 2 cm with 8 views.
+  double p_active = 0.55;
   /// Output grids: posteriors below this are not stored (background 0).
   double p_min_stored = 0.01;
   /// Create labels from U (Sect. 4.3). false: only the known objects.

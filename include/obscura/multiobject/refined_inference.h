@@ -13,11 +13,12 @@
 /// Refined posterior (eq. 20): p(G = l | I) ∝ p(G = l) Π_i f_i(l), in log space, normalized.
 ///
 /// Departure from the paper (documented in docs/multiobject.md): P_i^k is capped at
-/// `dominant_p_max` < 1. With P = 1 a voxel inside object k, hidden behind k's own front surface in
+/// `dominant_p_max` < 1 (default 0.95). With P = 1 a voxel inside object k, hidden behind k's own front surface in
 /// every view, gets f_i(k) = f_i(∅) in all views and falls back to its prior; the cap keeps the
 /// interior observable (a dominant voxel is never certain) without changing the ordering logic.
 ///
-/// Three implementations: ComputeRefinedPosteriors (buffers, production),
+/// Passes: see RefinedInferenceOptions::passes.
+/// Three implementations of one pass: ComputeRefinedPosteriors (buffers, production),
 /// ComputeRefinedPosteriorsBruteForce (dominant voxels found by testing every active voxel's
 /// footprint against X's pixel: exact oracle of the buffers) and ComputeRefinedPosteriorsRayMarch
 /// (the paper's literal definition: a ray marched through X's pixel centre, looking up the voxel
@@ -41,6 +42,13 @@ struct RefinedInferenceOptions {
   double exclusion_m = 0;
   /// Dominant voxels with P below this are ignored.
   double p_min = 0.01;
+  /// Refinement passes (>= 1). Pass 1 takes its dominant voxels from the coarse posteriors (the
+  /// paper); each further pass takes them from the previous pass. The coarse posteriors are
+  /// ambiguous exactly where objects occlude each other (a voxel of object 1 seen through object 2
+  /// gets a high coarse p_2), and such a voxel then acts as a false dominant voxel of label 2 on
+  /// the lines through object 1; re-extracting the dominant voxels from the refined result removes
+  /// it. Departure from the paper, see docs/multiobject.md.
+  int passes = 3;
   bool Check(std::string* error) const;
 };
 
@@ -57,6 +65,18 @@ LabelDistributions ComputeRefinedPosteriors(const VoxelProjections& projections,
                                             const LabelDistributions& priors,
                                             const RefinedInferenceOptions& options,
                                             double voxel_size_m);
+
+/// `options.passes` passes: buffers from `coarse`, refine, then (passes - 1) times buffers from the
+/// last result and refine again. *last_buffers (optional) receives the last pass's buffers.
+LabelDistributions ComputeRefinedPosteriorsIterated(const std::vector<Camera>& cameras,
+                                                    const ActiveVoxels& active,
+                                                    const VoxelProjections& projections,
+                                                    const std::vector<MixedPixelTerms>& terms,
+                                                    const LabelDistributions& coarse,
+                                                    const LabelDistributions& priors,
+                                                    const RefinedInferenceOptions& options,
+                                                    const DominantBufferOptions& dominant_options,
+                                                    std::vector<DominantBuffer>* last_buffers = nullptr);
 
 LabelDistributions ComputeRefinedPosteriorsBruteForce(
     const std::vector<Camera>& cameras, const ActiveVoxels& active,

@@ -17,6 +17,7 @@
 /// min(P_fa, 1 - P_d, 1/2), so products over up to 32 views cannot underflow.
 #pragma once
 
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -48,26 +49,80 @@ struct ViewObservation {
 };
 
 /// P_S(S = 1 | o, g) of eqs. (8)-(9).
-double SilhouetteProbability(const OccluderModelOptions& model, int o, int g);
+inline double SilhouetteProbability(const OccluderModelOptions& model, int o, int g) {
+  if (g == 0) return model.p_false_alarm;  // eq. (8): nothing, or an occluder, first
+  return o == 0 ? model.p_detect : 0.5;    // eq. (9): dynamic first; both -> uniform
+}
 
 /// E(o, g) = Σ_S p(I | S) P_S(S | o, g) with p(I | S = 0) = 1 - m, p(I | S = 1) = m (eq. 6-9).
-double SensorTerm(const OccluderModelOptions& model, int o, int g, double foreground_share);
+inline double SensorTerm(const OccluderModelOptions& model, int o, int g, double foreground_share) {
+  const double s = SilhouetteProbability(model, o, g);
+  return (1.0 - s) * (1.0 - foreground_share) + s * foreground_share;  // eq. (6)
+}
 
 /// p(G = 1 | O = o) for a component whose occlusion-free dynamic probability is p_dynamic
 /// (eqs. 2-5, H marginalized): P_G for o = 0, (1 - P_c) P_G + P_c P_Go for o = 1.
-double DynamicGivenOccluder(const OccluderModelOptions& model, int o, double p_dynamic);
+inline double DynamicGivenOccluder(const OccluderModelOptions& model, int o, double p_dynamic) {
+  if (o == 0) return p_dynamic;                                 // eqs. (3)-(4)
+  return (1.0 - model.p_correlation) * p_dynamic +              // eq. (3), H = 0
+         model.p_correlation * model.p_dynamic_given_occluder;  // eq. (5), H = 1
+}
 
 /// 𝒫_i^t(O, G) of eq. (11) for one view: the pixel likelihood with the front and back components
 /// marginalized, given the state (o, g) of X itself. Visibility order X̂, X, X̌ (eq. 7).
 double PerViewTerm(const OccluderModelOptions& model, const ViewObservation& view, int o, int g);
+
+// --- inline definitions (hot path of the occluder update) ----------------------------------
+
 /// All four 𝒫_i^t(o, g) at once: out[o][g].
-void PerViewTerms(const OccluderModelOptions& model, const ViewObservation& view, double out[2][2]);
+inline void PerViewTerms(const OccluderModelOptions& model, const ViewObservation& view,
+                         double out[2][2]) {
+  const double m = view.foreground_share;
+  const double po = model.p_occluder_prior;
+  // Sensor terms E(o, g) (eqs. 6-9); E(0,0) = E(1,0) since both use P_fa.
+  const double e_fa = SensorTerm(model, 0, 0, m);
+  const double e_d = SensorTerm(model, 0, 1, m);
+  const double e_half = SensorTerm(model, 1, 1, m);
+  // q(o', g') = p(O' = o') p(G' = g' | O' = o') of a line component with dynamic probability P.
+  auto rest = [&](double p_dyn) {  // Σ over (o', g') != (0, 0) of q(o', g') E(o', g')
+    const double g1 = DynamicGivenOccluder(model, 1, p_dyn);
+    return (1.0 - po) * p_dyn * e_d + po * (1.0 - g1) * e_fa + po * g1 * e_half;
+  };
+  const double q00_front = (1.0 - po) * (1.0 - view.p_front);
+  const double rest_front = rest(view.p_front);
+  // Behind X: reached only when X̂ and X are both empty (eq. 7).
+  const double back = (1.0 - po) * (1.0 - view.p_back) * e_fa + rest(view.p_back);
+  // Eq. (11): the front component first; if it is empty, X decides unless X is empty too.
+  out[0][0] = q00_front * back + rest_front;
+  out[1][0] = q00_front * e_fa + rest_front;
+  out[0][1] = q00_front * e_d + rest_front;
+  out[1][1] = q00_front * e_half + rest_front;
+}
 
 /// log F_t(1) - log F_t(0) of eq. (10) for one frame: F_t(O) = Σ_G p(G | O) Π_i 𝒫_i^t(O, G).
 /// `p_dynamic` is P_G at X (occlusion-free dynamic probability of part A). Views that do not see
 /// X are simply not passed.
-double FrameEvidence(const OccluderModelOptions& model, double p_dynamic,
-                     const ViewObservation* views, int num_views);
+inline double FrameEvidence(const OccluderModelOptions& model, double p_dynamic,
+                            const ViewObservation* views, int num_views) {
+  // F_t(O) = Σ_G p(G | O) Π_i 𝒫_i^t(O, G)   (eq. 10). Every 𝒫_i >= min(P_fa, 1 - P_d, 0.5) > 0
+  // (a convex mix of sensor terms), so products over <= 32 views cannot underflow in double; the
+  // logs are taken once per voxel.
+  double prod[2][2] = {{1.0, 1.0}, {1.0, 1.0}};
+  for (int i = 0; i < num_views; ++i) {
+    double t[2][2];
+    PerViewTerms(model, views[i], t);
+    prod[0][0] *= t[0][0];
+    prod[0][1] *= t[0][1];
+    prod[1][0] *= t[1][0];
+    prod[1][1] *= t[1][1];
+  }
+  const double g0 = DynamicGivenOccluder(model, 0, p_dynamic);
+  const double g1 = DynamicGivenOccluder(model, 1, p_dynamic);
+  const double f0 = (1.0 - g0) * prod[0][0] + g0 * prod[0][1];
+  const double f1 = (1.0 - g1) * prod[1][0] + g1 * prod[1][1];
+  return std::log(f1) - std::log(f0);
+}
+
 inline double FrameEvidence(const OccluderModelOptions& model, double p_dynamic,
                             const std::vector<ViewObservation>& views) {
   return FrameEvidence(model, p_dynamic, views.data(), static_cast<int>(views.size()));

@@ -40,7 +40,9 @@ struct SynthSummary {
   std::uint64_t rays = 0;          // primary + shadow + silhouette rays
   double render_wall_s = 0.0;      // wall time of the frame loop (render + image formation + writing)
   double total_s = 0.0;
+  double cpu_s = 0.0;              // process CPU time (all threads) of the whole call
   double mrays_per_s = 0.0;        // rays / render_wall_s / 1e6
+  double mrays_per_cpu_s = 0.0;    // rays / cpu_s / 1e6 (per core; independent of machine load)
   std::int64_t occluder_voxels = 0;
 };
 
