@@ -2,7 +2,7 @@
 /// @file appearance_benchmark.cc
 /// @brief Per-frame cost of the appearance maps on a 720x480 view: background log-likelihood
 ///        (radius 0 and 1), gain estimation, GMM table lookup vs direct, and the full evidence
-///        (default, with shadows, with one object GMM). OBSCURA_BENCH_THREADS=1: per-core cost.
+///        (default = with shadows, without shadows, with one object GMM). OBSCURA_BENCH_THREADS=1: per-core cost.
 #include <benchmark/benchmark.h>
 
 #include <cstdlib>
@@ -77,12 +77,12 @@ void BM_ComputeForegroundEvidence(benchmark::State& state) {
 }
 BENCHMARK(BM_ComputeForegroundEvidence)->Unit(benchmark::kMillisecond);
 
-void BM_ComputeForegroundEvidenceWithShadows(benchmark::State& state) {
+void BM_ComputeForegroundEvidenceWithoutShadows(benchmark::State& state) {
   ForegroundEvidenceOptions options;
-  options.shadow.enabled = true;
+  options.shadow.enabled = false;
   for (auto _ : state) benchmark::DoNotOptimize(ComputeForegroundEvidence(F().frame, F().model, options));
 }
-BENCHMARK(BM_ComputeForegroundEvidenceWithShadows)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ComputeForegroundEvidenceWithoutShadows)->Unit(benchmark::kMillisecond);
 
 void BM_ComputeForegroundEvidenceWithGmm(benchmark::State& state) {
   ForegroundEvidenceOptions options;

@@ -25,7 +25,16 @@ function(obscura_add_test name)
     OBSCURA_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     OBSCURA_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared"
     OBSCURA_BINARY="$<TARGET_FILE:obscura>")
-  add_dependencies(${target} obscura)
+  # Only tests that run the CLI need the binary built first; the rest stay buildable on their own.
+  foreach(src ${ARG_SOURCES})
+    get_filename_component(abs ${src} ABSOLUTE)
+    file(READ ${abs} content)
+    string(REGEX MATCH "OBSCURA_BINARY|run_obscura\\.h" uses_cli "${content}")
+    if(uses_cli OR name MATCHES "^cli/")
+      add_dependencies(${target} obscura)
+      break()
+    endif()
+  endforeach()
   include(GoogleTest)
   gtest_discover_tests(${target} TEST_PREFIX "${name}." DISCOVERY_TIMEOUT 60
     PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1")

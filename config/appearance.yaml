@@ -34,7 +34,7 @@ appearance:
     background_neighborhood_radius_px: 1  # misregistration tolerance of L_∅ (3x3 window); 0 = off
     neighborhood_skip_margin: 5.0   # nats: skip window + shadow where L_∅ already beats any foreground
     shadow:                         # ShadowModelOptions (shadow_model.h): shadows as background
-      enabled: false                # opt-in: scene-dependent trade-off (docs/appearance.md)
+      enabled: true                 # plaza: evidence IoU 0.46 -> 0.77 (docs/appearance.md)
       min_attenuation: 0.5          # shadow brightness / background brightness, range
       max_attenuation: 0.9
       prior: 0.05                   # p_s: prior of a background pixel being shadowed

@@ -18,6 +18,7 @@ evidence:                    # ForegroundEvidenceOptions (appearance/foreground_
   sensor:                    # SilhouetteSensorOptions
     p_detect: 0.9            # --p-detect: P_d of the silhouette sensor (method part A)
     p_object_prior: 0.5      # --prior: p(G = 1), also hull.p_object_prior (must be equal)
+    fusion: independent      # --fusion independent|consistent (sets hull.logit_offset)
   uniform_weight: 0.5        # weight of U in the foreground mixture when object GMMs exist
   compensation:              # ColorCompensationOptions; enabled: false = --no-gain-compensation
     enabled: true
@@ -48,7 +49,9 @@ hull:                        # HullOptions (volume/probabilistic_hull.h)
   dense: false               # --dense: evaluate every finest voxel (oracle)
   coarsest_voxel_size_m: 1.28  # --coarsest-voxel
   p_object_prior: 0.5
-  p_min_stored: 0.01
+  logit_offset: 0.0          # derived: evidence.sensor.PriorLogitOffset()
+  min_views: 2
+  p_min_stored: 0.05
   p_uncertain_low: 0.05
   p_uncertain_high: 0.95
   max_tile_error_p: 0.025

@@ -26,7 +26,7 @@ echo "== obscura synth $preset ($frames frames)"
 echo "== obscura reconstruct (background subtraction)"
 "$obscura" reconstruct "$data/scene.yaml" --out "$out" --no-masks --meshes
 echo "== obscura eval"
-"$obscura" eval "$data" "$out" | tee "$out/eval.txt"
+"$obscura" eval "$data" "$out" --no-occluder | tee "$out/eval.txt"   # no occluder map yet
 
 echo
 echo "Results:"

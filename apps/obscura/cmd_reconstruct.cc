@@ -29,6 +29,7 @@ struct ReconstructArgs {
   std::string out;
   std::string frames;
   std::string models;
+  std::string fusion = "independent";
   bool dense = false;
   bool meshes = false;
   bool no_gain = false;
@@ -59,6 +60,8 @@ void SetupReconstruct(CLI::App& root) {
   cmd->add_flag("--no-gain-compensation", a->no_gain, "Background path: no per-frame colour gain compensation");
   cmd->add_flag("--no-masks", a->no_masks, "Ignore the scene's masks: background subtraction");
   cmd->add_flag("--no-report", a->no_report, "Do not write report/ (contact sheet, index.html)");
+  cmd->add_option("--fusion", a->fusion, "View fusion rule: independent (eq. 24 as printed) or consistent")
+      ->capture_default_str();
   cmd->add_option("--p-detect", a->p_detect, "Silhouette sensor P_d, in (0.5, 1)")->capture_default_str();
   cmd->add_option("--prior", a->prior, "Voxel prior p(G = 1), in (0, 1)")->capture_default_str();
   cmd->add_option("--coarsest-voxel", a->coarsest, "Coarsest cell size of the sparse hull, metres")->capture_default_str();
@@ -76,6 +79,8 @@ void SetupReconstruct(CLI::App& root) {
     o.use_masks = !a->no_masks;
     o.report = !a->no_report;
     o.evidence.sensor.p_detect = a->p_detect;
+    if (!obscura::ParseViewFusion(a->fusion, &o.evidence.sensor.fusion))
+      throw obscura::UsageError("--fusion '" + a->fusion + "': expected 'independent' or 'consistent'");
     o.evidence.sensor.p_object_prior = a->prior;
     o.hull.p_object_prior = a->prior;
     o.hull.coarsest_voxel_size_m = a->coarsest;

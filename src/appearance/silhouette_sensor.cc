@@ -22,16 +22,32 @@ bool SilhouetteSensorOptions::Check(std::string* error) const {
   return true;
 }
 
+double SilhouetteSensorOptions::ViewEvidenceOffset() const {
+  return fusion == ViewFusion::kConsistent ? std::log(p_detect / (1.0 - p_detect)) : 0.0;
+}
+
+const char* ToString(ViewFusion fusion) {
+  return fusion == ViewFusion::kConsistent ? "consistent" : "independent";
+}
+
+bool ParseViewFusion(std::string_view name, ViewFusion* fusion) {
+  if (name == "consistent") *fusion = ViewFusion::kConsistent;
+  else if (name == "independent") *fusion = ViewFusion::kIndependent;
+  else return false;
+  return true;
+}
+
 cv::Mat EvidenceFromMask(const cv::Mat& mask8u, const SilhouetteSensorOptions& options) {
   CV_Assert(mask8u.type() == CV_8UC1);
   // A lookup table over the 256 mask values: 𝒫_1 / 𝒫_∅ with the mixed pixel term (method part A).
   cv::Mat lut(1, 256, CV_32FC1);
   const double pd = options.p_detect;
+  const double offset = options.ViewEvidenceOffset();  // ViewFusion::kConsistent
   for (int v = 0; v < 256; ++v) {
     const double m = v / 255.0;
     const double p1 = pd * m + (1.0 - pd) * (1.0 - m);  // 𝒫_1 = Σ_S L_S d_1(S)
     const double p0 = (1.0 - pd) * m + pd * (1.0 - m);  // 𝒫_∅ = Σ_S L_S d_∅(S)
-    lut.at<float>(v) = static_cast<float>(std::log(p1) - std::log(p0));
+    lut.at<float>(v) = static_cast<float>(std::log(p1) - std::log(p0) - offset);
   }
   cv::Mat out;
   cv::LUT(mask8u, lut, out);
@@ -48,6 +64,7 @@ cv::Mat EvidenceFromLogLikelihoods(const cv::Mat& log_l_background, const cv::Ma
   // which tends to ±log(P_d / (1-P_d)) for t -> ∓∞ (reached within 1e-6 beyond |t| = 20).
   const float pd = static_cast<float>(options.p_detect), pm = static_cast<float>(1.0 - options.p_detect);
   const float saturation = static_cast<float>(std::log(options.p_detect / (1.0 - options.p_detect)));
+  const float offset = static_cast<float>(options.ViewEvidenceOffset());  // ViewFusion::kConsistent
   constexpr float kTMax = 20.0f;
   cv::Mat out(log_l_background.size(), CV_32FC1);
   cv::parallel_for_(cv::Range(0, out.rows), [&](const cv::Range& rows) {
@@ -59,7 +76,7 @@ cv::Mat EvidenceFromLogLikelihoods(const cv::Mat& log_l_background, const cv::Ma
         const bool b_finite = lb[x] > -std::numeric_limits<float>::max();  // false for -inf, NaN
         const bool o_finite = lo[x] > -std::numeric_limits<float>::max();
         if (!b_finite || !o_finite) {  // both impossible: no evidence; one impossible: saturated
-          dst[x] = b_finite == o_finite ? 0.0f : (o_finite ? saturation : -saturation);
+          dst[x] = (b_finite == o_finite ? 0.0f : (o_finite ? saturation : -saturation)) - offset;
           continue;
         }
         const float t = lb[x] - lo[x];
@@ -71,6 +88,7 @@ cv::Mat EvidenceFromLogLikelihoods(const cv::Mat& log_l_background, const cv::Ma
           const float et = std::exp(t);
           dst[x] = std::log((pd + pm * et) / (pm + pd * et));
         }
+        dst[x] -= offset;
       }
     }
   });

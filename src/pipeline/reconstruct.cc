@@ -137,7 +137,10 @@ nlohmann::json ToJson(const ReconstructOptions& o) {
   j["report_thumbnail_width"] = o.report_thumbnail_width;
   const SilhouetteSensorOptions& sensor = o.evidence.sensor;
   const ColorCompensationOptions& color = o.evidence.compensation;
-  j["evidence"] = {{"sensor", {{"p_detect", sensor.p_detect}, {"p_object_prior", sensor.p_object_prior}}},
+  j["evidence"] = {{"sensor",
+                    {{"p_detect", sensor.p_detect},
+                     {"p_object_prior", sensor.p_object_prior},
+                     {"fusion", ToString(sensor.fusion)}}},
                    {"uniform_weight", o.evidence.uniform_weight},
                    {"compensation",
                     {{"enabled", color.enabled},
@@ -167,6 +170,8 @@ nlohmann::json ToJson(const ReconstructOptions& o) {
   j["hull"] = {{"dense", o.hull.dense},
                {"coarsest_voxel_size_m", o.hull.coarsest_voxel_size_m},
                {"p_object_prior", o.hull.p_object_prior},
+               {"logit_offset", o.hull.logit_offset},
+               {"min_views", o.hull.min_views},
                {"p_min_stored", o.hull.p_min_stored},
                {"p_uncertain_low", o.hull.p_uncertain_low},
                {"p_uncertain_high", o.hull.p_uncertain_high},
@@ -185,6 +190,8 @@ ReconstructSummary RunReconstruction(const Scene& scene, const ReconstructOption
                                      const std::string& command_line) {
   const auto t_start = Clock::now();
   ReconstructOptions options = options_in;
+  // The fusion rule of the sensor fixes the hull's prior term (silhouette_sensor.h ViewFusion).
+  options.hull.logit_offset = options.evidence.sensor.PriorLogitOffset();
   std::string error;
   if (!options.Check(&error)) throw UsageError("reconstruct: " + error);
   const FrameRange frames = options.frames.value_or(scene.frame_range);

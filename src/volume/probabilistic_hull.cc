@@ -4,6 +4,7 @@
 ///        FloatGrid, and the dense oracle (see probabilistic_hull.h and docs/volume.md).
 #include "obscura/volume/probabilistic_hull.h"
 
+#include <openvdb/tools/Prune.h>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
@@ -53,7 +54,7 @@ class HullEvaluator {
   HullEvaluator(const std::vector<ProjectedView>& views, const HullOptions& options)
       : views_(views),
         options_(options),
-        logit_prior_(Logit(options.p_object_prior)),
+        logit_prior_(Logit(options.p_object_prior) + options.logit_offset),
         logit_min_stored_(Logit(options.p_min_stored)) {}
 
   /// Bounds of logit p over the voxels of `box` (eq. 24 with per-view min / max of the evidence
@@ -338,6 +339,8 @@ bool HullOptions::Check(std::string* error) const {
     return fail("coarsest_voxel_size_m must be positive, got " + std::to_string(coarsest_voxel_size_m));
   if (!(p_object_prior > 0 && p_object_prior < 1))
     return fail("p_object_prior must be in (0, 1), got " + std::to_string(p_object_prior));
+  if (!std::isfinite(logit_offset)) return fail("logit_offset must be finite");
+  if (min_views < 0) return fail("min_views must be >= 0, got " + std::to_string(min_views));
   if (!(p_min_stored > 0 && p_min_stored < 0.5))
     return fail("p_min_stored must be in (0, 0.5), got " + std::to_string(p_min_stored));
   if (!(p_uncertain_low >= 0 && p_uncertain_low <= 0.1))
@@ -349,6 +352,35 @@ bool HullOptions::Check(std::string* error) const {
     return fail("max_tile_error_p must be in [0, 0.05], got " + std::to_string(max_tile_error_p));
   return true;
 }
+
+namespace {
+
+/// Keeps only the voxels seen by at least options.min_views views. The set of seen voxels is itself
+/// a hull: with evidence K inside every image and prior logit -(min_views - 0.5) K, a voxel's
+/// posterior is ~1 iff it is seen by >= min_views views, so the same coarse-to-fine machinery
+/// builds it sparsely (only the frustum borders are refined).
+void RestrictToSeenVoxels(const std::vector<Camera>& cameras, const std::vector<cv::Mat>& evidence,
+                          const VolumeSpec& volume, const HullOptions& options, openvdb::FloatTree* tree) {
+  constexpr float kSeenEvidence = 20.0f;
+  std::vector<cv::Mat> seen;
+  seen.reserve(evidence.size());
+  for (const cv::Mat& e : evidence) seen.emplace_back(e.size(), CV_32FC1, cv::Scalar(kSeenEvidence));
+  HullOptions mask_options = options;
+  mask_options.min_views = 0;
+  mask_options.logit_offset = -(options.min_views - 0.5) * kSeenEvidence;
+  mask_options.p_object_prior = 0.5;
+  mask_options.p_min_stored = 0.25;  // posteriors are ~0 or ~1: any threshold in between
+  const HullResult mask = ComputeProbabilisticHull(cameras, seen, volume, mask_options);
+  tree->topologyIntersection(mask.p_object->tree());
+  // topologyIntersection deactivates values but keeps them: reset them to the background so that
+  // value lookups (not only active-value iteration) see an empty voxel.
+  // Inactive tiles of internal nodes keep their values too, so iterate tiles and voxels alike.
+  for (auto it = tree->beginValueOff(); it; ++it)
+    if (it.getValue() != 0.0f) it.setValue(0.0f);
+  openvdb::tools::pruneInactive(*tree);
+}
+
+}  // namespace
 
 HullResult ComputeProbabilisticHull(const std::vector<Camera>& cameras, const std::vector<cv::Mat>& evidence,
                                     const VolumeSpec& volume, const HullOptions& options) {
@@ -472,6 +504,8 @@ HullResult ComputeProbabilisticHull(const std::vector<Camera>& cameras, const st
     tree.fill(openvdb::CoordBBox(openvdb::Coord(box.lo.x(), box.lo.y(), box.lo.z()),
                                  openvdb::Coord(box.hi.x(), box.hi.y(), box.hi.z())),
               value, true);
+
+  if (options.min_views > 0 && !vol.Empty()) RestrictToSeenVoxels(cameras, evidence, volume, options, &tree);
 
   HullResult result;
   result.p_object = grid;

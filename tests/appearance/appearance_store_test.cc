@@ -168,26 +168,28 @@ TEST(AppearanceStoreRealData, UuInfomcvOnePersonBackgroundSubtraction) {
     const cv::Mat ev_empty = ComputeForegroundEvidence(empty, models[c], ev_options).evidence;
     const double fg_empty = cv::countNonZero(ev_empty > 0) / static_cast<double>(ev_empty.total());
     const cv::Mat frame = frames.Read(static_cast<int>(c), 200);
+    // Variants: no window and no shadows (strict), no shadows, default (window + shadows).
     ForegroundEvidenceOptions strict = ev_options;
     strict.background_neighborhood_radius_px = 0;
-    ForegroundEvidenceOptions shadow = ev_options;
-    shadow.shadow.enabled = true;
-    const cv::Mat ev_shadow = ComputeForegroundEvidence(frame, models[c], shadow).evidence;
-    const double fg_shadow = cv::countNonZero(ev_shadow > 0) / static_cast<double>(ev_shadow.total());
+    strict.shadow.enabled = false;
+    ForegroundEvidenceOptions no_shadow = ev_options;
+    no_shadow.shadow.enabled = false;
+    const cv::Mat ev_no_shadow = ComputeForegroundEvidence(frame, models[c], no_shadow).evidence;
+    const double fg_no_shadow = cv::countNonZero(ev_no_shadow > 0) / static_cast<double>(ev_no_shadow.total());
     const cv::Mat ev_strict = ComputeForegroundEvidence(frame, models[c], strict).evidence;
     const double fg_strict = cv::countNonZero(ev_strict > 0) / static_cast<double>(ev_strict.total());
     const ForegroundEvidenceResult r = ComputeForegroundEvidence(frame, models[c], ev_options);
     const double fg = cv::countNonZero(r.evidence > 0) / static_cast<double>(r.evidence.total());
     std::printf("camera %s: foreground fraction %.4f on background frame 1, %.4f on frame 200 "
-                "(%.4f with radius 0, %.4f with shadows); gain (%.3f %.3f %.3f)%s\n",
-                scene.cameras[c].name.c_str(), fg_empty, fg, fg_strict, fg_shadow, r.compensation.gain_bgr[0],
+                "(%.4f without shadows, %.4f also without the window); gain (%.3f %.3f %.3f)%s\n",
+                scene.cameras[c].name.c_str(), fg_empty, fg, fg_no_shadow, fg_strict, r.compensation.gain_bgr[0],
                 r.compensation.gain_bgr[1], r.compensation.gain_bgr[2],
                 r.compensation.valid ? "" : " (not trusted)");
     EXPECT_LT(fg_empty, 0.02) << scene.cameras[c].name;
     EXPECT_GT(fg, 0.005) << scene.cameras[c].name;  // a person is in view
     EXPECT_LT(fg, 0.4) << scene.cameras[c].name;
-    EXPECT_LT(fg_shadow, fg) << scene.cameras[c].name;  // the floor shadows go
-    EXPECT_LT(fg, fg_strict) << scene.cameras[c].name;  // misregistered edges go
+    EXPECT_LT(fg, fg_no_shadow) << scene.cameras[c].name;         // the floor shadows go
+    EXPECT_LT(fg_no_shadow, fg_strict) << scene.cameras[c].name;  // misregistered edges go
     if (debug_dir != nullptr) {
       cv::Mat vis;
       r.evidence.convertTo(vis, CV_8UC1, 255.0 / (2 * std::log(9.0)), 127.5);
@@ -196,10 +198,10 @@ TEST(AppearanceStoreRealData, UuInfomcvOnePersonBackgroundSubtraction) {
       cv::Mat vis_strict;
       ev_strict.convertTo(vis_strict, CV_8UC1, 255.0 / (2 * std::log(9.0)), 127.5);
       cv::cvtColor(vis_strict, vis_strict, cv::COLOR_GRAY2BGR);
-      cv::Mat vis_shadow;
-      ev_shadow.convertTo(vis_shadow, CV_8UC1, 255.0 / (2 * std::log(9.0)), 127.5);
-      cv::cvtColor(vis_shadow, vis_shadow, cv::COLOR_GRAY2BGR);
-      cv::hconcat(std::vector<cv::Mat>{frame, vis_strict, vis, vis_shadow}, both);
+      cv::Mat vis_no_shadow;
+      ev_no_shadow.convertTo(vis_no_shadow, CV_8UC1, 255.0 / (2 * std::log(9.0)), 127.5);
+      cv::cvtColor(vis_no_shadow, vis_no_shadow, cv::COLOR_GRAY2BGR);
+      cv::hconcat(std::vector<cv::Mat>{frame, vis_strict, vis_no_shadow, vis}, both);
       cv::imwrite((fs::path(debug_dir) / (scene.cameras[c].name + "_evidence_200.png")).string(), both);
     }
   }

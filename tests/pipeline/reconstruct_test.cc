@@ -119,13 +119,14 @@ TEST_F(SphereSceneTest, MasksGivenStrictVisualHullIsInsidePosteriorSet) {
 }
 
 // Acceptance criterion of issue 4 ("with true masks given, the result is the visual hull of those
-// masks"). Fails with the symmetric sensor of part A (majority vote, see the test above); enable it
-// when the sensor model makes a single "outside" view decisive. Kept visible, not silently dropped.
-TEST_F(SphereSceneTest, DISABLED_MasksGivenPosteriorSetIsStrictVisualHull) {
+// masks"), with the consistent fusion rule (silhouette_sensor.h ViewFusion::kConsistent: every view
+// that sees a voxel must explain it). With the default independent rule it is a majority vote.
+TEST_F(SphereSceneTest, MasksGivenConsistentFusionPosteriorSetIsStrictVisualHull) {
   const Scene scene = LoadScene(sphere_.scene_file);
   ReconstructOptions o = QuietOptions(out_.path());
   o.frames = FrameRange{0, 0};
   o.report = false;
+  o.evidence.sensor.fusion = ViewFusion::kConsistent;
   RunReconstruction(scene, o);
   const auto grid = ReadFloatGrid(out_.path() / "frames/000000/dynamic.vdb", "p_object_1");
   const std::vector<float> p = Sample(*grid, scene.volume);

@@ -7,6 +7,8 @@
 #include <gtest/gtest.h>
 #include <tbb/global_control.h>
 
+#include <unistd.h>
+
 #include <cstdlib>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -23,8 +25,20 @@ namespace obscura::synth {
 namespace {
 namespace fs = std::filesystem;
 
+fs::path TestRoot() { return fs::temp_directory_path() / ("obscura_synth_test_" + std::to_string(::getpid())); }
+
+// Removes this process's test datasets when the test program ends.
+class RemoveTestRoot : public ::testing::Environment {
+ public:
+  void TearDown() override {
+    std::error_code ec;
+    fs::remove_all(TestRoot(), ec);
+  }
+};
+[[maybe_unused]] ::testing::Environment* const kRemoveTestRoot = ::testing::AddGlobalTestEnvironment(new RemoveTestRoot);
+
 fs::path TestDir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("obscura_synth_test_" + std::to_string(::getpid())) / name;
+  const fs::path dir = TestRoot() / name;
   fs::remove_all(dir);
   fs::create_directories(dir);
   return dir;

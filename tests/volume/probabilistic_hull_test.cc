@@ -203,6 +203,7 @@ TEST(ProbabilisticHull, VoxelsOutsideEveryViewKeepThePrior) {
   ev.push_back(cv::Mat(120, 160, CV_32FC1, cv::Scalar(5.0f)));  // strong evidence that must not count
   HullOptions options;
   options.p_object_prior = 0.3;
+  options.min_views = 0;  // keep unseen space at the prior (the default empties it, see below)
   const HullResult hull = ComputeProbabilisticHull(s.cameras, ev, s.volume, options);
   options.dense = true;
   const HullResult dense = ComputeProbabilisticHull(s.cameras, ev, s.volume, options);
@@ -221,6 +222,69 @@ TEST(ProbabilisticHull, VoxelsOutsideEveryViewKeepThePrior) {
   EXPECT_EQ(a.mismatched_inside, 0);
   EXPECT_LE(a.max_abs_dp, 0.05);
   EXPECT_GT(hull.stats.active_tiles, 0) << "unseen space at the prior is stored as tiles";
+}
+
+TEST(ProbabilisticHull, VoxelsSeenByTooFewViewsAreEmptyAndTheRestUnchanged) {
+  SphereScene s = MakeSphereScene();
+  for (Camera& c : s.cameras) c.K(0, 0) = c.K(1, 1) = 600.0;  // narrow views: partial coverage
+  s.volume.min_m = Eigen::Vector3d(-1.0, -1.0, -0.4);
+  s.volume.max_m = Eigen::Vector3d(1.0, 1.0, 0.4);
+  const auto masks = Masks(s, true);
+  const auto ev = Evidence(masks);
+  HullOptions all;
+  all.p_object_prior = 0.3;
+  all.min_views = 0;
+  HullOptions restricted = all;
+  restricted.min_views = 3;
+  const HullResult a = ComputeProbabilisticHull(s.cameras, ev, s.volume, all);
+  const HullResult r = ComputeProbabilisticHull(s.cameras, ev, s.volume, restricted);
+  auto acc_a = a.p_object->getConstAccessor();
+  auto acc_r = r.p_object->getConstAccessor();
+  long few = 0, enough = 0, wrong_few = 0, wrong_enough = 0;
+  ForEachVoxel(s.volume, [&](const Eigen::Vector3i& ijk) {
+    int inside, seen;
+    CountViews(s.cameras, masks, s.volume, ijk, &inside, &seen);
+    const openvdb::Coord c(ijk.x(), ijk.y(), ijk.z());
+    if (seen < 3) {
+      ++few;
+      wrong_few += acc_r.getValue(c) != 0.0f || acc_r.isValueOn(c);
+    } else {
+      ++enough;
+      wrong_enough += acc_r.getValue(c) != acc_a.getValue(c);
+    }
+  });
+  EXPECT_GT(few, 1000);
+  EXPECT_GT(enough, 1000);
+  EXPECT_EQ(wrong_few, 0);
+  EXPECT_EQ(wrong_enough, 0);
+}
+
+TEST(ProbabilisticHull, ConsistentFusionOfBinaryMasksIsExactlyTheVisualHull) {
+  const SphereScene s = MakeSphereScene();
+  const auto masks = Masks(s, /*soft=*/false);
+  SilhouetteSensorOptions sensor;
+  sensor.fusion = ViewFusion::kConsistent;
+  std::vector<cv::Mat> ev;
+  for (const cv::Mat& m : masks) ev.push_back(EvidenceFromMask(m, sensor));
+  HullOptions options;  // uninformative prior 0.5: no view-count-dependent tuning
+  options.logit_offset = sensor.PriorLogitOffset();
+  for (bool dense : {false, true}) {
+    options.dense = dense;
+    const HullResult hull = ComputeProbabilisticHull(s.cameras, ev, s.volume, options);
+    auto acc = hull.p_object->getConstAccessor();
+    long in_hull = 0, mismatches = 0;
+    ForEachVoxel(s.volume, [&](const Eigen::Vector3i& ijk) {
+      int inside, seen;
+      CountViews(s.cameras, masks, s.volume, ijk, &inside, &seen);
+      const bool hull_voxel = inside == seen && seen >= 2;
+      in_hull += hull_voxel;
+      const float p = acc.getValue(openvdb::Coord(ijk.x(), ijk.y(), ijk.z()));
+      mismatches += (p >= 0.5f) != hull_voxel;
+      if (hull_voxel) mismatches += std::abs(p - 0.9f) > (dense ? 1e-5f : 0.026f);  // p = P_d (tiles: within their error)
+    });
+    EXPECT_GT(in_hull, 15000);
+    EXPECT_EQ(mismatches, 0) << (dense ? "dense" : "sparse");
+  }
 }
 
 TEST(ProbabilisticHull, EmptyImagesLeaveTheGridEmptyAfterTheCoarsestLevel) {

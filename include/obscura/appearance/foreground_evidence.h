@@ -32,7 +32,7 @@ struct ForegroundEvidenceOptions {
   int background_neighborhood_radius_px = 1;
   /// See PixelLikelihoodOptions::neighborhood_skip_margin (nats, default 5).
   double neighborhood_skip_margin = 5.0;
-  /// Cast shadows as part of the background label (shadow_model.h; off by default).
+  /// Cast shadows as part of the background label (shadow_model.h; on by default).
   ShadowModelOptions shadow;
   /// w_U: weight of the uniform model in the foreground mixture when object models are given.
   /// In (0, 1]; 1 ignores the object models.

@@ -32,7 +32,7 @@ struct PixelLikelihoodOptions {
   /// already within (P_d/(1-P_d) - (1-P_d)/P_d) e^-t of its negative saturation (0.06 nats at
   /// t = 5, P_d = 0.9, against a saturation of 2.2). +inf: always evaluate (exact).
   double neighborhood_skip_margin = 5.0;
-  /// Cast shadows as part of the background label (shadow_model.h; off by default).
+  /// Cast shadows as part of the background label (shadow_model.h; on by default).
   ShadowModelOptions shadow;
   bool Check(std::string* error) const;
 };

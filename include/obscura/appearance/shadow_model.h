@@ -26,10 +26,11 @@ namespace obscura {
 class BackgroundModel;
 
 struct ShadowModelOptions {
-  /// Include shadows in the background label. Off by default: on uu-infomcv-1person it removes
-  /// the floor shadows around the person but also eats into the dark, low-saturation horse mask
-  /// and shirt (see docs/appearance.md); whether it pays off is scene-dependent, so it is opt-in.
-  bool enabled = false;
+  /// Include shadows in the background label. On `plaza` (synthetic, sun shadows and a drifting
+  /// sun) it raises the per-view pixel IoU of the evidence from 0.46 to 0.77 (false positives
+  /// 2.1 % -> 0.26 %, recall 0.99 -> 0.88); on uu-infomcv-1person it removes the floor shadows
+  /// but also eats into the dark, low-saturation horse mask and shirt (docs/appearance.md).
+  bool enabled = true;
   /// Attenuation range of a shadow (I / background brightness); < 10 % darkening is left to the
   /// Gaussian and the gain compensation. The lower bound trades shadow depth against confusing
   /// dark objects with shadows: at 0.3, dark clothes in front of a white wall read as shadow in

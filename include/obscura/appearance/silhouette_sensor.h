@@ -13,25 +13,52 @@
 
 #include <opencv2/core.hpp>
 #include <string>
+#include <string_view>
 
 namespace obscura {
+
+/// How the views' silhouette terms are fused into one voxel posterior.
+enum class ViewFusion {
+  /// Eq. (24) literally: views are independent sensors, logit p = logit p(G) + Σ_i E_i. Robust to
+  /// a view that misses the object, but a voxel inside most silhouettes and outside one is still
+  /// occupied ("majority vote"): with few views the posterior set is much larger than the hull.
+  kIndependent,
+  /// Every view that sees a voxel must explain it (the visual hull's rule, made probabilistic):
+  /// each view contributes E_i - c with c = log(P_d / (1 - P_d)) (the largest evidence one view
+  /// can give, so E_i - c <= 0), and c is added once to the prior. A voxel inside every
+  /// silhouette gets logit p(G) + c (p = P_d for an uninformative prior); one confident
+  /// "background" view removes it. With binary masks the p >= 0.5 set is the visual hull.
+  kConsistent,
+};
 
 struct SilhouetteSensorOptions {
   /// P_d: probability that the sensor reports the true label (method: ≈ 0.9). In (0.5, 1).
   double p_detect = 0.9;
   /// Prior p(G = 1) of a voxel being dynamic, before any view (0.5 = uninformative).
   double p_object_prior = 0.5;
+  /// View fusion rule (see ViewFusion). The evidence maps carry it: with kConsistent they are
+  /// shifted by -ViewEvidenceOffset(), and the hull adds PriorLogitOffset() to logit p(G).
+  ViewFusion fusion = ViewFusion::kIndependent;
+  /// c = log(P_d / (1 - P_d)) for kConsistent, else 0.
+  double ViewEvidenceOffset() const;
+  double PriorLogitOffset() const { return ViewEvidenceOffset(); }
   /// Returns false and sets *error if a value is out of range.
   bool Check(std::string* error) const;
 };
 
 /// Evidence map from an 8-bit mask (0..255 = probability of foreground m): L_fg = m, L_bg = 1 - m,
-/// so 𝒫_1 = P_d m + (1 - P_d)(1 - m) and 𝒫_∅ = (1 - P_d) m + P_d (1 - m).
+/// so 𝒫_1 = P_d m + (1 - P_d)(1 - m) and 𝒫_∅ = (1 - P_d) m + P_d (1 - m). Both evidence
+/// functions return log 𝒫_1 - log 𝒫_∅ - options.ViewEvidenceOffset().
 cv::Mat EvidenceFromMask(const cv::Mat& mask8u, const SilhouetteSensorOptions& options);
 
 /// Evidence map from per-pixel log-likelihoods of the background (log L_∅) and of the object
 /// colour model (log L_1, e.g. a GMM or the uniform U model log 1/256^3), both CV_32FC1.
 cv::Mat EvidenceFromLogLikelihoods(const cv::Mat& log_l_background, const cv::Mat& log_l_object,
                                    const SilhouetteSensorOptions& options);
+
+/// "independent" / "consistent".
+const char* ToString(ViewFusion fusion);
+/// Parses "independent" or "consistent"; returns false otherwise.
+bool ParseViewFusion(std::string_view name, ViewFusion* fusion);
 
 }  // namespace obscura

@@ -66,7 +66,8 @@ struct ReconstructOptions {
   AppearanceStoreOptions appearance;
   /// Probabilistic hull: coarse-to-fine levels, storage threshold, refinement band, and `dense`
   /// (evaluate every finest voxel: the test oracle and bench baseline). Its p_object_prior must
-  /// equal evidence.sensor.p_object_prior (one prior p(G = 1) of eq. 24; Check enforces it).
+  /// equal evidence.sensor.p_object_prior (one prior p(G = 1) of eq. 24; Check enforces it);
+  /// its logit_offset is derived from evidence.sensor.fusion (PriorLogitOffset) by RunReconstruction.
   HullOptions hull;
 
   /// Returns false and sets *error if a value is out of range.

@@ -4,7 +4,7 @@
 ///
 /// A person is 15 capsules (head, neck, torso, shoulders, hips, upper arms, forearms, thighs,
 /// shins, feet) scaled by body height. The pose at time t is a function of the distance walked
-/// along a ground-plane polyline: hips swing +-26 degrees with phase 2 pi s / stride, knees flex in
+/// along a ground-plane polyline: hips swing +-24 degrees with phase 2 pi s / stride, knees flex in
 /// the swing phase, arms swing in anti-phase, and the pelvis height keeps the lower foot on the
 /// ground (which gives the vertical bob of walking). Standing people (speed 0 or one waypoint)
 /// have the neutral pose. Deterministic and closed-form: the same time always gives the same

@@ -51,6 +51,13 @@ struct HullOptions {
   double coarsest_voxel_size_m = 1.28;
   /// Prior p(G = 1) of a voxel being occupied before any view, in (0, 1).
   double p_object_prior = 0.5;
+  /// Added to logit(p_object_prior): the fusion rule's prior term (SilhouetteSensorOptions::
+  /// PriorLogitOffset(): c = log(P_d / (1 - P_d)) for consistent fusion, 0 for eq. (24) as printed).
+  double logit_offset = 0.0;
+  /// A voxel seen (in front of the camera, inside the image) by fewer views than this is not
+  /// inferable from silhouettes: it is left empty (background 0) instead of keeping the prior.
+  /// 0 disables the rule. 2 is the least for any triangulation of a silhouette.
+  int min_views = 2;
   /// Posterior probabilities below this are stored as background (0) to keep the grid sparse
   /// (0.05: the sensor's false-alarm level; 0.01 keeps the faint "inside 3-4 of 9 views" region
   /// and costs ~1.4x the memory on plaza, see docs/volume.md).
