@@ -9,6 +9,9 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 
+# Installed binaries find the installed libraries without LD_LIBRARY_PATH.
+set(CMAKE_INSTALL_RPATH "${CMAKE_INSTALL_PREFIX}/lib")
+
 option(OBSCURA_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(OBSCURA_BUILD_BENCHMARKS "Build the Google Benchmark micro-benchmarks" ON)
 
