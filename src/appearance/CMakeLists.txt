@@ -5,6 +5,7 @@ obscura_add_library(appearance
     color_compensation.cc
     shadow_model.cc
     color_gmm.cc
+    model_file.cc
     pixel_likelihoods.cc
     foreground_evidence.cc
     appearance_store.cc

@@ -11,6 +11,7 @@
 #include <opencv2/core/utility.hpp>
 #include <opencv2/imgcodecs.hpp>
 
+#include "appearance/model_file.h"
 #include "obscura/core/atomic_file.h"
 #include "obscura/core/error.h"
 
@@ -252,22 +253,7 @@ void BackgroundModel::Save(const fs::path& path) const {
 BackgroundModel BackgroundModel::Load(const fs::path& path, const std::string& expected_camera,
                                       const cv::Size& expected_size) {
   const std::string where = "background model " + path.string();
-  if (!fs::exists(path)) throw InputError(where + ": file not found");
-  cv::FileStorage in;
-  try {
-    in.open(path.string(), cv::FileStorage::READ);
-  } catch (const cv::Exception& e) {
-    throw InputError(where + ": unreadable (" + e.msg + ")");
-  }
-  if (!in.isOpened()) throw InputError(where + ": unreadable");
-  std::string format;
-  int version = 0;
-  in["format"] >> format;
-  in["version"] >> version;
-  if (format != kFormatName || version != kFormatVersion)
-    throw InputError(where + ": not an Obscura background model (format '" + format +
-                     "', version " + std::to_string(version) + "; expected '" + kFormatName +
-                     "' version " + std::to_string(kFormatVersion) + ")");
+  cv::FileStorage in = OpenVersionedModelFile(path, where, "background model", kFormatName, kFormatVersion);
   BackgroundModelSource source;
   int width = 0, height = 0, frames_used = 0;
   double floor = 0;

@@ -12,6 +12,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/ml.hpp>
 
+#include "appearance/model_file.h"
 #include "obscura/core/atomic_file.h"
 #include "obscura/core/error.h"
 
@@ -367,21 +368,7 @@ void ColorGmm::Save(const fs::path& path) const {
 
 ColorGmm ColorGmm::Load(const fs::path& path, const std::string& expected_camera, int expected_label) {
   const std::string where = "colour model " + path.string();
-  if (!fs::exists(path)) throw InputError(where + ": file not found");
-  cv::FileStorage in;
-  try {
-    in.open(path.string(), cv::FileStorage::READ);
-  } catch (const cv::Exception& e) {
-    throw InputError(where + ": unreadable (" + e.msg + ")");
-  }
-  if (!in.isOpened()) throw InputError(where + ": unreadable");
-  std::string format;
-  int version = 0;
-  in["format"] >> format;
-  in["version"] >> version;
-  if (format != kFormatName || version != kFormatVersion)
-    throw InputError(where + ": not an Obscura colour model (format '" + format + "', version " +
-                     std::to_string(version) + ")");
+  cv::FileStorage in = OpenVersionedModelFile(path, where, "colour model", kFormatName, kFormatVersion);
   ColorGmmSource source;
   int lut_bins = 32;
   cv::Mat w, mu, cov;
