@@ -10,6 +10,6 @@ obscura_add_library(occluder
     view_depth_buffer.cc
     viewing_line_modes.cc
   DEPS
-    PUBLIC obscura_core OpenVDB::openvdb TBB::tbb opencv_core nlohmann_json::nlohmann_json
+    PUBLIC obscura_core obscura_volume OpenVDB::openvdb TBB::tbb opencv_core nlohmann_json::nlohmann_json
     PRIVATE ${OCTOMAP_LIBRARIES})
 target_include_directories(obscura_occluder PRIVATE ${OCTOMAP_INCLUDE_DIRS})

@@ -3,6 +3,7 @@
 /// @brief Sect. 3.1.6: reliable-occluder depth buffers and the occluder-aware view terms.
 #include "obscura/occluder/occlusion_prior.h"
 
+#include <stdexcept>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -82,6 +83,12 @@ double OcclusionAwareLogOdds(const OccluderModelOptions& model, const OcclusionP
     return mx + std::log(std::exp(a - mx) + std::exp(b - mx));
   };
   return lse(log_joint[0][1], log_joint[1][1]) - lse(log_joint[0][0], log_joint[1][0]);
+}
+
+std::vector<ViewOcclusion> BuildViewOcclusion(const OccluderMap&, const std::vector<Camera>&,
+                                              const OcclusionPriorOptions&) {
+  // TODO(occluder owner, this session): implement (occlusion_prior.h). Placeholder: must not land.
+  throw std::logic_error("BuildViewOcclusion: not implemented yet");
 }
 
 }  // namespace obscura

@@ -1,13 +1,18 @@
 # The reconstruction driver: frame loop, outputs, report, bench (docs/reconstruct.md).
+# Report plots (plot_*.cc, one plot kind per file) are globbed.
+file(GLOB OBSCURA_PIPELINE_PLOT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/plot_*.cc)
 obscura_add_library(pipeline
   SOURCES
     bench.cc
     contact_sheet.cc
     frame_selection.cc
+    gt_masks.cc
+    multi_object_stage.cc
     reconstruct.cc
     report.cc
     reprojection.cc
     view_evidence.cc
+    ${OBSCURA_PIPELINE_PLOT_SOURCES}
   DEPS
-    PUBLIC obscura_core obscura_appearance obscura_volume OpenVDB::openvdb TBB::tbb nlohmann_json::nlohmann_json
+    PUBLIC obscura_core obscura_appearance obscura_volume obscura_occluder obscura_multiobject OpenVDB::openvdb TBB::tbb nlohmann_json::nlohmann_json
     PRIVATE spdlog::spdlog opencv_imgproc opencv_imgcodecs)

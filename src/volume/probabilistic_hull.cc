@@ -16,6 +16,7 @@
 #include <limits>
 #include <memory>
 #include <string>
+#include <stdexcept>
 #include <vector>
 
 #include "obscura/core/error.h"
@@ -381,6 +382,15 @@ void RestrictToSeenVoxels(const std::vector<Camera>& cameras, const std::vector<
 }
 
 }  // namespace
+
+HullResult ComputeProbabilisticHull(const std::vector<Camera>& cameras, const std::vector<cv::Mat>& evidence,
+                                    const VolumeSpec& volume, const HullOptions& options,
+                                    const std::vector<ViewOcclusion>& occlusion) {
+  // TODO(volume owner, this session): Sect. 3.1.6 occluder-aware view terms (view_occlusion.h).
+  for (const ViewOcclusion& o : occlusion)
+    if (!o.Empty()) throw std::logic_error("ComputeProbabilisticHull: occlusion-aware hull not implemented yet");
+  return ComputeProbabilisticHull(cameras, evidence, volume, options);
+}
 
 HullResult ComputeProbabilisticHull(const std::vector<Camera>& cameras, const std::vector<cv::Mat>& evidence,
                                     const VolumeSpec& volume, const HullOptions& options) {

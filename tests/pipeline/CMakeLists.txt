@@ -2,3 +2,10 @@ obscura_add_test(pipeline/reconstruct_test SOURCES reconstruct_test.cc DEPS obsc
 obscura_add_test(pipeline/reprojection_test SOURCES reprojection_test.cc DEPS obscura_pipeline)
 obscura_add_test(pipeline/real_data_test SOURCES real_data_test.cc DEPS obscura_pipeline)
 obscura_add_test(pipeline/cli_reconstruct_test SOURCES cli_reconstruct_test.cc DEPS obscura_pipeline)
+obscura_add_test(pipeline/multi_object_stage_test SOURCES multi_object_stage_test.cc DEPS obscura_pipeline)
+# Report tests (report_*_test.cc, one per plot kind) are globbed.
+file(GLOB OBSCURA_REPORT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/report_*_test.cc)
+foreach(src ${OBSCURA_REPORT_TESTS})
+  get_filename_component(name ${src} NAME_WE)
+  obscura_add_test(pipeline/${name} SOURCES ${name}.cc DEPS obscura_pipeline)
+endforeach()

@@ -26,6 +26,7 @@
 #include "obscura/core/camera.h"
 #include "obscura/occluder/occluder_map.h"
 #include "obscura/occluder/view_depth_buffer.h"
+#include "obscura/volume/view_occlusion.h"
 
 namespace obscura {
 
@@ -77,5 +78,12 @@ struct OcclusionAwareView {
 /// p(G = 1 | O = 1) = options.p_dynamic_given_occluder.
 double OcclusionAwareLogOdds(const OccluderModelOptions& model, const OcclusionPriorOptions& options,
                              double p_occluder_here, const std::vector<OcclusionAwareView>& views);
+
+/// The per-view occlusion input of the occluder-aware hull (volume/view_occlusion.h) from the
+/// reliable voxels of `map` (R > reliability_min, p(O) >= p_occluder_min): per pixel, the camera
+/// depth of the nearest such voxel covering it and its p(O) (the max over voxels within one map
+/// resolution of that depth). Empty entries for views the map hides nothing from.
+std::vector<ViewOcclusion> BuildViewOcclusion(const OccluderMap& map, const std::vector<Camera>& cameras,
+                                              const OcclusionPriorOptions& options = {});
 
 }  // namespace obscura

@@ -17,6 +17,9 @@
 #include <vector>
 
 #include "obscura/core/camera.h"
+#include "obscura/core/volume_spec.h"
+#include "obscura/multiobject/tracks_csv.h"
+#include "obscura/occluder/occluder_map.h"
 #include "obscura/pipeline/contact_sheet.h"
 #include "obscura/pipeline/reconstruct.h"
 
@@ -27,6 +30,16 @@ struct ReportFrame {
   std::vector<cv::Mat> images;     // per view, 8UC3 BGR camera images
   std::vector<cv::Mat> reference;  // per view, 8UC1 reference silhouettes (>= 128 = inside)
   openvdb::FloatGrid::ConstPtr p_object;
+  /// Optional (multi-object runs): the frame's label grid (k >= 1 objects, -1 = U, 0 empty), drawn
+  /// as per-label colour overlays on the camera images.
+  openvdb::FloatGrid::ConstPtr label;
+};
+
+/// One point of the occluder-volume-over-time plot (the paper's Figs. 8-9).
+struct OccluderVolumeSample {
+  int frame = 0;
+  double volume_m3 = 0;           ///< voxels with p(O) >= 0.5 (map resolution^3 each)
+  double reliable_volume_m3 = 0;  ///< of which reliable (R > 0.8)
 };
 
 struct ReportInput {
@@ -34,6 +47,16 @@ struct ReportInput {
   std::string reference;  // what `reference` holds: "masks" or "evidence"
   std::vector<std::string> camera_names;
   std::vector<ReportFrame> frames;
+  /// The reconstruction volume (bounds of the slice and track plots).
+  VolumeSpec volume;
+  /// Optional: the occluder map after the last frame: top and side p(O) slices, unreliable
+  /// voxels (R <= 0.8) masked.
+  const OccluderMap* occluder = nullptr;
+  /// Optional: occluder volume after each occluder update.
+  std::vector<OccluderVolumeSample> occluder_volume;
+  /// Optional (multi-object runs): the tracks.csv rows: per-label volume over time (Fig. 14) and
+  /// the top-view track plot.
+  std::vector<multiobject::TrackRecord> tracks;
 };
 
 struct ReportOptions {
@@ -46,6 +69,7 @@ struct ReportResult {
   std::filesystem::path contact_sheet;  // report/contact_sheet.png
   std::filesystem::path index_html;     // report/index.html
   std::vector<ReprojectionRecord> reprojection;
+  std::vector<std::filesystem::path> plots;  ///< every other PNG written (slices, series, tracks)
 };
 
 /// Renders and writes report/contact_sheet.png and report/index.html into `report_dir`.

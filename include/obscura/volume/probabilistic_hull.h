@@ -41,6 +41,7 @@
 
 #include "obscura/core/camera.h"
 #include "obscura/core/volume_spec.h"
+#include "obscura/volume/view_occlusion.h"
 
 namespace obscura {
 
@@ -104,5 +105,14 @@ struct HullResult {
 HullResult ComputeProbabilisticHull(const std::vector<Camera>& cameras,
                                     const std::vector<cv::Mat>& evidence, const VolumeSpec& volume,
                                     const HullOptions& options);
+
+/// Occluder-aware variant (Sect. 3.1.6; view_occlusion.h): `occlusion` is empty (no occluder
+/// known: identical to the overload above) or has one entry per camera; an entry may be Empty()
+/// (nothing known to hide anything in that view). Sparse and dense agree as without occlusion:
+/// the coarse bounds account for the occluded part of each footprint conservatively.
+HullResult ComputeProbabilisticHull(const std::vector<Camera>& cameras,
+                                    const std::vector<cv::Mat>& evidence, const VolumeSpec& volume,
+                                    const HullOptions& options,
+                                    const std::vector<ViewOcclusion>& occlusion);
 
 }  // namespace obscura

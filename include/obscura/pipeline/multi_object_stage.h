@@ -1,0 +1,80 @@
+// SPDX-License-Identifier: Apache-2.0
+/// @file multi_object_stage.h
+/// @brief The multi-object stage of `obscura reconstruct` (method parts C and D, Algorithm 1):
+///        wraps multiobject::MultiObjectTracker for the frame loop of reconstruct.cc.
+///
+/// reconstruct.cc owns the frame loop; per frame, in frame order (the stage keeps temporal state:
+/// labels, colour models, priors, tracks), it calls Process() with the frame's images, the
+/// per-view background log-likelihood maps and the single-label hull it has already computed. The
+/// stage returns the dynamic.vdb grids (p_object_<id> per label, p_unknown, label with -1 for U)
+/// and the frame's tracks.csv rows. The occluder update (Algorithm 1 step 6) is wired by the
+/// caller with SetOccluderUpdateHook, or done by the caller on the stage's object posterior.
+#pragma once
+
+#include <openvdb/openvdb.h>
+
+#include <filesystem>
+#include <functional>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <opencv2/core.hpp>
+#include <string>
+#include <vector>
+
+#include "obscura/core/camera.h"
+#include "obscura/core/scene.h"
+#include "obscura/core/volume_spec.h"
+#include "obscura/multiobject/multi_object_tracker.h"
+#include "obscura/volume/dynamic_vdb.h"
+
+namespace obscura {
+
+struct MultiObjectStageOptions {
+  /// Run the multi-object stage (`--multi-object`); false: single label, part A only.
+  bool enabled = false;
+  /// Tracker, discovery, localization and refined-inference options (config/multiobject.yaml).
+  multiobject::MultiObjectOptions tracker;
+  /// Posterior threshold of the label grid (outputs.md: 0.5).
+  double label_threshold = 0.5;
+  bool Check(std::string* error) const;
+};
+
+struct MultiObjectStageFrame {
+  int frame = 0;
+  double time_s = 0;
+  DynamicFrameGrids grids;  ///< p_object_<id> (one per known label), p_unknown, label (-1 = U)
+  std::vector<multiobject::TrackRecord> tracks;  ///< this frame's tracks.csv rows
+  std::vector<int> new_labels, reidentified_labels;
+  multiobject::MultiObjectTiming timing;
+};
+
+class MultiObjectStage {
+ public:
+  /// Adds the scene's known objects (Scene::objects with offline appearance data: per-view colour
+  /// GMMs, loaded or trained through the appearance store under `models_dir`). Throws InputError
+  /// naming the file / camera / object on bad appearance data, UsageError on invalid options.
+  MultiObjectStage(const Scene& scene, const std::vector<Camera>& cameras, const VolumeSpec& volume,
+                   const MultiObjectStageOptions& options, const std::filesystem::path& models_dir);
+  ~MultiObjectStage();
+
+  /// One frame, called in frame order. bgr[i]: view i's 8UC3 image; log_background[i]: log L_∅ of
+  /// view i (CV_32FC1); hull: the frame's single-label probabilistic hull (may be null: the stage
+  /// computes its own from log_background against U).
+  MultiObjectStageFrame Process(int frame, double time_s, const std::vector<cv::Mat>& bgr,
+                                const std::vector<cv::Mat>& log_background,
+                                openvdb::FloatGrid::ConstPtr hull);
+
+  void SetOccluderUpdateHook(std::function<void(const multiobject::OccluderUpdateContext&)> hook);
+
+  /// Labels known so far (offline and discovered), ascending.
+  std::vector<int> Labels() const;
+
+  /// Summary for run.json ("multi_object": labels, discoveries, re-identifications, timing).
+  nlohmann::json SummaryJson() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace obscura
