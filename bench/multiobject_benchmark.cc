@@ -66,6 +66,8 @@ void BM_AlgorithmOnePerFrame_Cluster(benchmark::State& state) {
   state.counters["discovery_s"] = r.timing.discovery_s;
   state.counters["localization_s"] = r.timing.localization_s;
   state.counters["labels"] = tracker.NumObjects();
+  state.counters["refined_evaluations"] = static_cast<double>(r.refined_evaluations);
+  state.counters["total_s"] = r.timing.total_s;
 }
 BENCHMARK(BM_AlgorithmOnePerFrame_Cluster)->Unit(benchmark::kMillisecond)->UseRealTime();
 

@@ -8,13 +8,14 @@
 ///
 /// Run: bench_occluder --benchmark_filter=Plaza/ (timing, 20 frames) or
 ///      bench_occluder --benchmark_filter=PlazaMemory$ (1000 frames, several minutes;
-///      PlazaMemoryShort: 200 frames).
+///      PlazaMemoryShort: 200 frames). The memory modes print RSS every 100 frames on stderr.
 #include <benchmark/benchmark.h>
 #include <openvdb/openvdb.h>
 #include <unistd.h>
 
 #include <Eigen/Geometry>
 #include <cmath>
+#include <cstdio>
 #include <ctime>
 #include <fstream>
 #include <limits>
@@ -152,6 +153,11 @@ void RunPlaza(benchmark::State& state) {
     evidence += s.seconds_evidence;
     tree += s.seconds_tree;
     if (++frame == 100) rss_100 = ResidentMb();
+    // Every 100 frames (memory modes): a progress line on stderr, so a run cut short still shows
+    // whether memory stays flat.
+    if (frame % 100 == 0)
+      std::fprintf(stderr, "[occluder bench] frame %ld: rss %.1f MB, map %ld voxels, %.3f cpu s/frame so far\n",
+                   frame, ResidentMb(), map.NumVoxels(), (ProcessCpuSeconds() - cpu0) / frame);
   }
   const double n = static_cast<double>(frame);
   // Process CPU time over all threads: on a loaded machine wall time overstates the cost.

@@ -76,14 +76,28 @@ const bench::BenchScene& Plaza() {
   return s;
 }
 
+// plaza with the evidence of robust fusion (silhouette_sensor.h ViewFusion::kRobust, ε = 0.4):
+// the reconstruct pipeline's recommended rule; the hull adds c = log(P_d / (1 - P_d)) to the prior.
+const bench::BenchScene& RobustPlaza() {
+  static const bench::BenchScene s = [] {
+    bench::BenchScene r = bench::MakePlaza();
+    SilhouetteSensorOptions sensor;
+    sensor.fusion = ViewFusion::kRobust;
+    for (size_t i = 0; i < r.evidence.size(); ++i) r.evidence[i] = EvidenceFromMask(r.masks[i], sensor);
+    return r;
+  }();
+  return s;
+}
+
 const bench::BenchScene& Courtyard() {
   static const bench::BenchScene s = bench::MakeCourtyard();
   return s;
 }
 
-void RunHull(benchmark::State& state, const bench::BenchScene& scene, bool dense) {
+void RunHull(benchmark::State& state, const bench::BenchScene& scene, bool dense, double logit_offset = 0.0) {
   HullOptions options;
   options.dense = dense;
+  options.logit_offset = logit_offset;
   HullStats stats;
   openvdb::FloatGrid::Ptr last;
   const double cpu0 = ProcessCpuSeconds();
@@ -115,9 +129,18 @@ void BM_HullPlazaSparse(benchmark::State& state) { RunHull(state, Plaza(), false
 void BM_HullPlazaDense(benchmark::State& state) { RunHull(state, Plaza(), true); }
 void BM_HullCourtyardSparse(benchmark::State& state) { RunHull(state, Courtyard(), false); }
 void BM_HullPlazaNoisySparse(benchmark::State& state) { RunHull(state, NoisyPlaza(), false); }
+double RobustOffset() {
+  SilhouetteSensorOptions sensor;
+  sensor.fusion = ViewFusion::kRobust;
+  return sensor.PriorLogitOffset();
+}
+void BM_HullPlazaRobustSparse(benchmark::State& state) { RunHull(state, RobustPlaza(), false, RobustOffset()); }
+void BM_HullPlazaRobustDense(benchmark::State& state) { RunHull(state, RobustPlaza(), true, RobustOffset()); }
 
 BENCHMARK(BM_HullPlazaSparse)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
 BENCHMARK(BM_HullPlazaDense)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
+BENCHMARK(BM_HullPlazaRobustSparse)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
+BENCHMARK(BM_HullPlazaRobustDense)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
 BENCHMARK(BM_HullPlazaNoisySparse)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
 BENCHMARK(BM_HullCourtyardSparse)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
 

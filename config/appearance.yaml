@@ -21,6 +21,8 @@ appearance:
     sensor:                         # SilhouetteSensorOptions (silhouette_sensor.h)
       p_detect: 0.9                 # P_d of the silhouette sensor (method part A)
       p_object_prior: 0.5           # p(G = 1) before any view
+      fusion: independent           # independent (eq. 24) | consistent | robust (docs/volume.md "Robust view fusion")
+      p_view_miss: 0.4              # ε of robust fusion: a view is uninformative about a voxel with probability ε (1 - per-view recall)
     compensation:                   # ColorCompensationOptions (color_compensation.h)
       enabled: true                 # per-frame, per-camera colour gain on the background mean
       iterations: 2                 # inlier re-estimations after the all-pixel median

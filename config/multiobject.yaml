@@ -17,6 +17,7 @@ multiobject:
     unknown_weight: 1.0
   dominant:
     p_min: 0.01           # labels below this are not splatted into the dominant buffers
+    p_cap: 1.0            # splatted as min(p, p_cap); 1 = the paper's max (0.95 cost precision, docs)
   refined:
     dominant_p_max: 0.95  # cap on the prior P_i^k of a dominant voxel (eq. 14)
     exclusion_m: 0        # 0 = 0.75 voxel: dominant voxels this close to X's depth are X itself

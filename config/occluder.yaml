@@ -17,7 +17,7 @@ occluder:
   thresholds:                       # OccluderThresholds: the conservative occluder
     p_threshold: 0.5                # p(O) > this
     reliability_min: 0.8            # R > this (eq. 12, Sect. 5.1.1)
-  prior:                            # OcclusionPriorOptions, Sect. 3.1.6
+  prior:                            # OcclusionPriorOptions, Sect. 3.1.6 (BuildViewOcclusion, FrontOccluderBuffer)
     reliability_min: 0.8            # only reliable voxels act as occluders
-    p_occluder_min: 0.5             # reliable voxels below this p(O) are not splatted
+    p_occluder_min: 0.5             # reliable voxels below this p(O) are not splatted; p_front = max p(O) of the first layer (one resolution_m deep)
     p_dynamic_given_occluder: 0.01  # P_go: p(G=1 | O=1) at X

@@ -56,3 +56,19 @@ hull:                        # HullOptions (volume/probabilistic_hull.h)
   p_uncertain_high: 0.95
   max_tile_error_p: 0.025
   threaded: true
+occluder:                    # ReconstructOccluderOptions (pipeline/reconstruct.h; method part B, docs/occluder.md)
+  enabled: true              # --no-occluder: no occluder map (part A only)
+  use_prior: false           # --occluder-prior: the hull uses the map (Sect. 3.1.6); off by default, see docs/reconstruct.md
+  every: 1                   # --occluder-every K: update on frames t with t % K == 0 (absolute frame numbers)
+  continue_from: ""          # --occluder-map FILE: continue a saved occluder.ot (its resolution and model win)
+  map:                       # OccluderMapOptions of a new map (config/occluder.yaml)
+    resolution_m: 0.04       # --occluder-resolution
+    model: {p_occluder_prior: 0.1, p_detect: 0.9, p_false_alarm: 0.05, p_correlation: 0.9, p_dynamic_given_occluder: 0.01}
+  integrator: {p_dynamic_min: 0.01, min_views: 3, threaded: true}
+  prior: {reliability_min: 0.8, p_occluder_min: 0.5, p_dynamic_given_occluder: 0.01}
+  thresholds: {p_threshold: 0.5, reliability_min: 0.8}   # the conservative occluder of run.json and the report
+multi_object:                # MultiObjectStageOptions (pipeline/multi_object_stage.h; config/multiobject.yaml)
+  enabled: false             # --multi-object: labels 1..m and U, tracking, discovery; needs `background`
+  label_threshold: 0.5       # derived: = label_threshold
+checkpoint_every: 25         # --checkpoint-every N: checkpoint/ after frames t with (t + 1) % N == 0; 0: never
+resume: false                # --resume: continue after the last checkpoint (same options; not with multi_object)

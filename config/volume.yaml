@@ -4,7 +4,7 @@ volume:
   hull:                           # HullOptions (probabilistic_hull.h), method part A, eq. (24)
     coarsest_voxel_size_m: 1.28   # coarsest cell (rounded to 2^n finest voxels); levels halve it down to voxel_size
     p_object_prior: 0.5           # p(G = 1) before any view (the pipeline sets it from the sensor's prior)
-    logit_offset: 0.0             # added to logit(prior); consistent fusion sets it to log(P_d / (1 - P_d))
+    logit_offset: 0.0             # added to logit(prior); consistent and robust fusion set it to log(P_d / (1 - P_d))
     min_views: 2                  # voxels seen by fewer views are not inferable: left empty (0 = keep the prior)
     p_min_stored: 0.05            # posteriors below are background (0): the sensor's false-alarm level
     p_uncertain_low: 0.05         # refinement band: cells entirely below become tiles ...

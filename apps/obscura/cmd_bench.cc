@@ -27,6 +27,7 @@ struct BenchArgs {
   int max_frames = 10;
   int synth_frames = 0;
   bool no_dense = false, json = false, no_masks = false;
+  std::vector<std::string> reconstruct_args;
   double dense_limit_mb = 2048;
 };
 
@@ -43,6 +44,8 @@ void SetupBench(CLI::App& root) {
   cmd->add_flag("--no-dense", a->no_dense, "Only measure the sparse hull");
   cmd->add_flag("--no-masks", a->no_masks, "Background subtraction even when the scene has masks");
   cmd->add_flag("--json", a->json, "Print JSON");
+  cmd->add_option("--reconstruct-arg", a->reconstruct_args,
+                  "Extra argument for every `obscura reconstruct` run (repeatable, e.g. --reconstruct-arg=--fusion=robust)");
   cmd->callback([a] {
     if (a->scene.empty() == a->preset.empty()) throw obscura::UsageError("bench: give a scene.yaml or --preset, not both");
     obscura::BenchOptions o;
@@ -52,6 +55,7 @@ void SetupBench(CLI::App& root) {
     o.dense = !a->no_dense;
     o.dense_memory_limit_mb = a->dense_limit_mb;
     if (a->no_masks) o.reconstruct_args.push_back("--no-masks");
+    o.reconstruct_args.insert(o.reconstruct_args.end(), a->reconstruct_args.begin(), a->reconstruct_args.end());
     if (!a->frames.empty()) o.frames = obscura::ParseFrameRange(a->frames);
     std::filesystem::path scene = a->scene;
     if (!a->preset.empty()) {

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 /// @file cmd_reconstruct.cc
-/// @brief `obscura reconstruct <scene.yaml> --out <dir> [--frames a:b] [--dense] [--meshes] ...`:
+/// @brief `obscura reconstruct <scene.yaml> --out <dir> [--frames a:b] [--dense] [--meshes]
+///        [--no-occluder] [--occluder-map FILE] [--multi-object] [--resume] ...`:
 ///        parses options, calls RunReconstruction (pipeline/reconstruct.h), prints where the
 ///        results are. Options map 1:1 onto ReconstructOptions (config/reconstruct.yaml).
 #include <fstream>
@@ -40,10 +41,19 @@ struct ReconstructArgs {
   double coarsest = 0;
   int in_flight = 2;
   int report_frames = 3;
+  bool no_occluder = false;
+  bool no_occluder_prior = false;
+  bool occluder_prior = false;
+  int occluder_every = 1;
+  double occluder_resolution = 0.04;
+  std::string occluder_map;
+  bool multi_object = false;
+  int checkpoint_every = 25;
+  bool resume = false;
 };
 
 void SetupReconstruct(CLI::App& root) {
-  auto* cmd = root.add_subcommand("reconstruct", "Reconstruct a scene: per-frame probabilistic visual hull (docs/reconstruct.md)");
+  auto* cmd = root.add_subcommand("reconstruct", "Reconstruct a scene: per-frame probabilistic visual hull, static occluder map, optionally several labelled people (docs/reconstruct.md)");
   auto a = std::make_shared<ReconstructArgs>();
   const obscura::ReconstructOptions defaults;
   a->p_detect = defaults.evidence.sensor.p_detect;
@@ -51,6 +61,9 @@ void SetupReconstruct(CLI::App& root) {
   a->coarsest = defaults.hull.coarsest_voxel_size_m;
   a->in_flight = defaults.max_frames_in_flight;
   a->report_frames = defaults.report_frames;
+  a->occluder_every = defaults.occluder.every;
+  a->occluder_resolution = defaults.occluder.map.resolution_m;
+  a->checkpoint_every = defaults.checkpoint_every;
   cmd->add_option("scene", a->scene, "scene.yaml of a dataset")->required();
   cmd->add_option("--out,-o", a->out, "Output folder")->required();
   cmd->add_option("--frames", a->frames, "Frames a:b (inclusive) or a; default: the scene's frame_range");
@@ -60,13 +73,30 @@ void SetupReconstruct(CLI::App& root) {
   cmd->add_flag("--no-gain-compensation", a->no_gain, "Background path: no per-frame colour gain compensation");
   cmd->add_flag("--no-masks", a->no_masks, "Ignore the scene's masks: background subtraction");
   cmd->add_flag("--no-report", a->no_report, "Do not write report/ (contact sheet, index.html)");
-  cmd->add_option("--fusion", a->fusion, "View fusion rule: independent (eq. 24 as printed) or consistent")
+  cmd->add_option("--fusion", a->fusion, "View fusion rule: independent (eq. 24 as printed), consistent or robust (docs/volume.md)")
       ->capture_default_str();
   cmd->add_option("--p-detect", a->p_detect, "Silhouette sensor P_d, in (0.5, 1)")->capture_default_str();
   cmd->add_option("--prior", a->prior, "Voxel prior p(G = 1), in (0, 1)")->capture_default_str();
   cmd->add_option("--coarsest-voxel", a->coarsest, "Coarsest cell size of the sparse hull, metres")->capture_default_str();
   cmd->add_option("--frames-in-flight", a->in_flight, "Frames processed concurrently (>= 1)")->capture_default_str();
   cmd->add_option("--report-frames", a->report_frames, "Frames in the contact sheet (>= 1)")->capture_default_str();
+  cmd->add_flag("--no-occluder", a->no_occluder, "No static-occluder map (method part A only)");
+  auto* prior_on = cmd->add_flag("--occluder-prior", a->occluder_prior,
+                                 "Use the occluder map in the hull (Sect. 3.1.6; off by default, see docs/reconstruct.md)");
+  cmd->add_flag("--no-occluder-prior", a->no_occluder_prior,
+                "Accumulate the occluder map but do not use it in the hull (the default)")
+      ->excludes(prior_on);
+  cmd->add_option("--occluder-every", a->occluder_every, "Update the occluder map on frames t with t % K == 0")
+      ->capture_default_str();
+  cmd->add_option("--occluder-resolution", a->occluder_resolution, "Occluder voxel edge, metres (new maps)")
+      ->capture_default_str();
+  cmd->add_option("--occluder-map", a->occluder_map,
+                  "Continue the accumulation of a saved occluder.ot (frames must not overlap)");
+  cmd->add_flag("--multi-object", a->multi_object,
+                "Labels 1..m and U, tracking, discovery (Algorithm 1); needs the scene's background");
+  cmd->add_option("--checkpoint-every", a->checkpoint_every,
+                  "Write checkpoint/ every N frames (0: never)")->capture_default_str();
+  cmd->add_flag("--resume", a->resume, "Continue after the last checkpoint in <out>/checkpoint (same options)");
   cmd->callback([a] {
     const obscura::Scene scene = obscura::LoadScene(a->scene);
     obscura::ReconstructOptions o;
@@ -80,12 +110,20 @@ void SetupReconstruct(CLI::App& root) {
     o.report = !a->no_report;
     o.evidence.sensor.p_detect = a->p_detect;
     if (!obscura::ParseViewFusion(a->fusion, &o.evidence.sensor.fusion))
-      throw obscura::UsageError("--fusion '" + a->fusion + "': expected 'independent' or 'consistent'");
+      throw obscura::UsageError("--fusion '" + a->fusion + "': expected 'independent', 'consistent' or 'robust'");
     o.evidence.sensor.p_object_prior = a->prior;
     o.hull.p_object_prior = a->prior;
     o.hull.coarsest_voxel_size_m = a->coarsest;
     o.max_frames_in_flight = a->in_flight;
     o.report_frames = a->report_frames;
+    o.occluder.enabled = !a->no_occluder;
+    o.occluder.use_prior = a->occluder_prior && !a->no_occluder_prior;
+    o.occluder.every = a->occluder_every;
+    o.occluder.map.resolution_m = a->occluder_resolution;
+    o.occluder.continue_from = a->occluder_map;
+    o.multi_object.enabled = a->multi_object;
+    o.checkpoint_every = a->checkpoint_every;
+    o.resume = a->resume;
     const obscura::ReconstructSummary s = obscura::RunReconstruction(scene, o, CommandLine());
     std::cout << "reconstructed frames " << s.frames.first << ".." << s.frames.last << " ("
               << s.per_frame.size() << " frames, silhouettes from " << s.evidence_source << ") in "
@@ -93,6 +131,9 @@ void SetupReconstruct(CLI::App& root) {
               << s.peak_rss_mb << " MB\n";
     for (const auto& w : s.warnings) std::cout << "warning: " << w << "\n";
     std::cout << "run.json:      " << s.run_json.string() << "\n";
+    if (s.resumed_after_frame >= 0) std::cout << "resumed after frame " << s.resumed_after_frame << "\n";
+    for (const auto& f : s.occluder_files) std::cout << "occluder:      " << f.string() << "\n";
+    if (!s.tracks_csv.empty()) std::cout << "tracks:        " << s.tracks_csv.string() << "\n";
     if (!s.contact_sheet.empty()) {
       std::cout << "contact sheet: " << s.contact_sheet.string() << "\n";
       std::cout << "report:        " << s.report_index.string() << "\n";

@@ -42,14 +42,23 @@ cv::Mat ForegroundEvidence(const PixelLikelihoods& likelihoods, const Silhouette
   const float log_wu = static_cast<float>(std::log(uniform_weight) + likelihoods.log_uniform);
   const float log_wk = static_cast<float>(std::log((1.0 - uniform_weight) / m));
   cv::Mat log_foreground(size, CV_32FC1);
+  // log L_1 <= best + log(m + 1): where log L_∅ exceeds that by the evidence's saturation margin
+  // (EvidenceFromLogLikelihoods' t > 20), the evidence is saturated whatever the exact sum, so the
+  // log-sum-exp is skipped and `best` stands in for it (the same evidence, bit for bit).
+  const float skip_margin = kEvidenceSaturationMargin + std::log(static_cast<float>(m + 1));
   cv::parallel_for_(cv::Range(0, size.height), [&](const cv::Range& rows) {
     std::vector<const float*> src(m);
     for (int y = rows.start; y < rows.end; ++y) {
       for (int k = 0; k < m; ++k) src[k] = likelihoods.log_objects[k].ptr<float>(y);
+      const float* lb = likelihoods.log_background.ptr<float>(y);
       float* dst = log_foreground.ptr<float>(y);
       for (int x = 0; x < size.width; ++x) {
         float best = log_wu;  // the U term is finite, so best is too
         for (int k = 0; k < m; ++k) best = std::max(best, log_wk + src[k][x]);
+        if (lb[x] - best > skip_margin) {
+          dst[x] = best;
+          continue;
+        }
         float sum = std::exp(log_wu - best);
         for (int k = 0; k < m; ++k) sum += std::exp(log_wk + src[k][x] - best);  // exp(-inf) = 0
         dst[x] = best + std::log(sum);

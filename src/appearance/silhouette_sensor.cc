@@ -19,19 +19,28 @@ bool SilhouetteSensorOptions::Check(std::string* error) const {
     *error = "p_object_prior must be in (0, 1), got " + std::to_string(p_object_prior);
     return false;
   }
+  if (!(p_view_miss > 0.0 && p_view_miss < 1.0)) {
+    *error = "p_view_miss must be in (0, 1), got " + std::to_string(p_view_miss);
+    return false;
+  }
   return true;
 }
 
 double SilhouetteSensorOptions::ViewEvidenceOffset() const {
-  return fusion == ViewFusion::kConsistent ? std::log(p_detect / (1.0 - p_detect)) : 0.0;
+  return fusion == ViewFusion::kIndependent ? 0.0 : std::log(p_detect / (1.0 - p_detect));
 }
 
 const char* ToString(ViewFusion fusion) {
-  return fusion == ViewFusion::kConsistent ? "consistent" : "independent";
+  switch (fusion) {
+    case ViewFusion::kConsistent: return "consistent";
+    case ViewFusion::kRobust: return "robust";
+    default: return "independent";
+  }
 }
 
 bool ParseViewFusion(std::string_view name, ViewFusion* fusion) {
   if (name == "consistent") *fusion = ViewFusion::kConsistent;
+  else if (name == "robust") *fusion = ViewFusion::kRobust;
   else if (name == "independent") *fusion = ViewFusion::kIndependent;
   else return false;
   return true;
@@ -47,7 +56,9 @@ cv::Mat EvidenceFromMask(const cv::Mat& mask8u, const SilhouetteSensorOptions& o
     const double m = v / 255.0;
     const double p1 = pd * m + (1.0 - pd) * (1.0 - m);  // 𝒫_1 = Σ_S L_S d_1(S)
     const double p0 = (1.0 - pd) * m + pd * (1.0 - m);  // 𝒫_∅ = Σ_S L_S d_∅(S)
-    lut.at<float>(v) = static_cast<float>(std::log(p1) - std::log(p0) - offset);
+    double e = std::log(p1) - std::log(p0) - offset;
+    if (options.fusion == ViewFusion::kRobust) e = RobustViewTerm(e, options.p_view_miss);
+    lut.at<float>(v) = static_cast<float>(e);
   }
   cv::Mat out;
   cv::LUT(mask8u, lut, out);
@@ -65,7 +76,40 @@ cv::Mat EvidenceFromLogLikelihoods(const cv::Mat& log_l_background, const cv::Ma
   const float pd = static_cast<float>(options.p_detect), pm = static_cast<float>(1.0 - options.p_detect);
   const float saturation = static_cast<float>(std::log(options.p_detect / (1.0 - options.p_detect)));
   const float offset = static_cast<float>(options.ViewEvidenceOffset());  // ViewFusion::kConsistent
-  constexpr float kTMax = 20.0f;
+  constexpr float kTMax = kEvidenceSaturationMargin;
+  if (options.fusion == ViewFusion::kRobust) {
+    // E' = log(ε + (1-ε) exp(E - c)) with exp(E - c) = (𝒫_1/𝒫_∅) (1-P_d)/P_d: one exp, one log.
+    const float eps = static_cast<float>(options.p_view_miss);
+    const float lo = static_cast<float>(RobustViewTerm(-2.0 * saturation, eps));
+    const float scale = (1.0f - eps) * pm / pd;
+    cv::Mat out(log_l_background.size(), CV_32FC1);
+    cv::parallel_for_(cv::Range(0, out.rows), [&](const cv::Range& rows) {
+      for (int y = rows.start; y < rows.end; ++y) {
+        const float* lb = log_l_background.ptr<float>(y);
+        const float* lo_obj = log_l_object.ptr<float>(y);
+        float* dst = out.ptr<float>(y);
+        for (int x = 0; x < out.cols; ++x) {
+          const bool b_finite = lb[x] > -std::numeric_limits<float>::max();
+          const bool o_finite = lo_obj[x] > -std::numeric_limits<float>::max();
+          if (!b_finite || !o_finite) {
+            const float e = (b_finite == o_finite ? 0.0f : (o_finite ? saturation : -saturation)) - offset;
+            dst[x] = static_cast<float>(RobustViewTerm(e, eps));
+            continue;
+          }
+          const float t = lb[x] - lo_obj[x];
+          if (t > kTMax) {
+            dst[x] = lo;
+          } else if (t < -kTMax) {
+            dst[x] = 0.0f;  // log(ε + (1-ε) · 1)
+          } else {
+            const float et = std::exp(t);
+            dst[x] = std::log(eps + scale * (pd + pm * et) / (pm + pd * et));
+          }
+        }
+      }
+    });
+    return out;
+  }
   cv::Mat out(log_l_background.size(), CV_32FC1);
   cv::parallel_for_(cv::Range(0, out.rows), [&](const cv::Range& rows) {
     for (int y = rows.start; y < rows.end; ++y) {

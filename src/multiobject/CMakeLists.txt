@@ -12,6 +12,7 @@ obscura_add_library(multiobject
     tracks_csv.cc
     multi_object_tracker.cc
     label_vdb.cc
+    tracker_state.cc
     analytic_scene.cc
   DEPS
     PUBLIC obscura_core obscura_appearance obscura_volume OpenVDB::openvdb TBB::tbb opencv_core

@@ -32,15 +32,17 @@ LabelDistributions ComputeCoarsePosteriors(const VoxelProjections& projections,
   post.Resize(V, L);
   tbb::parallel_for(tbb::blocked_range<size_t>(0, V, 2048), [&](const tbb::blocked_range<size_t>& r) {
     std::vector<double> log_p(L);
+    std::vector<float> sum(L);
     for (size_t v = r.begin(); v != r.end(); ++v) {
       const float* prior = priors.Row(v);
-      for (int l = 0; l < L; ++l) log_p[l] = std::log(std::max(prior[l], 1e-30f));
+      std::fill(sum.begin(), sum.end(), 0.f);
       for (int i = 0; i < n; ++i) {
         const int px = projections.pixel[v * n + i];
         if (px < 0) continue;
-        const float* t = terms[i].AtPixel(px);
-        for (int l = 0; l < L; ++l) log_p[l] += std::log(t[l]);  // eq. (24): Π_i 𝒫_l(I_i)
+        const float* t = terms[i].LogAtPixel(px);
+        for (int l = 0; l < L; ++l) sum[l] += t[l];  // eq. (24): Π_i 𝒫_l(I_i), as a sum of logs
       }
+      for (int l = 0; l < L; ++l) log_p[l] = std::log(std::max(prior[l], 1e-30f)) + sum[l];
       NormalizeLog(log_p.data(), L, post.Row(v));
     }
   });

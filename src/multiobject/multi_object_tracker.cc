@@ -155,6 +155,7 @@ MultiObjectFrameResult MultiObjectTracker::ProcessFrame(const MultiObjectFrameIn
       buffers = BuildDominantBuffers(cameras_, r.active, proj, pass == 0 ? r.coarse : r.refined, options_.dominant);
       buffer_s += Since(tb);
       r.refined = ComputeRefinedPosteriors(proj, terms, buffers, refined_priors, refined, r.active.voxel_size_m);
+      r.refined_evaluations += r.active.size();
     }
     r.timing.buffers_s += buffer_s;
     r.timing.refined_s += Since(t) - buffer_s;

@@ -39,39 +39,43 @@ double Exclusion(const RefinedInferenceOptions& o, double voxel_size_m) {
   return o.exclusion_m > 0 ? o.exclusion_m : 0.75 * voxel_size_m;
 }
 
-void NormalizeLog(const double* log_p, int L, float* out) {
-  double mx = log_p[0];
-  for (int l = 1; l < L; ++l) mx = std::max(mx, log_p[l]);
-  double sum = 0;
-  for (int l = 0; l < L; ++l) sum += std::exp(log_p[l] - mx);
-  for (int l = 0; l < L; ++l) out[l] = static_cast<float>(std::exp(log_p[l] - mx) / sum);
-}
-
-/// Posterior of one voxel from its per-view dominant voxels (get(i) -> L-1 entries or nullptr).
+/// Posterior of one voxel from its per-view dominant voxels (get(i, idx, &terms) -> the L-1
+/// entries or nullptr, and the pixel's mixed terms; idx = v * n + i).
+/// The per-view terms f_i(l) are multiplied in linear space (one log per label per voxel instead
+/// of one per view): every f_i(l) lies in [a, 1] relative to the pixel's largest colour
+/// likelihood (a = (1 - P_d)/(|L| - 1), mixed_pixel_terms.h), so the running product is
+/// renormalized by its maximum every 16 views, far from double underflow.
 template <typename GetDominant>
-void RefineVoxel(size_t v, const VoxelProjections& proj, const std::vector<MixedPixelTerms>& terms,
-                 const LabelDistributions& priors, const RefinedInferenceOptions& o, double excl,
-                 GetDominant&& get, float* out) {
+void RefineVoxel(size_t v, const VoxelProjections& proj, const LabelDistributions& priors,
+                 const RefinedInferenceOptions& o, double excl, GetDominant&& get, float* out) {
   const int L = priors.num_labels;
   const int n = proj.num_views;
-  double log_f[kMaxLabels];
-  const float* prior = priors.Row(v);
-  for (int l = 0; l < L; ++l) log_f[l] = std::log(std::max(prior[l], 1e-30f));  // p(G = l)
+  double prod[kMaxLabels], f[kMaxLabels];
+  for (int l = 0; l < L; ++l) prod[l] = 1.0;
+  int since_rescale = 0;
   for (int i = 0; i < n; ++i) {
-    const int px = proj.pixel[v * n + i];
-    if (px < 0) continue;
-    const DominantVoxel* d = get(i, px);
+    const size_t idx = v * n + i;
+    if (proj.pixel[idx] < 0) continue;
+    const float* t = nullptr;
+    const DominantVoxel* d = get(i, idx, &t);
     if (d == nullptr) continue;
-    AccumulateViewTerms(d, L, proj.depth_m[v * n + i], terms[i].AtPixel(px), o.dominant_p_max,
-                        excl, o.p_min, log_f);
+    ViewTerms(d, L, proj.depth_m[idx], t, o.dominant_p_max, excl, o.p_min, f);
+    for (int l = 0; l < L; ++l) prod[l] *= f[l];  // Π_i f_i(l), eq. (20)
+    if (++since_rescale == 16) {
+      since_rescale = 0;
+      const double mx = *std::max_element(prod, prod + L);
+      for (int l = 0; l < L; ++l) prod[l] /= mx;
+    }
   }
-  NormalizeLog(log_f, L, out);  // eq. (20)
+  const float* prior = priors.Row(v);
+  double sum = 0;
+  for (int l = 0; l < L; ++l) sum += (prod[l] *= std::max(prior[l], 1e-30f));  // p(G = l)
+  for (int l = 0; l < L; ++l) out[l] = static_cast<float>(prod[l] / sum);  // eq. (20), normalized
 }
 }  // namespace
 
-void AccumulateViewTerms(const DominantVoxel* dominant, int L, float depth_m,
-                         const float* T, double dominant_p_max, double exclusion_m, double p_min,
-                         double* log_f) {
+void ViewTerms(const DominantVoxel* dominant, int L, float depth_m, const float* T,
+               double dominant_p_max, double exclusion_m, double p_min, double* f) {
   struct Entry {
     float depth;
     double p;
@@ -92,26 +96,83 @@ void AccumulateViewTerms(const DominantVoxel* dominant, int L, float depth_m,
     }
     e[j] = x;
   }
-  // G = ∅: walk the whole line, front and back of X, ending in 𝒫_∅ (eqs. 17, 18, 23).
-  {
-    double acc = 0, trans = 1;
-    for (int j = 0; j < ne; ++j) {
-      acc += trans * e[j].p * T[e[j].k];
-      trans *= 1.0 - e[j].p;
-    }
-    log_f[0] += std::log(acc + trans * T[0]);
+  if (ne == 0) {  // nothing else on the line: the view sees X (eq. 17)
+    for (int l = 0; l < L; ++l) f[l] = T[l];
+    return;
   }
+  // G = ∅: walk the whole line, front and back of X, ending in 𝒫_∅ (eqs. 17, 18, 23).
+  double acc = 0, trans = 1;
+  int front = 0;  // entries in front of X: e[0 .. front)
+  for (int j = 0; j < ne; ++j) {
+    if (e[j].depth < depth_m) front = j + 1;
+    acc += trans * e[j].p * T[e[j].k];
+    trans *= 1.0 - e[j].p;
+  }
+  f[0] = acc + trans * T[0];
   // G = l != ∅: the voxels in front of X, label l itself skipped (eq. 15), then X's own 𝒫_l (eq. 17).
+  // Each label has at most one dominant voxel, so the walk skips nothing for a label that is not
+  // among the front entries: that common walk is computed once.
+  double acc_front = 0, trans_front = 1;
+  bool in_front[kMaxLabels] = {};
+  for (int j = 0; j < front; ++j) {
+    acc_front += trans_front * e[j].p * T[e[j].k];  // eq. (23)
+    trans_front *= 1.0 - e[j].p;
+    in_front[e[j].k] = true;
+  }
   for (int l = 1; l < L; ++l) {
-    double acc = 0, trans = 1;
-    for (int j = 0; j < ne && e[j].depth < depth_m; ++j) {
-      if (e[j].k == l) continue;
-      acc += trans * e[j].p * T[e[j].k];  // eq. (23)
-      trans *= 1.0 - e[j].p;
+    if (!in_front[l]) {
+      f[l] = acc_front + trans_front * T[l];
+      continue;
     }
-    log_f[l] += std::log(acc + trans * T[l]);
+    double a = 0, t = 1;
+    for (int j = 0; j < front; ++j) {
+      if (e[j].k == l) continue;
+      a += t * e[j].p * T[e[j].k];  // eq. (23)
+      t *= 1.0 - e[j].p;
+    }
+    f[l] = a + t * T[l];
   }
 }
+
+void AccumulateViewTerms(const DominantVoxel* dominant, int L, float depth_m,
+                         const float* T, double dominant_p_max, double exclusion_m, double p_min,
+                         double* log_f) {
+  double f[kMaxLabels];
+  ViewTerms(dominant, L, depth_m, T, dominant_p_max, exclusion_m, p_min, f);
+  for (int l = 0; l < L; ++l) log_f[l] += std::log(f[l]);
+}
+
+namespace {
+/// Buffered pass over all voxels.
+void RefineBuffered(const VoxelProjections& projections, const std::vector<MixedPixelTerms>& terms,
+                    const std::vector<DominantBuffer>& buffers, const LabelDistributions& priors,
+                    const RefinedInferenceOptions& options, double voxel_size_m,
+                    LabelDistributions* post) {
+  const size_t V = priors.voxels();
+  const int n = projections.num_views;
+  const double excl = Exclusion(options, voxel_size_m);
+  // Where the terms and buffers are laid out over the projections' roi (always, in production),
+  // their rows are found by the precomputed roi index, else by the pixel index.
+  std::vector<uint8_t> by_roi(n);
+  for (int i = 0; i < n; ++i)
+    by_roi[i] = !projections.roi_index.empty() && terms[i].roi == projections.roi[i] &&
+                buffers[i].roi == projections.roi[i];
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, V, 2048), [&](const tbb::blocked_range<size_t>& r) {
+    auto get = [&](int i, size_t idx, const float** t) -> const DominantVoxel* {
+      if (by_roi[i]) {
+        const size_t row = static_cast<size_t>(projections.roi_index[idx]);
+        *t = terms[i].terms.data() + row * terms[i].num_labels;
+        return buffers[i].entries.data() + row * (buffers[i].num_labels - 1);
+      }
+      const int px = projections.pixel[idx];
+      *t = terms[i].AtPixel(px);
+      return buffers[i].AtPixel(px);
+    };
+    for (size_t v = r.begin(); v != r.end(); ++v)
+      RefineVoxel(v, projections, priors, options, excl, get, post->Row(v));
+  });
+}
+}  // namespace
 
 LabelDistributions ComputeRefinedPosteriors(const VoxelProjections& projections,
                                             const std::vector<MixedPixelTerms>& terms,
@@ -119,15 +180,9 @@ LabelDistributions ComputeRefinedPosteriors(const VoxelProjections& projections,
                                             const LabelDistributions& priors,
                                             const RefinedInferenceOptions& options,
                                             double voxel_size_m) {
-  const size_t V = priors.voxels();
   LabelDistributions post;
-  post.Resize(V, priors.num_labels);
-  const double excl = Exclusion(options, voxel_size_m);
-  tbb::parallel_for(tbb::blocked_range<size_t>(0, V, 2048), [&](const tbb::blocked_range<size_t>& r) {
-    auto get = [&](int i, int px) { return buffers[i].AtPixel(px); };
-    for (size_t v = r.begin(); v != r.end(); ++v)
-      RefineVoxel(v, projections, terms, priors, options, excl, get, post.Row(v));
-  });
+  post.Resize(priors.voxels(), priors.num_labels);
+  RefineBuffered(projections, terms, buffers, priors, options, voxel_size_m, &post);
   return post;
 }
 
@@ -159,12 +214,15 @@ LabelDistributions ComputeRefinedPosteriorsBruteForce(
   const int n = projections.num_views;
   const size_t V = active.size();
   const float p_min = static_cast<float>(dominant_options.p_min);
+  const float p_cap = static_cast<float>(dominant_options.p_cap);
   LabelDistributions post;
   post.Resize(V, L);
   const double excl = Exclusion(options, active.voxel_size_m);
   std::vector<DominantVoxel> scratch(L - 1);
   for (size_t v = 0; v < V; ++v) {
-    auto get = [&](int i, int px) -> const DominantVoxel* {
+    auto get = [&](int i, size_t idx, const float** t) -> const DominantVoxel* {
+      const int px = projections.pixel[idx];
+      *t = terms[i].AtPixel(px);
       const int x = px % cameras[i].image_width, y = px / cameras[i].image_width;
       std::fill(scratch.begin(), scratch.end(), DominantVoxel{});
       for (size_t w = 0; w < V; ++w) {
@@ -177,12 +235,13 @@ LabelDistributions ComputeRefinedPosteriorsBruteForce(
         for (int k = 1; k < L; ++k) {
           if (!(p[k] >= p_min && p[k] > 0.f)) continue;
           DominantVoxel& e = scratch[k - 1];
-          if (p[k] > e.p || (p[k] == e.p && depth < e.depth_m)) e = {p[k], depth};
+          const float pk = std::min(p[k], p_cap);
+          if (pk > e.p || (pk == e.p && depth < e.depth_m)) e = {pk, depth};
         }
       }
       return scratch.data();
     };
-    RefineVoxel(v, projections, terms, priors, options, excl, get, post.Row(v));
+    RefineVoxel(v, projections, priors, options, excl, get, post.Row(v));
   }
   return post;
 }
@@ -198,6 +257,7 @@ LabelDistributions ComputeRefinedPosteriorsRayMarch(
   const size_t V = active.size();
   const double s = active.voxel_size_m;
   const float p_min = static_cast<float>(dominant_options.p_min);
+  const float p_cap = static_cast<float>(dominant_options.p_cap);
   auto key = [](const Eigen::Vector3i& c) {
     return (static_cast<int64_t>(c.x() + (1 << 20)) << 42) |
            (static_cast<int64_t>(c.y() + (1 << 20)) << 21) | static_cast<int64_t>(c.z() + (1 << 20));
@@ -210,7 +270,9 @@ LabelDistributions ComputeRefinedPosteriorsRayMarch(
   const double excl = Exclusion(options, s);
   std::vector<DominantVoxel> scratch(L - 1);
   for (size_t v = 0; v < V; ++v) {
-    auto get = [&](int i, int px) -> const DominantVoxel* {
+    auto get = [&](int i, size_t idx, const float** t) -> const DominantVoxel* {
+      const int px = projections.pixel[idx];
+      *t = terms[i].AtPixel(px);
       const Camera& cam = cameras[i];
       const Ray ray = cam.PixelRay(Eigen::Vector2d(px % cam.image_width, px / cam.image_width));
       std::fill(scratch.begin(), scratch.end(), DominantVoxel{});
@@ -227,12 +289,13 @@ LabelDistributions ComputeRefinedPosteriorsRayMarch(
         for (int k = 1; k < L; ++k) {
           if (!(p[k] >= p_min && p[k] > 0.f)) continue;
           DominantVoxel& e = scratch[k - 1];
-          if (p[k] > e.p || (p[k] == e.p && depth < e.depth_m)) e = {p[k], depth};
+          const float pk = std::min(p[k], p_cap);
+          if (pk > e.p || (pk == e.p && depth < e.depth_m)) e = {pk, depth};
         }
       }
       return scratch.data();
     };
-    RefineVoxel(v, projections, terms, priors, options, excl, get, post.Row(v));
+    RefineVoxel(v, projections, priors, options, excl, get, post.Row(v));
   }
   return post;
 }

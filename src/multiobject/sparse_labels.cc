@@ -56,9 +56,9 @@ VoxelProjections ProjectVoxels(const std::vector<Camera>& cameras, const ActiveV
                         }
                       }
                     });
-  // Regions of interest: bounding boxes of all footprints (serial, cheap).
+  // Regions of interest: bounding boxes of all footprints (views in parallel).
   out.roi.assign(n, cv::Rect());
-  for (int i = 0; i < n; ++i) {
+  tbb::parallel_for(0, n, [&](int i) {
     int u0 = cameras[i].image_width, v0 = cameras[i].image_height, u1 = -1, v1 = -1;
     for (size_t v = 0; v < active.size(); ++v) {
       const size_t idx = v * n + i;
@@ -70,7 +70,20 @@ VoxelProjections ProjectVoxels(const std::vector<Camera>& cameras, const ActiveV
       v1 = std::max(v1, f.v1);
     }
     if (u1 >= u0 && v1 >= v0) out.roi[i] = cv::Rect(u0, v0, u1 - u0 + 1, v1 - v0 + 1);
-  }
+  });
+  out.roi_index.assign(count, -1);
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, active.size(), 8192),
+                    [&](const tbb::blocked_range<size_t>& r) {
+                      for (size_t v = r.begin(); v != r.end(); ++v)
+                        for (int i = 0; i < n; ++i) {
+                          const size_t idx = v * n + i;
+                          const int px = out.pixel[idx];
+                          if (px < 0) continue;
+                          const int w = cameras[i].image_width;
+                          const cv::Rect& roi = out.roi[i];
+                          out.roi_index[idx] = (px / w - roi.y) * roi.width + (px % w - roi.x);
+                        }
+                    });
   return out;
 }
 

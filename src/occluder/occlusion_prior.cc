@@ -3,9 +3,11 @@
 /// @brief Sect. 3.1.6: reliable-occluder depth buffers and the occluder-aware view terms.
 #include "obscura/occluder/occlusion_prior.h"
 
-#include <stdexcept>
+#include <tbb/parallel_for.h>
+
 #include <cmath>
 #include <limits>
+#include <opencv2/core.hpp>
 #include <sstream>
 
 #include "obscura/core/error.h"
@@ -22,9 +24,11 @@ bool OcclusionPriorOptions::Check(std::string* error) const {
   return msg.str().empty();
 }
 
-std::vector<FrontOccluderBuffer> FrontOccluderBuffer::Build(const OccluderMap& map,
-                                                            const std::vector<Camera>& cameras,
-                                                            const OcclusionPriorOptions& options) {
+namespace {
+
+/// The reliable occluder voxels of `map` (R > reliability_min, p(O) >= p_occluder_min) as cells
+/// to splat, each with its p(O). Shared by FrontOccluderBuffer and BuildViewOcclusion.
+ProbabilityCells ReliableOccluderCells(const OccluderMap& map, const OcclusionPriorOptions& options) {
   std::string error;
   if (!options.Check(&error)) throw InputError("occlusion prior options: " + error);
   ProbabilityCells cells;
@@ -35,6 +39,15 @@ std::vector<FrontOccluderBuffer> FrontOccluderBuffer::Build(const OccluderMap& m
       cells.p.push_back(static_cast<float>(s.p_occluder));
     }
   });
+  return cells;
+}
+
+}  // namespace
+
+std::vector<FrontOccluderBuffer> FrontOccluderBuffer::Build(const OccluderMap& map,
+                                                            const std::vector<Camera>& cameras,
+                                                            const OcclusionPriorOptions& options) {
+  const ProbabilityCells cells = ReliableOccluderCells(map, options);
   std::vector<FrontOccluderBuffer> buffers(cameras.size());
   for (size_t i = 0; i < cameras.size(); ++i) {
     buffers[i].buffer_.Build(cameras[i], cells);
@@ -85,10 +98,38 @@ double OcclusionAwareLogOdds(const OccluderModelOptions& model, const OcclusionP
   return lse(log_joint[0][1], log_joint[1][1]) - lse(log_joint[0][0], log_joint[1][0]);
 }
 
-std::vector<ViewOcclusion> BuildViewOcclusion(const OccluderMap&, const std::vector<Camera>&,
-                                              const OcclusionPriorOptions&) {
-  // TODO(occluder owner, this session): implement (occlusion_prior.h). Placeholder: must not land.
-  throw std::logic_error("BuildViewOcclusion: not implemented yet");
+std::vector<ViewOcclusion> BuildViewOcclusion(const OccluderMap& map, const std::vector<Camera>& cameras,
+                                              const OcclusionPriorOptions& options) {
+  const ProbabilityCells cells = ReliableOccluderCells(map, options);
+  std::vector<ViewOcclusion> out(cameras.size());
+  if (cells.size() == 0) return out;  // nothing reliable yet: every entry Empty()
+  const float band_m = static_cast<float>(map.resolution_m());
+  tbb::parallel_for(size_t{0}, cameras.size(), [&](size_t i) {
+    // The same splatting as the viewing-line modes (view_depth_buffer.h), once per view.
+    ViewDepthBuffer buffer;
+    buffer.Build(cameras[i], cells);
+    cv::Mat depth(buffer.height(), buffer.width(), CV_32FC1,
+                  cv::Scalar(std::numeric_limits<float>::infinity()));
+    cv::Mat p_front(buffer.height(), buffer.width(), CV_32FC1, cv::Scalar(0.0f));
+    bool any = false;
+    float* d = depth.ptr<float>();
+    float* p = p_front.ptr<float>();
+    const int num_pixels = buffer.width() * buffer.height();
+    for (int pix = 0; pix < num_pixels; ++pix) {
+      float nearest;
+      if (!buffer.NearestDepth(pix, &nearest)) continue;
+      d[pix] = nearest;
+      // p(Ô): the most probable reliable voxel in the first occluder layer [z0, z0 + resolution)
+      // (a fringe voxel of lower p(O) in front of the solid core does not hide the core's p).
+      p[pix] = buffer.MaxInFront(pix, nearest + band_m);
+      any = true;
+    }
+    if (any) {
+      out[i].front_depth_m = depth;
+      out[i].p_front = p_front;
+    }
+  });
+  return out;
 }
 
 }  // namespace obscura

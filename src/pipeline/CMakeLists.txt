@@ -4,11 +4,14 @@ file(GLOB OBSCURA_PIPELINE_PLOT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE
 obscura_add_library(pipeline
   SOURCES
     bench.cc
+    checkpoint.cc
     contact_sheet.cc
     frame_selection.cc
     gt_masks.cc
     multi_object_stage.cc
+    occluder_stage.cc
     reconstruct.cc
+    reconstruct_options.cc
     report.cc
     reprojection.cc
     view_evidence.cc

@@ -52,27 +52,34 @@ cv::Mat RenderOverlay(const cv::Mat& image, const cv::Mat& silhouette, const Con
   return thumb;
 }
 
-cv::Mat RenderContactSheet(const std::vector<ContactSheetCell>& cells, const ContactSheetOptions& options) {
-  if (cells.empty()) return cv::Mat(kCaptionHeight, options.thumbnail_width, CV_8UC3, cv::Scalar(32, 32, 32));
-  std::vector<cv::Mat> thumbs;
-  int cell_h = 0;
-  for (const auto& c : cells) {
-    thumbs.push_back(RenderOverlay(c.image_bgr, c.silhouette, options));
-    cell_h = std::max(cell_h, thumbs.back().rows);
-  }
-  const int cols = std::min<int>(options.max_columns, static_cast<int>(cells.size()));
-  const int rows = (static_cast<int>(cells.size()) + cols - 1) / cols;
-  const int cell_w = options.thumbnail_width;
+cv::Mat TileCells(const std::vector<cv::Mat>& thumbs, const std::vector<std::string>& captions,
+                  const ContactSheetOptions& options) {
+  CV_Assert(thumbs.size() == captions.size());
+  if (thumbs.empty()) return cv::Mat(kCaptionHeight, options.thumbnail_width, CV_8UC3, cv::Scalar(32, 32, 32));
+  int cell_h = 0, cell_w = options.thumbnail_width;
+  for (const auto& t : thumbs) cell_h = std::max(cell_h, t.rows), cell_w = std::max(cell_w, t.cols);
+  const int cols = std::min<int>(options.max_columns, static_cast<int>(thumbs.size()));
+  const int rows = (static_cast<int>(thumbs.size()) + cols - 1) / cols;
   const int pitch_x = cell_w + kMargin, pitch_y = cell_h + kCaptionHeight + kMargin;
   cv::Mat sheet(rows * pitch_y + kMargin, cols * pitch_x + kMargin, CV_8UC3, cv::Scalar(32, 32, 32));
-  for (size_t i = 0; i < cells.size(); ++i) {
+  for (size_t i = 0; i < thumbs.size(); ++i) {
     const int r = static_cast<int>(i) / cols, c = static_cast<int>(i) % cols;
     const int x0 = kMargin + c * pitch_x, y0 = kMargin + r * pitch_y;
-    cv::putText(sheet, cells[i].caption, cv::Point(x0 + 2, y0 + kCaptionHeight - 7), cv::FONT_HERSHEY_SIMPLEX,
+    cv::putText(sheet, captions[i], cv::Point(x0 + 2, y0 + kCaptionHeight - 7), cv::FONT_HERSHEY_SIMPLEX,
                 0.45, cv::Scalar(235, 235, 235), 1, cv::LINE_AA);
     thumbs[i].copyTo(sheet(cv::Rect(x0, y0 + kCaptionHeight, thumbs[i].cols, thumbs[i].rows)));
   }
   return sheet;
+}
+
+cv::Mat RenderContactSheet(const std::vector<ContactSheetCell>& cells, const ContactSheetOptions& options) {
+  std::vector<cv::Mat> thumbs;
+  std::vector<std::string> captions;
+  for (const auto& c : cells) {
+    thumbs.push_back(RenderOverlay(c.image_bgr, c.silhouette, options));
+    captions.push_back(c.caption);
+  }
+  return TileCells(thumbs, captions, options);
 }
 
 }  // namespace obscura

@@ -9,26 +9,42 @@
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_pipeline.h>
 
+#include <openvdb/tools/Composite.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <memory>
+#include <optional>
 
 #include "obscura/core/atomic_file.h"
 #include "obscura/core/error.h"
 #include "obscura/core/frame_source.h"
 #include "obscura/core/progress.h"
+#include "checkpoint.h"
+#include "obscura/multiobject/tracks_csv.h"
+#include "obscura/occluder/foreground_share.h"
 #include "obscura/pipeline/frame_selection.h"
 #include "obscura/pipeline/report.h"
 #include "obscura/volume/dynamic_vdb.h"
 #include "obscura/volume/label_grid.h"
+#include "occluder_stage.h"
 #include "view_evidence.h"
 
 namespace obscura {
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
+using pipeline_internal::Checkpoint;
+using pipeline_internal::CheckpointMapName;
+using pipeline_internal::DifferingKeys;
 using pipeline_internal::GainStats;
+using pipeline_internal::OccluderFrameUpdate;
+using pipeline_internal::OccluderStage;
+using pipeline_internal::OptionsHash;
+using pipeline_internal::ReadCheckpoint;
+using pipeline_internal::ResumeRelevantParameters;
 using pipeline_internal::ViewEvidence;
+using pipeline_internal::WriteCheckpoint;
 
 namespace {
 
@@ -63,122 +79,84 @@ std::vector<int> ReportFrames(const FrameRange& r, int count) {
 /// One frame in flight through the pipeline.
 struct FrameWork {
   int frame = 0;
+  double time_s = 0;
   bool keep_for_report = false;
-  std::vector<cv::Mat> inputs;   // masks (masks path) or BGR frames (background path)
-  std::vector<cv::Mat> images;   // BGR frames for the report (report frames only)
-  std::vector<cv::Mat> evidence;
+  bool update_occluder = false;
+  std::vector<cv::Mat> inputs;          // masks (masks path) or BGR frames (background path)
+  std::vector<cv::Mat> images;          // BGR frames (report frames, background path, multi-object)
+  std::vector<cv::Mat> evidence;        // log 𝒫_1 - log 𝒫_∅ per view
+  std::vector<cv::Mat> log_background;  // log L_∅ per view (multi-object)
+  std::vector<cv::Mat> share;           // foreground share m per view (occluder update frames)
   HullResult hull;
+  bool hull_done = false;
+  DynamicFrameGrids grids;  // what dynamic.vdb gets
+  std::vector<multiobject::TrackRecord> tracks;
+  OccluderUpdateSummary occluder_update;
+  std::optional<OccluderVolumeSample> occluder_volume;
+  std::string checkpoint_map;  // map file saved after this frame (checkpoint frames)
+  double checkpoint_s = 0;
   FrameRecord record;
 };
 
+/// p(G = 1 | I) over every dynamic label, Σ_k p_object_k + p_unknown (the labels are exclusive),
+/// with `like`'s transform; the input of the occluder update in multi-object runs.
+openvdb::FloatGrid::Ptr SumOfPosteriors(const DynamicFrameGrids& grids, const openvdb::FloatGrid& like) {
+  openvdb::FloatGrid::Ptr sum = openvdb::FloatGrid::create(0.0f);
+  sum->setTransform(like.transform().copy());
+  auto add = [&](const openvdb::FloatGrid::Ptr& g) {
+    if (!g) return;
+    openvdb::FloatGrid::Ptr copy = g->deepCopy();
+    openvdb::tools::compSum(*sum, *copy);
+  };
+  for (const auto& g : grids.p_object) add(g);
+  add(grids.p_unknown);
+  return sum;
+}
+
 nlohmann::json Vec3Json(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
 
-}  // namespace
-
-bool ReconstructOptions::Check(std::string* error) const {
-  if (out_dir.empty()) {
-    *error = "out_dir is required";
-    return false;
+/// run.json "occluder": map info, update timings (this run's updates) and the volume series.
+nlohmann::json OccluderJson(const OccluderStage& stage, const std::vector<OccluderUpdateSummary>& updates,
+                            const std::vector<OccluderVolumeSample>& volume,
+                            const std::vector<fs::path>& files) {
+  std::vector<double> total, pool, buffers, evidence, tree;
+  std::vector<long> updated;
+  long updated_sum = 0;
+  for (const auto& u : updates) {
+    total.push_back(u.seconds_total);
+    pool.push_back(u.seconds_pool);
+    buffers.push_back(u.seconds_buffers);
+    evidence.push_back(u.seconds_evidence);
+    tree.push_back(u.seconds_tree);
+    updated.push_back(u.voxels_updated);
+    updated_sum += u.voxels_updated;
   }
-  if (!(label_threshold > 0 && label_threshold < 1)) {
-    *error = "label_threshold must be in (0, 1), got " + std::to_string(label_threshold);
-    return false;
-  }
-  if (max_frames_in_flight < 1) {
-    *error = "max_frames_in_flight must be >= 1, got " + std::to_string(max_frames_in_flight);
-    return false;
-  }
-  if (report_frames < 1) {
-    *error = "report_frames must be >= 1, got " + std::to_string(report_frames);
-    return false;
-  }
-  if (report_thumbnail_width < 32) {
-    *error = "report_thumbnail_width must be >= 32, got " + std::to_string(report_thumbnail_width);
-    return false;
-  }
-  if (std::abs(hull.p_object_prior - evidence.sensor.p_object_prior) > 1e-12) {
-    *error = "hull.p_object_prior (" + std::to_string(hull.p_object_prior) +
-             ") and evidence.sensor.p_object_prior (" + std::to_string(evidence.sensor.p_object_prior) +
-             ") must be equal: they are the same prior p(G = 1) of eq. (24)";
-    return false;
-  }
-  std::string sub;
-  if (!mesh.Check(&sub)) {
-    *error = "mesh: " + sub;
-    return false;
-  }
-  if (!evidence.Check(&sub)) {
-    *error = "evidence: " + sub;
-    return false;
-  }
-  if (!appearance.Check(&sub)) {
-    *error = "appearance: " + sub;
-    return false;
-  }
-  if (!hull.Check(&sub)) {
-    *error = "hull: " + sub;
-    return false;
-  }
-  return true;
-}
-
-nlohmann::json ToJson(const ReconstructOptions& o) {
-  nlohmann::json j;
-  j["out_dir"] = o.out_dir.string();
-  j["frames"] = o.frames ? nlohmann::json{o.frames->first, o.frames->last} : nlohmann::json(nullptr);
-  j["use_masks"] = o.use_masks;
-  j["models_dir"] = o.models_dir.string();
-  j["meshes"] = o.meshes;
-  j["mesh"] = {{"isovalue", o.mesh.isovalue}, {"adaptivity", o.mesh.adaptivity}, {"binary", o.mesh.binary}};
-  j["label_threshold"] = o.label_threshold;
-  j["max_frames_in_flight"] = o.max_frames_in_flight;
-  j["report"] = o.report;
-  j["report_frames"] = o.report_frames;
-  j["report_thumbnail_width"] = o.report_thumbnail_width;
-  const SilhouetteSensorOptions& sensor = o.evidence.sensor;
-  const ColorCompensationOptions& color = o.evidence.compensation;
-  j["evidence"] = {{"sensor",
-                    {{"p_detect", sensor.p_detect},
-                     {"p_object_prior", sensor.p_object_prior},
-                     {"fusion", ToString(sensor.fusion)}}},
-                   {"uniform_weight", o.evidence.uniform_weight},
-                   {"compensation",
-                    {{"enabled", color.enabled},
-                     {"iterations", color.iterations},
-                     {"inlier_mahalanobis", color.inlier_mahalanobis},
-                     {"min_level", color.min_level},
-                     {"max_level", color.max_level},
-                     {"min_gain", color.min_gain},
-                     {"max_gain", color.max_gain},
-                     {"min_inlier_fraction", color.min_inlier_fraction},
-                     {"sample_stride", color.sample_stride}}}};
-  const ColorGmmOptions& gmm = o.appearance.gmm;
-  j["appearance"] = {{"reuse", o.appearance.reuse},
-                     {"background",
-                      {{"variance_floor", o.appearance.background.variance_floor},
-                       {"min_frames", o.appearance.background.min_frames},
-                       {"frame_stride", o.appearance.background.frame_stride}}},
-                     {"gmm",
-                      {{"components", gmm.components},
-                       {"covariance_floor", gmm.covariance_floor},
-                       {"max_iterations", gmm.max_iterations},
-                       {"epsilon", gmm.epsilon},
-                       {"max_training_samples", gmm.max_training_samples},
-                       {"min_samples_per_component", gmm.min_samples_per_component},
-                       {"lut_bins", gmm.lut_bins},
-                       {"seed", gmm.seed}}}};
-  j["hull"] = {{"dense", o.hull.dense},
-               {"coarsest_voxel_size_m", o.hull.coarsest_voxel_size_m},
-               {"p_object_prior", o.hull.p_object_prior},
-               {"logit_offset", o.hull.logit_offset},
-               {"min_views", o.hull.min_views},
-               {"p_min_stored", o.hull.p_min_stored},
-               {"p_uncertain_low", o.hull.p_uncertain_low},
-               {"p_uncertain_high", o.hull.p_uncertain_high},
-               {"max_tile_error_p", o.hull.max_tile_error_p},
-               {"threaded", o.hull.threaded}};
+  nlohmann::json series = nlohmann::json::array();
+  for (const auto& s : volume)
+    series.push_back({{"frame", s.frame}, {"volume_m3", s.volume_m3}, {"reliable_volume_m3", s.reliable_volume_m3}});
+  const ReconstructOccluderOptions& o = stage.options();
+  nlohmann::json j = {{"use_prior", o.use_prior},
+                      {"every", o.every},
+                      {"continued_from", o.continue_from.string()},
+                      {"updates", updates.size()},
+                      {"update_s_median", Median(total)},
+                      {"update_s_max", total.empty() ? 0.0 : *std::max_element(total.begin(), total.end())},
+                      {"update_stages_s_median",
+                       {{"pool", Median(pool)}, {"buffers", Median(buffers)}, {"evidence", Median(evidence)},
+                        {"tree", Median(tree)}}},
+                      {"voxels_updated_median", Median(updated)},
+                      {"voxels_updated_total", updated_sum},
+                      {"lattice_voxels", updates.empty() ? 0L : updates.back().lattice_voxels},
+                      {"inferable_voxels", updates.empty() ? 0L : updates.back().inferable_voxels},
+                      {"volume", series},
+                      {"map", ToJson(stage.map().Info(o.thresholds))}};
+  nlohmann::json names = nlohmann::json::array();
+  for (const auto& f : files) names.push_back(f.string());
+  j["files"] = names;
   return j;
 }
+
+}  // namespace
 
 double PeakRssMb() {
   struct rusage usage {};
@@ -192,6 +170,7 @@ ReconstructSummary RunReconstruction(const Scene& scene, const ReconstructOption
   ReconstructOptions options = options_in;
   // The fusion rule of the sensor fixes the hull's prior term (silhouette_sensor.h ViewFusion).
   options.hull.logit_offset = options.evidence.sensor.PriorLogitOffset();
+  options.multi_object.label_threshold = options.label_threshold;
   std::string error;
   if (!options.Check(&error)) throw UsageError("reconstruct: " + error);
   const FrameRange frames = options.frames.value_or(scene.frame_range);
@@ -201,88 +180,244 @@ ReconstructSummary RunReconstruction(const Scene& scene, const ReconstructOption
     throw InputError(scene.scene_file.string() + (scene.masks ? ": masks disabled and no 'background' key"
                                                               : ": neither 'masks' nor 'background' given") +
                      ": silhouettes need one of them");
+  const bool multi_object = options.multi_object.enabled;
+  if (multi_object && !scene.background)
+    throw UsageError("reconstruct: --multi-object needs the scene's 'background' (" + scene.scene_file.string() +
+                     " has masks only): the label inference compares every pixel's colour with the "
+                     "background model (log L_0 per view) and with each person's colour model, which "
+                     "binary masks cannot provide");
   if (options.models_dir.empty()) options.models_dir = options.out_dir / "models";
-  openvdb::initialize();
-
+  const size_t n_views = scene.cameras.size();
   ReconstructSummary summary;
   summary.frames = frames;
   summary.evidence_source = use_masks ? "masks" : "background";
+  bool occluder_on = options.occluder.enabled;
+  if (occluder_on && n_views > static_cast<size_t>(OccluderMap::kMaxViews)) {
+    const std::string w = "occluder inference disabled: " + std::to_string(n_views) +
+                          " cameras, the occluder map holds at most " + std::to_string(OccluderMap::kMaxViews);
+    spdlog::warn("{}", w);
+    summary.warnings.push_back(w);
+    occluder_on = false;
+  }
+  options.occluder.enabled = occluder_on;
+  openvdb::initialize();
+
+  // Checkpoints and --resume (checkpoint.h): the options a resumed run must share.
+  const fs::path checkpoint_dir = options.out_dir / "checkpoint";
+  const nlohmann::json resume_parameters = ResumeRelevantParameters(options, scene, frames);
+  const std::string options_hash = OptionsHash(resume_parameters);
+  int first_frame = frames.first;
+  std::optional<Checkpoint> resumed;
+  if (options.resume) {
+    resumed = ReadCheckpoint(checkpoint_dir);
+    if (!resumed)
+      throw UsageError("reconstruct --resume: no checkpoint in " + checkpoint_dir.string() +
+                       " (run without --resume to start from the first frame)");
+    if (resumed->options_hash != options_hash)
+      throw UsageError("reconstruct --resume: the options differ from the checkpointed run in " +
+                       (checkpoint_dir / "checkpoint.json").string() + " (" +
+                       DifferingKeys(resumed->parameters, resume_parameters) +
+                       "); resume with the same options, or run without --resume");
+    first_frame = resumed->last_frame + 1;
+    summary.resumed_after_frame = resumed->last_frame;
+  }
+  const FrameRange run_frames{first_frame, frames.last};  // may be empty (resumed after the last)
+  const int run_count = std::max(0, run_frames.last - run_frames.first + 1);
+
+  // The occluder map: new, continued from --occluder-map, or the checkpoint's.
+  std::unique_ptr<OccluderStage> occluder;
+  if (occluder_on) {
+    std::string source = "new occluder map";
+    std::optional<OccluderMap> map;
+    if (resumed && !resumed->occluder_map.empty()) {
+      source = (checkpoint_dir / resumed->occluder_map).string();
+      map.emplace(OccluderMap::Load(checkpoint_dir / resumed->occluder_map));
+    } else if (!options.occluder.continue_from.empty()) {
+      source = options.occluder.continue_from.string();
+      map.emplace(OccluderMap::Load(options.occluder.continue_from));
+    } else {
+      map.emplace(options.occluder.map, static_cast<int>(n_views));
+    }
+    occluder = std::make_unique<OccluderStage>(scene, options.occluder, std::move(*map), source);
+    if (run_count > 0) occluder->CheckNoOverlap(run_frames);
+  }
   fs::create_directories(options.out_dir);
+  if (!options.resume) fs::remove_all(checkpoint_dir);  // a stale checkpoint must not be resumed
+  if (options.checkpoint_every > 0) fs::create_directories(checkpoint_dir);
 
   // Background models (once): learned from the background frames or loaded from the cache.
   const auto t_models = Clock::now();
-  ViewEvidence evidence(scene, use_masks, options.models_dir, options.evidence, options.appearance);
+  ViewEvidence evidence(scene, use_masks, options.models_dir, options.evidence, options.appearance, multi_object);
+  std::unique_ptr<MultiObjectStage> mo_stage;
+  if (multi_object) {
+    // One appearance store configuration for the evidence and the stage, so both reuse the same
+    // cached colour models instead of relearning them under other options.
+    MultiObjectStageOptions stage_options = options.multi_object;
+    stage_options.store = options.appearance;
+    mo_stage = std::make_unique<MultiObjectStage>(scene, scene.cameras, scene.volume, stage_options,
+                                                  options.models_dir);
+  }
   summary.stages.models = Since(t_models);
 
-  const size_t n_views = scene.cameras.size();
   const FrameSource color_frames(scene, scene.frames, "frames", FrameSource::Kind::kColor);
   std::unique_ptr<FrameSource> mask_frames;
   if (use_masks) mask_frames = std::make_unique<FrameSource>(scene, *scene.masks, "masks", FrameSource::Kind::kMask);
-  const std::vector<int> report_frames = options.report ? ReportFrames(frames, options.report_frames) : std::vector<int>{};
+  std::vector<int> report_frames;
+  if (options.report && run_count > 0)
+    report_frames = ReportFrames(FrameRange{run_frames.first, run_frames.last}, options.report_frames);
   std::vector<std::shared_ptr<FrameWork>> kept;  // report frames
   std::vector<FrameRecord> records;
+  std::vector<multiobject::TrackRecord> tracks;
+  std::vector<OccluderVolumeSample> occluder_volume = resumed ? resumed->occluder_volume : std::vector<OccluderVolumeSample>{};
+  std::vector<OccluderUpdateSummary> occluder_updates;
+  const bool occlusion_prior = occluder_on && options.occluder.use_prior;
+  // The hull depends on the previous frame only through the occluder prior; otherwise it runs in
+  // the parallel stage, several frames at once.
+  const bool hull_in_parallel = !occlusion_prior;
+  auto is_checkpoint = [&](int frame) {
+    return options.checkpoint_every > 0 && (frame + 1) % options.checkpoint_every == 0;
+  };
 
-  spdlog::info("reconstruct: {} frames {}..{}, {} views, silhouettes from {}, {} hull, {:.3f} m voxels",
-               frames.Count(), frames.first, frames.last, n_views, summary.evidence_source,
-               options.hull.dense ? "dense" : "sparse", scene.volume.voxel_size_m);
-  ProgressBar progress("reconstruct", frames.Count());
-  int next_frame = frames.first;
+  spdlog::info("reconstruct: {} frames {}..{}, {} views, silhouettes from {}, {} hull, {:.3f} m voxels, occluder {}{}{}",
+               run_count, run_frames.first, run_frames.last, n_views, summary.evidence_source,
+               options.hull.dense ? "dense" : "sparse", scene.volume.voxel_size_m,
+               occluder_on ? (occlusion_prior ? "on" : "on (no prior)") : "off",
+               multi_object ? ", multi-object" : "",
+               resumed ? ", resumed after frame " + std::to_string(resumed->last_frame) : std::string());
+  ProgressBar progress("reconstruct", run_count);
+  int next_frame = run_frames.first;
   const auto t_loop = Clock::now();
+  auto hull_of = [&](FrameWork& w, const std::vector<ViewOcclusion>& occlusion) {
+    const auto t0 = Clock::now();
+    // Eq. (24): logit p(G=1|I) = logit p(G=1) + Σ_i evidence_i(x_i), coarse-to-fine; with known
+    // occluders each view's term is the Sect. 3.1.6 mixture behind them.
+    w.hull = occlusion.empty()
+                 ? ComputeProbabilisticHull(scene.cameras, w.evidence, scene.volume, options.hull)
+                 : ComputeProbabilisticHull(scene.cameras, w.evidence, scene.volume, options.hull, occlusion);
+    w.hull_done = true;
+    w.record.hull_s = Since(t0);
+    if (!w.keep_for_report) w.evidence.clear();
+  };
+  if (run_count > 0)
   tbb::parallel_pipeline(
       static_cast<size_t>(options.max_frames_in_flight),
+      // 1. read (serial, in frame order).
       tbb::make_filter<void, std::shared_ptr<FrameWork>>(
           tbb::filter_mode::serial_in_order,
           [&](tbb::flow_control& fc) -> std::shared_ptr<FrameWork> {
-            if (next_frame > frames.last) {
+            if (next_frame > run_frames.last) {
               fc.stop();
               return nullptr;
             }
             auto w = std::make_shared<FrameWork>();
             w->frame = next_frame++;
+            w->time_s = scene.TimeOfFrame(w->frame);
             w->record.frame = w->frame;
             w->keep_for_report = std::binary_search(report_frames.begin(), report_frames.end(), w->frame);
+            w->update_occluder = occluder && occluder->UpdatesFrame(w->frame);
             const auto t0 = Clock::now();
             w->inputs.resize(n_views);
-            if (w->keep_for_report || !use_masks) w->images.resize(n_views);
+            if (w->keep_for_report || !use_masks || multi_object) w->images.resize(n_views);
             // Image patterns decode in parallel; a video stream serializes inside FrameSource.
             tbb::parallel_for(size_t(0), n_views, [&](size_t v) {
               const int c = static_cast<int>(v);
               if (!w->images.empty()) w->images[v] = color_frames.Read(c, w->frame);
               w->inputs[v] = use_masks ? mask_frames->Read(c, w->frame) : w->images[v];
             });
-            if (!w->keep_for_report && !use_masks) w->images.clear();
             w->record.read_s = Since(t0);
             return w;
           }) &
+          // 2. likelihoods (parallel): evidence maps, log L_0 (multi-object), foreground shares
+          //    (occluder update); the hull too when it needs no temporal state.
           tbb::make_filter<std::shared_ptr<FrameWork>, std::shared_ptr<FrameWork>>(
               tbb::filter_mode::parallel,
               [&](std::shared_ptr<FrameWork> w) {
-                auto t0 = Clock::now();
+                const auto t0 = Clock::now();
                 w->evidence.resize(n_views);
+                if (multi_object) w->log_background.resize(n_views);
+                if (w->update_occluder) w->share.resize(n_views);
                 tbb::parallel_for(size_t(0), n_views, [&](size_t v) {
-                  w->evidence[v] = evidence.Compute(static_cast<int>(v), w->inputs[v]);
+                  const int c = static_cast<int>(v);
+                  w->evidence[v] = multi_object
+                                       ? evidence.ComputeWithBackground(c, w->inputs[v], w->images[v], &w->log_background[v])
+                                       : evidence.Compute(c, w->inputs[v]);
+                  // m = L_1 / (L_0 + L_1) of the occluder model (foreground_share.h).
+                  if (w->update_occluder)
+                    w->share[v] = use_masks ? ForegroundShareFromMask(w->inputs[v])
+                                            : ForegroundShareFromEvidence(w->evidence[v], options.evidence.sensor.p_detect);
                 });
                 if (!w->keep_for_report) w->inputs.clear();
+                if (!w->keep_for_report && !multi_object) w->images.clear();
                 w->record.likelihoods_s = Since(t0);
-                t0 = Clock::now();
-                // Eq. (24): logit p(G=1|I) = logit p(G=1) + Σ_i evidence_i(x_i), coarse-to-fine.
-                w->hull = ComputeProbabilisticHull(scene.cameras, w->evidence, scene.volume, options.hull);
-                if (!w->keep_for_report) w->evidence.clear();
-                w->record.hull_s = Since(t0);
+                if (hull_in_parallel) hull_of(*w, {});
                 return w;
               }) &
+          // 3. inference (serial, in frame order): occluder-aware hull with the map after the
+          //    previous frame, multi-object stage, occluder update (Algorithm 1).
+          tbb::make_filter<std::shared_ptr<FrameWork>, std::shared_ptr<FrameWork>>(
+              tbb::filter_mode::serial_in_order,
+              [&](std::shared_ptr<FrameWork> w) {
+                if (!w->hull_done) {
+                  double occlusion_s = 0;
+                  const std::vector<ViewOcclusion>& occlusion = occluder->Occlusion(&occlusion_s);
+                  w->record.occlusion_s = occlusion_s;
+                  for (const ViewOcclusion& v : occlusion) w->record.occluded_views += v.Empty() ? 0 : 1;
+                  hull_of(*w, occlusion);
+                }
+                w->grids.frame = w->frame;
+                w->grids.time_s = w->time_s;
+                openvdb::FloatGrid::ConstPtr p_dynamic = w->hull.p_object;
+                if (mo_stage) {
+                  const auto t0 = Clock::now();
+                  MultiObjectStageFrame f =
+                      mo_stage->Process(w->frame, w->time_s, w->images, w->log_background, w->hull.p_object);
+                  w->grids = std::move(f.grids);
+                  w->grids.frame = w->frame;
+                  w->grids.time_s = w->time_s;
+                  w->tracks = std::move(f.tracks);
+                  w->record.multi_object_s = Since(t0);
+                  w->log_background.clear();
+                  if (!w->keep_for_report) w->images.clear();
+                  // The occluder update sees every dynamic label: p(G) = Σ_k p_k + p_U.
+                  p_dynamic = SumOfPosteriors(w->grids, *w->hull.p_object);
+                } else {
+                  w->grids.p_object = {w->hull.p_object};
+                }
+                if (w->update_occluder) {
+                  const OccluderFrameUpdate u = occluder->Update(*p_dynamic, w->share, w->frame);
+                  w->record.occluder_s = u.seconds;
+                  w->record.occluder_updated = true;
+                  w->record.occluder_voxels_updated = u.summary.voxels_updated;
+                  w->occluder_update = u.summary;
+                  w->occluder_volume = u.volume;
+                  w->share.clear();
+                }
+                // The map after this frame, for a checkpoint written once the frame is on disk.
+                if (occluder && is_checkpoint(w->frame)) {
+                  const auto t0 = Clock::now();
+                  w->checkpoint_map = CheckpointMapName(w->frame);
+                  occluder->map().Save(checkpoint_dir / w->checkpoint_map);
+                  w->checkpoint_s = Since(t0);
+                }
+                return w;
+              }) &
+          // 4. write (serial, in frame order).
           tbb::make_filter<std::shared_ptr<FrameWork>, void>(
               tbb::filter_mode::serial_in_order, [&](std::shared_ptr<FrameWork> w) {
                 const auto t0 = Clock::now();
                 const fs::path dir = options.out_dir / "frames" / FrameDirName(w->frame);
-                DynamicFrameGrids grids;
-                grids.frame = w->frame;
-                grids.time_s = scene.TimeOfFrame(w->frame);
-                grids.p_object = {w->hull.p_object};
+                DynamicFrameGrids& grids = w->grids;
                 // One label (part A): no unidentified label U, so p_unknown is written empty.
-                grids.label = BuildLabelGrid({w->hull.p_object}, nullptr, options.label_threshold);
+                if (!grids.label) {
+                  std::vector<openvdb::FloatGrid::ConstPtr> objects(grids.p_object.begin(), grids.p_object.end());
+                  grids.label = BuildLabelGrid(objects, grids.p_unknown, options.label_threshold);
+                }
                 WriteDynamicVdb(dir / "dynamic.vdb", grids, scene.volume.voxel_size_m);
-                if (options.meshes) WriteIsoSurfacePly(dir / "object_1.ply", *w->hull.p_object, options.mesh);
+                if (options.meshes)
+                  for (size_t k = 0; k < grids.p_object.size(); ++k)
+                    if (grids.p_object[k])
+                      WriteIsoSurfacePly(dir / ("object_" + std::to_string(k + 1) + ".ply"), *grids.p_object[k],
+                                         options.mesh);
                 FrameRecord& r = w->record;
                 r.write_s = Since(t0);
                 r.active_voxels = w->hull.stats.active_voxels;
@@ -290,12 +425,43 @@ ReconstructSummary RunReconstruction(const Scene& scene, const ReconstructOption
                 r.leaf_nodes = w->hull.stats.leaf_nodes;
                 r.grid_memory_bytes = w->hull.stats.memory_bytes;
                 r.occupied_voxels = static_cast<long>(grids.label->activeVoxelCount());
+                r.labels = static_cast<int>(grids.p_object.size());
                 records.push_back(r);
+                tracks.insert(tracks.end(), w->tracks.begin(), w->tracks.end());
+                if (w->occluder_volume) {
+                  occluder_volume.push_back(*w->occluder_volume);
+                  occluder_updates.push_back(w->occluder_update);
+                }
+                if (is_checkpoint(w->frame)) {
+                  // Every frame <= w->frame is on disk now: commit the checkpoint.
+                  const auto tc = Clock::now();
+                  if (mo_stage) multiobject::WriteTracksCsv(options.out_dir / "tracks.csv", tracks);
+                  Checkpoint c;
+                  c.last_frame = w->frame;
+                  c.options_hash = options_hash;
+                  c.parameters = resume_parameters;
+                  c.occluder_map = w->checkpoint_map;
+                  c.occluder_volume = occluder_volume;
+                  WriteCheckpoint(checkpoint_dir, c);
+                  summary.stages.checkpoint += w->checkpoint_s + Since(tc);
+                }
                 if (w->keep_for_report) kept.push_back(w);
+                else w->hull = HullResult{};
                 progress.Tick();
               }));
   const double loop_s = Since(t_loop);
   progress.Finish();
+
+  // occluder/occluder.{ot,bt,vdb}: the map after the last frame (atomically).
+  if (occluder) {
+    const auto t0 = Clock::now();
+    summary.occluder_files = occluder->WriteOutputs(options.out_dir);
+    summary.stages.occluder_output = Since(t0);
+  }
+  if (mo_stage) {
+    summary.tracks_csv = options.out_dir / "tracks.csv";
+    multiobject::WriteTracksCsv(summary.tracks_csv, tracks);
+  }
 
   summary.per_frame = records;
   std::vector<double> seconds;
@@ -306,6 +472,9 @@ ReconstructSummary RunReconstruction(const Scene& scene, const ReconstructOption
     summary.stages.likelihoods += r.likelihoods_s;
     summary.stages.hull += r.hull_s;
     summary.stages.write += r.write_s;
+    summary.stages.occlusion += r.occlusion_s;
+    summary.stages.occluder += r.occluder_s;
+    summary.stages.multi_object += r.multi_object_s;
     seconds.push_back(r.seconds());
     active.push_back(r.active_voxels);
     occupied.push_back(r.occupied_voxels);
@@ -344,8 +513,13 @@ ReconstructSummary RunReconstruction(const Scene& scene, const ReconstructOption
         f.reference[v] = use_masks ? cv::Mat(w->inputs[v] >= 128) : cv::Mat(w->evidence[v] > 0.0f);
       }
       f.p_object = w->hull.p_object;
+      if (mo_stage) f.label = w->grids.label;
       report.frames.push_back(std::move(f));
     }
+    report.volume = scene.volume;
+    if (occluder) report.occluder = &occluder->map();
+    report.occluder_volume = occluder_volume;
+    report.tracks = tracks;
     ReportOptions report_options;
     report_options.sheet.thumbnail_width = options.report_thumbnail_width;
     report_options.threshold = static_cast<float>(options.label_threshold);
@@ -416,6 +590,11 @@ ReconstructSummary RunReconstruction(const Scene& scene, const ReconstructOption
                    {"likelihoods", summary.stages.likelihoods},
                    {"hull", summary.stages.hull},
                    {"write", summary.stages.write},
+                   {"occlusion", summary.stages.occlusion},
+                   {"occluder", summary.stages.occluder},
+                   {"multi_object", summary.stages.multi_object},
+                   {"checkpoint", summary.stages.checkpoint},
+                   {"occluder_output", summary.stages.occluder_output},
                    {"report", summary.stages.report}}}};
   j["peak_rss_mb"] = summary.peak_rss_mb;
   j["voxels"] = {{"active_median", Median(active)},
@@ -433,9 +612,22 @@ ReconstructSummary RunReconstruction(const Scene& scene, const ReconstructOption
                          {"likelihoods_s", r.likelihoods_s},
                          {"hull_s", r.hull_s},
                          {"write_s", r.write_s},
+                         {"occlusion_s", r.occlusion_s},
+                         {"occluder_s", r.occluder_s},
+                         {"multi_object_s", r.multi_object_s},
+                         {"occluder_updated", r.occluder_updated},
+                         {"occluder_voxels_updated", r.occluder_voxels_updated},
+                         {"occluded_views", r.occluded_views},
+                         {"labels", r.labels},
                          {"active_voxels", r.active_voxels},
                          {"occupied_voxels", r.occupied_voxels}});
   j["per_frame"] = per_frame;
+  if (occluder) j["occluder"] = OccluderJson(*occluder, occluder_updates, occluder_volume, summary.occluder_files);
+  if (mo_stage) j["multi_object"] = mo_stage->SummaryJson();
+  j["resume"] = {{"resumed_after_frame", summary.resumed_after_frame},
+                 {"checkpoint_every", options.checkpoint_every},
+                 {"options_hash", options_hash},
+                 {"checkpoint_dir", options.checkpoint_every > 0 ? checkpoint_dir.string() : std::string()}};
   if (!use_masks) {
     nlohmann::json models = nlohmann::json::object();
     for (size_t c = 0; c < n_views; ++c) {
@@ -451,7 +643,11 @@ ReconstructSummary RunReconstruction(const Scene& scene, const ReconstructOption
     j["background_models"] = models;
   }
   if (options.report) j["reprojection"] = reprojection_json;
+  nlohmann::json occluder_files = nlohmann::json::array();
+  for (const auto& f : summary.occluder_files) occluder_files.push_back(f.string());
   j["outputs"] = {{"frames_dir", (options.out_dir / "frames").string()},
+                  {"occluder", occluder_files},
+                  {"tracks_csv", summary.tracks_csv.string()},
                   {"report_index", summary.report_index.string()},
                   {"contact_sheet", summary.contact_sheet.string()}};
   j["warnings"] = summary.warnings;

@@ -8,7 +8,8 @@
 /// (method, "Inputs and state" and part A): per camera a BackgroundModel, learned once from the
 /// background frames or loaded from the models cache (appearance_store.h), the frame's colour gain
 /// (color_compensation.h), the uniform model U and, when the scene lists objects with appearance
-/// data, their per-view colour GMMs (foreground_evidence.h).
+/// data, their per-view colour GMMs (foreground_evidence.h). The multi-object stage also needs
+/// log L_∅ per view (ComputeWithBackground), so background models can be loaded on the masks path.
 #pragma once
 
 #include <filesystem>
@@ -36,12 +37,19 @@ class ViewEvidence {
  public:
   /// use_masks: evidence from the scene's masks; else background (and object) models are loaded
   /// from / learned into models_dir.
+  /// need_background: load the background models also on the masks path (for log L_∅).
   ViewEvidence(const Scene& scene, bool use_masks, const std::filesystem::path& models_dir,
-               const ForegroundEvidenceOptions& evidence, const AppearanceStoreOptions& appearance);
+               const ForegroundEvidenceOptions& evidence, const AppearanceStoreOptions& appearance,
+               bool need_background = false);
 
   bool UsesMasks() const { return use_masks_; }
   /// `input` is the 8UC1 mask (masks path) or the 8UC3 BGR frame (background path). Thread-safe.
   cv::Mat Compute(int camera_index, const cv::Mat& input);
+  /// Same, and *log_background = log L_∅ of the 8UC3 frame `bgr` (CV_32FC1; with the frame's colour
+  /// gain when compensation is enabled). Needs background models (background path or
+  /// need_background). Thread-safe.
+  cv::Mat ComputeWithBackground(int camera_index, const cv::Mat& input, const cv::Mat& bgr,
+                                cv::Mat* log_background);
   const std::vector<GainStats>& Gains() const { return gains_; }
   int ObjectModelCount() const { return static_cast<int>(objects_.size()); }
 
@@ -52,6 +60,7 @@ class ViewEvidence {
   std::vector<std::vector<ColorGmm>> objects_;           // [object][camera]
   std::vector<std::vector<const ColorGmm*>> per_view_;   // [camera][object]
   std::vector<GainStats> gains_;
+  void CountGain(int camera_index, const ColorCompensation& compensation);
   std::mutex mutex_;
 };
 

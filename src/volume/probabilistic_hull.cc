@@ -381,26 +381,66 @@ void RestrictToSeenVoxels(const std::vector<Camera>& cameras, const std::vector<
   openvdb::tools::pruneInactive(*tree);
 }
 
+void ValidateOcclusion(const std::vector<Camera>& cameras, const std::vector<ViewOcclusion>& occlusion) {
+  if (occlusion.empty()) return;
+  if (occlusion.size() != cameras.size())
+    throw InputError("hull: " + std::to_string(occlusion.size()) + " view occlusion entries for " +
+                     std::to_string(cameras.size()) + " cameras (expected none or one per camera)");
+  for (size_t i = 0; i < cameras.size(); ++i) {
+    const ViewOcclusion& o = occlusion[i];
+    if (o.Empty()) continue;
+    const std::string who = "hull: occlusion of camera '" + cameras[i].name + "' (view " + std::to_string(i) + ")";
+    const cv::Size size(cameras[i].image_width, cameras[i].image_height);
+    if (o.front_depth_m.type() != CV_32FC1 || o.p_front.type() != CV_32FC1)
+      throw InputError(who + ": front_depth_m and p_front must be CV_32FC1");
+    if (o.front_depth_m.size() != size || o.p_front.size() != size)
+      throw InputError(who + ": front_depth_m and p_front must have the image size " + std::to_string(size.width) +
+                       "x" + std::to_string(size.height));
+    double p_min, p_max;
+    cv::minMaxLoc(o.p_front, &p_min, &p_max);
+    if (!cv::checkRange(o.p_front) || p_min < 0.0 || p_max > 1.0)
+      throw InputError(who + ": p_front must lie in [0, 1]");
+    // +inf marks "no occluder"; NaN is an error (cv::checkRange rejects inf too, so compare).
+    for (int y = 0; y < size.height; ++y) {
+      const float* d = o.front_depth_m.ptr<float>(y);
+      for (int x = 0; x < size.width; ++x)
+        if (std::isnan(d[x])) throw InputError(who + ": front_depth_m contains NaN at pixel (" + std::to_string(x) + ", " +
+                                               std::to_string(y) + ")");
+    }
+  }
+}
+
+HullResult ComputeHull(const std::vector<Camera>& cameras, const std::vector<cv::Mat>& evidence,
+                       const VolumeSpec& volume, const HullOptions& options,
+                       const std::vector<ViewOcclusion>& occlusion);
+
 }  // namespace
 
 HullResult ComputeProbabilisticHull(const std::vector<Camera>& cameras, const std::vector<cv::Mat>& evidence,
                                     const VolumeSpec& volume, const HullOptions& options,
                                     const std::vector<ViewOcclusion>& occlusion) {
-  // TODO(volume owner, this session): Sect. 3.1.6 occluder-aware view terms (view_occlusion.h).
-  for (const ViewOcclusion& o : occlusion)
-    if (!o.Empty()) throw std::logic_error("ComputeProbabilisticHull: occlusion-aware hull not implemented yet");
-  return ComputeProbabilisticHull(cameras, evidence, volume, options);
+  return ComputeHull(cameras, evidence, volume, options, occlusion);
 }
 
 HullResult ComputeProbabilisticHull(const std::vector<Camera>& cameras, const std::vector<cv::Mat>& evidence,
                                     const VolumeSpec& volume, const HullOptions& options) {
+  return ComputeHull(cameras, evidence, volume, options, {});
+}
+
+namespace {
+
+HullResult ComputeHull(const std::vector<Camera>& cameras, const std::vector<cv::Mat>& evidence,
+                       const VolumeSpec& volume, const HullOptions& options,
+                       const std::vector<ViewOcclusion>& occlusion) {
   const auto t0 = std::chrono::steady_clock::now();
   ValidateInputs(cameras, evidence, volume, options);
+  ValidateOcclusion(cameras, occlusion);
 
-  // Per-view preparation (min/max pyramid, validity radius), one task per view.
+  // Per-view preparation (min/max pyramids, validity radius, occluded evidence), one task per view.
   std::vector<std::unique_ptr<ProjectedView>> prepared(cameras.size());
   ForEachIndex(cameras.size(), options.threaded, 1, [&](size_t i) {
-    prepared[i] = std::make_unique<ProjectedView>(cameras[i], evidence[i], volume.voxel_size_m);
+    prepared[i] = std::make_unique<ProjectedView>(cameras[i], evidence[i], volume.voxel_size_m,
+                                                  occlusion.empty() ? nullptr : &occlusion[i]);
   });
   std::vector<ProjectedView> views;
   views.reserve(cameras.size());
@@ -531,5 +571,7 @@ HullResult ComputeProbabilisticHull(const std::vector<Camera>& cameras, const st
   s.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return result;
 }
+
+}  // namespace
 
 }  // namespace obscura

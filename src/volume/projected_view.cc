@@ -57,7 +57,24 @@ double DistortionCurvature(const Camera& camera, double r2_valid) {
 
 }  // namespace
 
-ProjectedView::ProjectedView(const Camera& camera, const cv::Mat& evidence, double voxel_size_m)
+cv::Mat ProjectedView::OccludedEvidence(const cv::Mat& evidence, const cv::Mat& p_front) {
+  CV_Assert(evidence.type() == CV_32FC1 && p_front.type() == CV_32FC1 && evidence.size() == p_front.size());
+  cv::Mat out(evidence.size(), CV_32FC1);
+  for (int y = 0; y < evidence.rows; ++y) {
+    const float* e = evidence.ptr<float>(y);
+    const float* p = p_front.ptr<float>(y);
+    float* o = out.ptr<float>(y);
+    for (int x = 0; x < evidence.cols; ++x) {
+      // Sect. 3.1.6: e' = log(p + (1 - p) e^e), the view is uninformative with probability p.
+      const double pf = std::clamp(static_cast<double>(p[x]), 0.0, 1.0);
+      o[x] = pf > 0.0 ? static_cast<float>(std::log(pf + (1.0 - pf) * std::exp(static_cast<double>(e[x])))) : e[x];
+    }
+  }
+  return out;
+}
+
+ProjectedView::ProjectedView(const Camera& camera, const cv::Mat& evidence, double voxel_size_m,
+                             const ViewOcclusion* occlusion)
     : a0_(camera.cam_from_world_R.col(0) * voxel_size_m),
       a1_(camera.cam_from_world_R.col(1) * voxel_size_m),
       a2_(camera.cam_from_world_R.col(2) * voxel_size_m),
@@ -79,7 +96,22 @@ ProjectedView::ProjectedView(const Camera& camera, const cv::Mat& evidence, doub
       height_(camera.image_height),
       evidence_(evidence.ptr<float>(0)),
       stride_(evidence.step1()),
-      pyramid_(evidence) {}
+      pyramid_(evidence) {
+  if (occlusion == nullptr || occlusion->Empty()) return;
+  CV_Assert(occlusion->front_depth_m.type() == CV_32FC1 && occlusion->p_front.type() == CV_32FC1 &&
+            occlusion->front_depth_m.size() == evidence.size() && occlusion->p_front.size() == evidence.size());
+  // Same row stride as the evidence map, so that one pixel index serves all three maps.
+  const cv::Range cols(0, evidence.cols);
+  front_depth_mat_.create(evidence.rows, static_cast<int>(stride_), CV_32FC1);
+  occluded_evidence_mat_.create(evidence.rows, static_cast<int>(stride_), CV_32FC1);
+  cv::Mat front = front_depth_mat_.colRange(cols), occluded = occluded_evidence_mat_.colRange(cols);
+  occlusion->front_depth_m.copyTo(front);
+  OccludedEvidence(evidence, occlusion->p_front).copyTo(occluded);
+  front_depth_ = front_depth_mat_.ptr<float>(0);
+  occluded_evidence_ = occluded_evidence_mat_.ptr<float>(0);
+  front_pyramid_ = std::make_unique<MinMaxPyramid>(front);
+  occluded_pyramid_ = std::make_unique<MinMaxPyramid>(occluded);
+}
 
 bool ProjectedView::PixelOf(double x, double y, double z, double* u, double* v,
                             bool* in_valid_radius) const {
@@ -182,6 +214,27 @@ void ProjectedView::CellBounds(const Eigen::Vector3i& lo_ijk, const Eigen::Vecto
   const int y1 = static_cast<int>(std::min(fy1, height_ - 1.0));
   float mn, mx;
   pyramid_.Query(x0, y0, x1, y1, &mn, &mx);
+  if (front_depth_ != nullptr) {
+    // Sect. 3.1.6: which voxels of the cell lie behind the front occluder of their pixel.
+    double z_min = corner_cam[0].z(), z_max = z_min;
+    for (int c = 1; c < 8; ++c) {
+      z_min = std::min(z_min, corner_cam[c].z());
+      z_max = std::max(z_max, corner_cam[c].z());
+    }
+    float f_min, f_max;
+    front_pyramid_->Query(x0, y0, x1, y1, &f_min, &f_max);
+    if (!(z_max <= f_min)) {  // some voxel may be occluded
+      float omn, omx;
+      occluded_pyramid_->Query(x0, y0, x1, y1, &omn, &omx);
+      if (z_min > f_max) {  // every voxel is occluded
+        mn = omn;
+        mx = omx;
+      } else {
+        mn = std::min(mn, omn);
+        mx = std::max(mx, omx);
+      }
+    }
+  }
   *lo = partial ? std::min(0.0f, mn) : mn;
   *hi = partial ? std::max(0.0f, mx) : mx;
 }

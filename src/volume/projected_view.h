@@ -19,18 +19,36 @@
 /// normalized image diameter and M a bound (x2 safety) of the distortion's second derivatives
 /// inside the valid disc; this is a Taylor bound, not an exact one. A cell partly outside the image, or partly outside r2_valid,
 /// includes 0 in its bounds; a cell straddling the camera plane gets the view's global bounds.
+///
+/// Occlusion (Sect. 3.1.6, obscura/volume/view_occlusion.h): with a non-empty ViewOcclusion, a
+/// voxel whose camera depth z exceeds front_depth_m at its pixel gets the occluded term
+/// e' = log(p + (1 - p) e^e) (precomputed per pixel) instead of e. Cell bounds: z is affine, so the
+/// cell's depth range [z_min, z_max] is that of its corners; with [f_min, f_max] the range of
+/// front_depth_m over the footprint (a second min/max pyramid), z_max <= f_min means no voxel is
+/// occluded (bounds of e), z_min > f_max means all are (bounds of e'), otherwise the union. e' lies
+/// between e and 0 pixel by pixel, so the view's global bounds (which include 0) still cover it.
 #pragma once
 
 #include <Eigen/Core>
 
+#include <memory>
+
 #include "obscura/core/camera.h"
+#include "obscura/volume/view_occlusion.h"
 #include "volume/min_max_pyramid.h"
 
 namespace obscura::volume_internal {
 
 class ProjectedView {
  public:
-  ProjectedView(const Camera& camera, const cv::Mat& evidence, double voxel_size_m);
+  /// `occlusion` may be null or Empty() (no occluder known in this view); otherwise its maps must
+  /// have the evidence map's size and type CV_32FC1 (the caller validates).
+  ProjectedView(const Camera& camera, const cv::Mat& evidence, double voxel_size_m,
+                const ViewOcclusion* occlusion = nullptr);
+
+  /// The occluded evidence map e' = log(p + (1 - p) exp(e)) of `evidence` under `p_front`
+  /// (Sect. 3.1.6; e where p = 0). CV_32FC1.
+  static cv::Mat OccludedEvidence(const cv::Mat& evidence, const cv::Mat& p_front);
 
   /// Evidence at the pixel nearest to the projection of the camera-frame point (x, y, z), or 0 if
   /// it is behind the camera or outside the image.
@@ -47,6 +65,7 @@ class ProjectedView {
   const Eigen::Vector3d& a2() const { return a2_; }
 
   const MinMaxPyramid& pyramid() const { return pyramid_; }
+  bool occluded() const { return front_depth_ != nullptr; }
 
  private:
   bool PixelOf(double x, double y, double z, double* u, double* v, bool* in_valid_radius) const;
@@ -61,6 +80,11 @@ class ProjectedView {
   const float* evidence_;
   size_t stride_;  // floats per row
   MinMaxPyramid pyramid_;
+  // Occlusion (null / empty when none): front depth per pixel, e' per pixel, and their pyramids.
+  const float* front_depth_ = nullptr;
+  const float* occluded_evidence_ = nullptr;
+  cv::Mat front_depth_mat_, occluded_evidence_mat_;
+  std::unique_ptr<MinMaxPyramid> front_pyramid_, occluded_pyramid_;
 };
 
 inline float ProjectedView::EvidenceAt(double x, double y, double z) const {
@@ -81,7 +105,10 @@ inline float ProjectedView::EvidenceAt(double x, double y, double z) const {
   // Nearest pixel; inside iff the pixel centre is in [-0.5, w - 0.5) x [-0.5, h - 0.5).
   if (!(u >= -0.5 && v >= -0.5 && u < width_ - 0.5 && v < height_ - 0.5)) return 0.0f;
   const int ix = static_cast<int>(u + 0.5), iy = static_cast<int>(v + 0.5);
-  return evidence_[static_cast<size_t>(iy) * stride_ + ix];
+  const size_t idx = static_cast<size_t>(iy) * stride_ + ix;
+  // Sect. 3.1.6: behind the view's front occluder the silhouette term is the occluded mixture.
+  if (front_depth_ != nullptr && z > front_depth_[idx]) return occluded_evidence_[idx];
+  return evidence_[idx];
 }
 
 }  // namespace obscura::volume_internal

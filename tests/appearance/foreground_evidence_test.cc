@@ -9,6 +9,9 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include <algorithm>
+#include <cmath>
+
 namespace obscura {
 namespace {
 
@@ -134,6 +137,38 @@ TEST(ForegroundEvidence, ObjectColourModelRaisesEvidenceOfItsColoursOnly) {
   cv::Mat b1(1, 1, CV_32FC1, cv::Scalar(lb)), o1(1, 1, CV_32FC1, cv::Scalar(l1));
   EXPECT_NEAR(ForegroundEvidence(pl, options.sensor, 0.5).at<float>(p),
               EvidenceFromLogLikelihoods(b1, o1, options.sensor).at<float>(0), 1e-4);
+}
+
+// The object mixture L_1 = w_U L_U + (1 - w_U)/m Σ_k L_k against a per-pixel brute force, over
+// likelihood maps that span saturated background, ambiguous and saturated foreground pixels (the
+// log-sum-exp is skipped where the evidence saturates anyway), for every fusion rule.
+TEST(ForegroundEvidence, ObjectMixtureMatchesBruteForceAcrossSaturation) {
+  PixelLikelihoods pl;
+  const int n = 400;
+  cv::RNG rng(5);
+  pl.log_background.create(1, n, CV_32FC1);
+  for (int x = 0; x < n; ++x) pl.log_background.at<float>(x) = static_cast<float>(rng.uniform(-80.0, 10.0));
+  for (int k = 0; k < 3; ++k) {
+    cv::Mat lk(1, n, CV_32FC1);
+    for (int x = 0; x < n; ++x) lk.at<float>(x) = static_cast<float>(rng.uniform(-90.0, -5.0));
+    pl.log_objects.push_back(lk);
+  }
+  for (const ViewFusion fusion : {ViewFusion::kIndependent, ViewFusion::kConsistent, ViewFusion::kRobust}) {
+    SilhouetteSensorOptions sensor;
+    sensor.fusion = fusion;
+    const cv::Mat ev = ForegroundEvidence(pl, sensor, 0.3);
+    cv::Mat l1(1, n, CV_32FC1);
+    for (int x = 0; x < n; ++x) {
+      double sum = 0.3 * std::exp(static_cast<double>(pl.log_uniform));
+      for (const cv::Mat& lk : pl.log_objects) sum += 0.7 / 3.0 * std::exp(static_cast<double>(lk.at<float>(x)));
+      l1.at<float>(x) = static_cast<float>(std::log(sum));
+    }
+    const cv::Mat reference = EvidenceFromLogLikelihoods(pl.log_background, l1, sensor);
+    double max_diff = 0;
+    for (int x = 0; x < n; ++x)
+      max_diff = std::max(max_diff, static_cast<double>(std::abs(ev.at<float>(x) - reference.at<float>(x))));
+    EXPECT_LT(max_diff, 1e-4) << ToString(fusion);
+  }
 }
 
 TEST(ForegroundEvidenceOptions, CheckRejectsBadUniformWeight) {

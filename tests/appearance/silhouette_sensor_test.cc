@@ -20,6 +20,7 @@ double ClosedForm(double l_object, double l_background, double pd) {
 
 TEST(EvidenceFromMask, MatchesMixedPixelTermAtEveryMaskValue) {
   SilhouetteSensorOptions options;
+  options.fusion = ViewFusion::kIndependent;
   options.p_detect = 0.85;
   cv::Mat mask(1, 256, CV_8UC1);
   for (int v = 0; v < 256; ++v) mask.at<uint8_t>(v) = static_cast<uint8_t>(v);
@@ -33,6 +34,7 @@ TEST(EvidenceFromMask, MatchesMixedPixelTermAtEveryMaskValue) {
 
 TEST(EvidenceFromLogLikelihoods, MatchesClosedFormAndSaturates) {
   SilhouetteSensorOptions options;  // P_d = 0.9
+  options.fusion = ViewFusion::kIndependent;
   const double lb[] = {-5, -16.6, -40, -3, -700};
   const double lo[] = {-16.6, -5, -16.6, -3, -16.6};
   cv::Mat b(1, 5, CV_32FC1), o(1, 5, CV_32FC1);
@@ -52,7 +54,9 @@ TEST(EvidenceFromLogLikelihoods, MinusInfinityIsHandled) {
   const float inf = std::numeric_limits<float>::infinity();
   cv::Mat b = (cv::Mat_<float>(1, 3) << -inf, -10, -inf);
   cv::Mat o = (cv::Mat_<float>(1, 3) << -10, -inf, -inf);
-  const cv::Mat ev = EvidenceFromLogLikelihoods(b, o, {});
+  SilhouetteSensorOptions independent;
+  independent.fusion = ViewFusion::kIndependent;
+  const cv::Mat ev = EvidenceFromLogLikelihoods(b, o, independent);
   EXPECT_NEAR(ev.at<float>(0), std::log(9.0), 1e-5);
   EXPECT_NEAR(ev.at<float>(1), -std::log(9.0), 1e-5);
   EXPECT_EQ(ev.at<float>(2), 0.0f);
@@ -67,6 +71,53 @@ TEST(SilhouetteSensorOptions, CheckRejectsOutOfRange) {
   o = {};
   o.p_object_prior = 1.0;
   EXPECT_FALSE(o.Check(&error));
+  for (double eps : {0.0, 1.0, -0.1}) {
+    o = {};
+    o.p_view_miss = eps;
+    EXPECT_FALSE(o.Check(&error)) << eps;
+  }
+}
+
+// Robust fusion: E' = log(ε + (1 - ε) exp(E - c)) of the consistent term, for masks and for
+// likelihoods, against the closed form; bounded below by log(ε + (1 - ε) e^{-2c}), 0 at certain
+// foreground.
+TEST(RobustFusion, IsTheOutlierMixtureOfTheConsistentTerm) {
+  SilhouetteSensorOptions robust;
+  robust.fusion = ViewFusion::kRobust;
+  robust.p_view_miss = 0.25;
+  const double c = std::log(0.9 / 0.1);
+  auto expected = [&](double e_independent) { return std::log(0.25 + 0.75 * std::exp(e_independent - c)); };
+  cv::Mat mask(1, 256, CV_8UC1);
+  for (int v = 0; v < 256; ++v) mask.at<uint8_t>(v) = static_cast<uint8_t>(v);
+  const cv::Mat ev = EvidenceFromMask(mask, robust);
+  for (int v = 0; v < 256; ++v)
+    EXPECT_NEAR(ev.at<float>(v), expected(ClosedForm(v / 255.0, 1 - v / 255.0, 0.9)), 1e-5) << v;
+  EXPECT_NEAR(ev.at<float>(255), 0.0, 1e-6);
+  EXPECT_NEAR(ev.at<float>(0), std::log(0.25 + 0.75 / 81.0), 1e-5);
+  const double lb[] = {-5, -16.6, -40, -3, -700};
+  const double lo[] = {-16.6, -5, -16.6, -3, -16.6};
+  cv::Mat b(1, 5, CV_32FC1), o(1, 5, CV_32FC1);
+  for (int i = 0; i < 5; ++i) {
+    b.at<float>(i) = static_cast<float>(lb[i]);
+    o.at<float>(i) = static_cast<float>(lo[i]);
+  }
+  const cv::Mat el = EvidenceFromLogLikelihoods(b, o, robust);
+  for (int i = 0; i < 5; ++i)
+    EXPECT_NEAR(el.at<float>(i), expected(ClosedForm(std::exp(lo[i]), std::exp(lb[i]), 0.9)), 1e-5) << i;
+  EXPECT_NEAR(el.at<float>(4), 0.0, 1e-6);  // saturated foreground
+  EXPECT_DOUBLE_EQ(robust.PriorLogitOffset(), c);
+  // One certain "background" view against c: with ε > 1 - P_d the voxel keeps p > 0.5, two such
+  // views remove it while ε < 1/3 (the documented range of the default).
+  for (double eps : {0.15, 0.2, 0.3}) {
+    robust.p_view_miss = eps;
+    const double one = RobustViewTerm(-2 * c, eps);
+    EXPECT_GT(c + one, 0.0) << eps;
+    EXPECT_LT(c + 2 * one, 0.0) << eps;
+  }
+  ViewFusion f;
+  ASSERT_TRUE(ParseViewFusion("robust", &f));
+  EXPECT_EQ(f, ViewFusion::kRobust);
+  EXPECT_STREQ(ToString(ViewFusion::kRobust), "robust");
 }
 
 }  // namespace

@@ -6,6 +6,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdint>
+#include <filesystem>
+
 #include "obscura/core/error.h"
 #include "obscura/multiobject/analytic_scene.h"
 
@@ -112,6 +115,67 @@ TEST(MultiObjectTracker, KnownObjectsAreTrackedAndWrittenAsGrids) {
                            static_cast<int>(std::lround(p.center_xy_m.y() / 0.05)), 18);
     EXPECT_EQ(g.label->tree().getValue(c), static_cast<float>(p.label));
   }
+}
+
+TEST(MultiObjectTracker, SavedAndReloadedStateContinuesExactlyAsAnUninterruptedRun) {
+  const Rig rig = SmallRig();
+  // The walker enters (discovery candidates, then a new label with online colour models), leaves
+  // and returns (re-identification): the state crosses the split at frame 10 in every form.
+  std::vector<double> xs;
+  for (double x = -1.75; x <= 0.0; x += 0.25) xs.push_back(x);
+  for (double x = -0.25; x >= -2.6; x -= 0.35) xs.push_back(x);
+  xs.push_back(-3.0);
+  for (double x = -1.75; x <= -0.5; x += 0.25) xs.push_back(x);
+  xs.resize(20);
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() /
+      ("obscura_tracker_state_" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()) + "_" +
+       std::to_string(reinterpret_cast<uintptr_t>(&rig)));
+  std::filesystem::remove_all(dir);
+  MultiObjectTracker whole(rig.cameras, rig.volume, FastOptions());
+  MultiObjectTracker first(rig.cameras, rig.volume, FastOptions());
+  std::vector<MultiObjectFrameResult> expected, got;
+  for (int f = 0; f < 20; ++f) expected.push_back(whole.ProcessFrame(Frame(rig, {Walker(xs[f], 0.1)}, f)));
+  for (int f = 0; f < 10; ++f) got.push_back(first.ProcessFrame(Frame(rig, {Walker(xs[f], 0.1)}, f)));
+  first.SaveState(dir);
+  MultiObjectTracker resumed(rig.cameras, rig.volume, FastOptions());
+  resumed.LoadState(dir);
+  EXPECT_EQ(resumed.NumObjects(), first.NumObjects());
+  for (int f = 10; f < 20; ++f) got.push_back(resumed.ProcessFrame(Frame(rig, {Walker(xs[f], 0.1)}, f)));
+  std::filesystem::remove_all(dir);
+  int labelled_frames = 0;
+  for (int f = 0; f < 20; ++f) {
+    const MultiObjectFrameResult& a = expected[f];
+    const MultiObjectFrameResult& b = got[f];
+    ASSERT_EQ(a.label_ids, b.label_ids) << "frame " << f;
+    EXPECT_EQ(a.new_labels, b.new_labels) << "frame " << f;
+    EXPECT_EQ(a.reidentified_labels, b.reidentified_labels) << "frame " << f;
+    ASSERT_EQ(a.tracks.size(), b.tracks.size());
+    for (size_t t = 0; t < a.tracks.size(); ++t) {
+      EXPECT_EQ(a.tracks[t].state, b.tracks[t].state) << "frame " << f;
+      EXPECT_NEAR(a.tracks[t].x_m, b.tracks[t].x_m, 1e-6);
+      EXPECT_NEAR(a.tracks[t].y_m, b.tracks[t].y_m, 1e-6);
+    }
+    ASSERT_EQ(a.refined.p.size(), b.refined.p.size()) << "frame " << f;
+    for (size_t k = 0; k < a.refined.p.size(); ++k) ASSERT_NEAR(a.refined.p[k], b.refined.p[k], 1e-4) << "frame " << f;
+    labelled_frames += !a.label_ids.empty() && f >= 10;
+  }
+  EXPECT_GT(labelled_frames, 0) << "the label must exist after the split for the test to mean something";
+}
+
+TEST(MultiObjectTracker, LoadStateRejectsAMissingOrForeignState) {
+  const Rig rig = SmallRig();
+  MultiObjectTracker tracker(rig.cameras, rig.volume, FastOptions());
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() /
+                                    ("obscura_tracker_state_bad_" + std::to_string(reinterpret_cast<uintptr_t>(&rig)));
+  std::filesystem::remove_all(dir);
+  EXPECT_THROW(tracker.LoadState(dir), InputError);
+  tracker.SaveState(dir);
+  Rig other = SmallRig();
+  other.cameras.pop_back();
+  MultiObjectTracker fewer(other.cameras, other.volume, FastOptions());
+  EXPECT_THROW(fewer.LoadState(dir), InputError);
+  std::filesystem::remove_all(dir);
 }
 
 TEST(MultiObjectTracker, RejectsMismatchedInputs) {

@@ -119,7 +119,9 @@ TEST(RefinedInference, TwoPeopleSideBySideGetTheirLabelsAndLoseTheGhost) {
 TEST(RefinedInference, BufferedDominantVoxelsEqualTheBruteForceOnes) {
   const testing::SceneInputs s = BuildScene(TwoPeopleSideBySide(), 4, 0.1, 64, 48, 60);
   const LabelDistributions coarse = ComputeCoarsePosteriors(s.projections, s.terms, s.uniform_priors);
-  const DominantBufferOptions dopt;
+  for (const double p_cap : {1.0, RefinedInferenceOptions{}.dominant_p_max}) {
+  DominantBufferOptions dopt;
+  dopt.p_cap = p_cap;
   const auto buffers = BuildDominantBuffers(s.cameras, s.active, s.projections, coarse, dopt);
   for (size_t i = 0; i < s.cameras.size(); ++i) {
     const DominantBuffer brute = BuildDominantBufferBruteForce(s.cameras[i], static_cast<int>(i), s.active,
@@ -137,6 +139,7 @@ TEST(RefinedInference, BufferedDominantVoxelsEqualTheBruteForceOnes) {
       s.cameras, s.active, s.projections, s.terms, coarse, s.uniform_priors, ropt, dopt);
   ASSERT_EQ(fast.p.size(), brute.p.size());
   for (size_t k = 0; k < fast.p.size(); ++k) EXPECT_NEAR(fast.p[k], brute.p[k], 1e-6);
+  }
 }
 
 TEST(RefinedInference, RayMarchedReferenceAgreesOnLabels) {

@@ -53,6 +53,10 @@ class OccluderCli : public ::testing::Test {
     b.Save(dir_ / "b.ot");
     both.Save(dir_ / "both.ot");
   }
+  static void TearDownTestSuite() {
+    std::error_code ec;
+    fs::remove_all(dir_, ec);
+  }
   static fs::path dir_;
 };
 fs::path OccluderCli::dir_;

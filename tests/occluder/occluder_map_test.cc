@@ -24,11 +24,26 @@ namespace {
 namespace fs = std::filesystem;
 using testing::SharedPillarWalk;
 
+fs::path TestDirPath() {
+  return fs::temp_directory_path() / ("obscura_occluder_test_" + std::to_string(::getpid()));
+}
+
 fs::path TestDir() {
-  const fs::path dir = fs::temp_directory_path() / ("obscura_occluder_test_" + std::to_string(::getpid()));
+  const fs::path dir = TestDirPath();
   fs::create_directories(dir);
   return dir;
 }
+
+/// Removes this process's temporary folder after the last test (ctest runs one process per
+/// case or per suite; each has its own folder).
+class RemoveTestDir : public ::testing::Environment {
+ public:
+  void TearDown() override {
+    std::error_code ec;
+    fs::remove_all(TestDirPath(), ec);
+  }
+};
+const auto* const kRemoveTestDir = ::testing::AddGlobalTestEnvironment(new RemoveTestDir);
 
 OccluderMap NewMap() {
   OccluderMapOptions options;

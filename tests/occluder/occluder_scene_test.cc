@@ -20,6 +20,7 @@
 #include "obscura/occluder/occluder_integrator.h"
 #include "obscura/occluder/occluder_map.h"
 #include "obscura/occluder/occlusion_prior.h"
+#include "obscura/volume/probabilistic_hull.h"
 #include "occluder/pillar_scene.h"
 
 namespace obscura {
@@ -181,6 +182,61 @@ TEST(OcclusionAwareInference, PersonBehindThePillarKeepsItsVolume) {
     EXPECT_LT(v_without, 0.9 * v_clear) << "the pillar should cut the hull without reasoning";
     EXPECT_GE(v_with, 0.95 * v_clear) << "the hidden part should be kept";
     EXPECT_LE(v_with, 1.25 * v_clear);
+  }
+}
+
+// Expected person volume of a hull FloatGrid (tiles counted voxel by voxel), same region.
+double PersonVolume(const openvdb::FloatGrid& p, const Eigen::Vector3d& person) {
+  const double res = p.voxelSize()[0];
+  double sum = 0;
+  for (auto it = p.cbeginValueOn(); it; ++it) {
+    openvdb::CoordBBox box;
+    it.getBoundingBox(box);
+    for (auto c = box.begin(); c; ++c) {
+      const openvdb::Vec3d x = p.indexToWorld(*c);
+      if (Eigen::Vector2d(x.x() - person.x(), x.y() - person.y()).norm() < 0.5) sum += *it;
+    }
+  }
+  return sum * res * res * res;
+}
+
+TEST(OcclusionAwareHull, PersonBehindThePillarKeepsItsVolumeWithTheLearnedMap) {
+  // The map accumulated over the walk (probabilistic hull input, 24 frames) feeds the hull's Sect. 3.1.6
+  // view terms through BuildViewOcclusion; the person stands directly behind the pillar as seen
+  // from camera 0, and a quarter camera step off that line.
+  const PillarWalk& walk = SharedPillarWalk();
+  const testing::PillarScene& scene = walk.scene;
+  const std::vector<ViewOcclusion> occlusion = BuildViewOcclusion(HullMap(), scene.cameras);
+  ASSERT_FALSE(occlusion[0].Empty());
+  // Consistent fusion (every view that sees a voxel must explain it): the hull is the visual hull,
+  // and a silenced view is exactly "no constraint". (Independent fusion is a majority vote whose
+  // overestimate grows when a view is silenced: 117-120 %; robust fusion already tolerates one
+  // contradicting view, so with one silenced view it tolerates one of the remaining seven:
+  // 137-138 %. docs/occluder.md, "Known limits".)
+  for (double offset : {0.0, 0.25}) {
+    SilhouetteSensorOptions sensor;
+    sensor.fusion = ViewFusion::kConsistent;
+    HullOptions hull;
+    hull.coarsest_voxel_size_m = 0.32;
+    hull.logit_offset = sensor.PriorLogitOffset();
+    const double a = 2 * M_PI * (offset + 0.5) / scene.num_cameras + M_PI;
+    const Eigen::Vector3d person(scene.orbit_radius_m * std::cos(a), scene.orbit_radius_m * std::sin(a), 0);
+    std::vector<cv::Mat> occluded, unoccluded;
+    for (int i = 0; i < scene.num_cameras; ++i) {
+      occluded.push_back(EvidenceFromMask(scene.RenderMask(i, person, true), sensor));
+      unoccluded.push_back(EvidenceFromMask(scene.RenderMask(i, person, false), sensor));
+    }
+    const double v_clear =
+        PersonVolume(*ComputeProbabilisticHull(scene.cameras, unoccluded, scene.volume, hull).p_object, person);
+    const double v_without =
+        PersonVolume(*ComputeProbabilisticHull(scene.cameras, occluded, scene.volume, hull).p_object, person);
+    const double v_with = PersonVolume(
+        *ComputeProbabilisticHull(scene.cameras, occluded, scene.volume, hull, occlusion).p_object, person);
+    std::printf("[occlusion-aware hull, offset %.2f] expected person volume: unoccluded %.4f m^3, "
+                "without reasoning %.4f (%.1f%%), with the learned map %.4f (%.1f%%)\n", offset,
+                v_clear, v_without, 100 * v_without / v_clear, v_with, 100 * v_with / v_clear);
+    EXPECT_LT(v_without, 0.9 * v_clear) << "the pillar should cut the hull without reasoning";
+    EXPECT_NEAR(v_with, v_clear, 0.15 * v_clear) << "within 15 % of the unoccluded volume";
   }
 }
 

@@ -203,6 +203,11 @@ TEST_F(SphereSceneTest, RunJsonHasContractKeysAndOutputsAreComplete) {
   EXPECT_FALSE(sheet.empty());
   EXPECT_EQ(s.contact_sheet, out_.path() / "report/contact_sheet.png");
   EXPECT_TRUE(fs::exists(out_.path() / "report/index.html"));
+  // The occluder map is on by default: its three files and run.json "occluder" (outputs.md).
+  for (const char* f : {"occluder/occluder.ot", "occluder/occluder.bt", "occluder/occluder.vdb"})
+    EXPECT_TRUE(fs::exists(out_.path() / f)) << f;
+  EXPECT_EQ(j.at("occluder").at("updates"), 3);
+  EXPECT_EQ(j.at("occluder").at("volume").size(), 3u);
   for (const auto& e : fs::recursive_directory_iterator(out_.path()))
     EXPECT_EQ(e.path().filename().string().find(".tmp."), std::string::npos) << e.path();
 }

@@ -287,6 +287,56 @@ TEST(ProbabilisticHull, ConsistentFusionOfBinaryMasksIsExactlyTheVisualHull) {
   }
 }
 
+// Robust fusion (ViewFusion::kRobust): views whose masks miss the sphere entirely (segmentation
+// failures) remove it under consistent fusion; under robust fusion it survives up to k such views,
+// k the largest integer with c + k log(ε + (1 - ε) e^{-2c}) > 0 (silhouette_sensor.h), and no voxel
+// outside more than k true silhouettes is kept. Sparse and dense alike.
+TEST(ProbabilisticHull, RobustFusionSurvivesUpToKViewsThatMissTheObject) {
+  const SphereScene s = MakeSphereScene();
+  const auto masks = Masks(s, /*soft=*/false);
+  const double c = std::log(0.9 / 0.1);
+  auto fraction_kept = [&](ViewFusion fusion, double eps, int missing_views, int tolerated, bool dense) {
+    SilhouetteSensorOptions sensor;
+    sensor.fusion = fusion;
+    sensor.p_view_miss = eps;
+    std::vector<cv::Mat> ev;
+    for (size_t c = 0; c < masks.size(); ++c) {
+      const cv::Mat m = static_cast<int>(c) < missing_views ? cv::Mat::zeros(masks[c].size(), CV_8UC1) : masks[c];
+      ev.push_back(EvidenceFromMask(m, sensor));
+    }
+    HullOptions options;
+    options.logit_offset = sensor.PriorLogitOffset();
+    options.dense = dense;
+    const HullResult hull = ComputeProbabilisticHull(s.cameras, ev, s.volume, options);
+    auto acc = hull.p_object->getConstAccessor();
+    long in_hull = 0, kept = 0, outside_kept = 0;
+    ForEachVoxel(s.volume, [&](const Eigen::Vector3i& ijk) {
+      int inside, seen;
+      CountViews(s.cameras, masks, s.volume, ijk, &inside, &seen);
+      const bool p_high = acc.getValue(openvdb::Coord(ijk.x(), ijk.y(), ijk.z())) >= 0.5f;
+      if (inside == seen) {
+        ++in_hull;
+        kept += p_high;
+      } else if (inside < seen - tolerated) {
+        outside_kept += p_high;  // outside more true silhouettes than tolerated: never kept
+      }
+    });
+    EXPECT_EQ(outside_kept, 0) << ToString(fusion) << " eps " << eps << " missing " << missing_views;
+    return static_cast<double>(kept) / std::max(1L, in_hull);
+  };
+  for (bool dense : {false, true}) {
+    EXPECT_EQ(fraction_kept(ViewFusion::kConsistent, 0.4, 1, 0, dense), 0.0);
+    for (const double eps : dense ? std::vector<double>{0.4} : std::vector<double>{0.2, 0.4}) {  // 0.4: default
+      int k = 0;
+      while (c + (k + 1) * RobustViewTerm(-2 * c, eps) > 0) ++k;
+      ASSERT_EQ(k, eps < 0.3 ? 1 : 2);
+      for (int missing = 0; missing <= k; ++missing)
+        EXPECT_EQ(fraction_kept(ViewFusion::kRobust, eps, missing, k, dense), 1.0) << eps << " " << missing;
+      EXPECT_EQ(fraction_kept(ViewFusion::kRobust, eps, k + 1, k, dense), 0.0) << eps;
+    }
+  }
+}
+
 TEST(ProbabilisticHull, EmptyImagesLeaveTheGridEmptyAfterTheCoarsestLevel) {
   const SphereScene s = MakeSphereScene();
   std::vector<cv::Mat> ev(s.cameras.size(), cv::Mat(120, 160, CV_32FC1, cv::Scalar(-2.0f)));

@@ -11,6 +11,7 @@
 /// Evidence maps are CV_32FC1 images of that log ratio (natural log), one per view and frame.
 #pragma once
 
+#include <cmath>
 #include <opencv2/core.hpp>
 #include <string>
 #include <string_view>
@@ -29,6 +30,14 @@ enum class ViewFusion {
   /// silhouette gets logit p(G) + c (p = P_d for an uninformative prior); one confident
   /// "background" view removes it. With binary masks the p >= 0.5 set is the visual hull.
   kConsistent,
+  /// kConsistent with a per-view outlier model: with probability ε = `p_view_miss` a view says
+  /// nothing about the voxel (an unmodelled occluder hides it, or its segmentation misses the
+  /// object there), otherwise it is the consistent sensor. The view term is the mixture
+  ///   E'_i = log(ε + (1 - ε) exp(E_i - c))       (the Sect. 3.1.6 form with p(Ô) = ε),
+  /// so one view can lower logit p by at most log(1/ε): a voxel that the other views explain
+  /// survives up to k confidently contradicting views, k the largest integer with
+  /// c + k log(ε + (1 - ε) e^{-2c}) > 0 (k = 1 for ε = 0.2, k = 2 for ε = 0.4 at P_d = 0.9).
+  kRobust,
 };
 
 struct SilhouetteSensorOptions {
@@ -38,13 +47,23 @@ struct SilhouetteSensorOptions {
   double p_object_prior = 0.5;
   /// View fusion rule (see ViewFusion). The evidence maps carry it: with kConsistent they are
   /// shifted by -ViewEvidenceOffset(), and the hull adds PriorLogitOffset() to logit p(G).
+  /// kRobust also applies the outlier mixture to every pixel (see ViewFusion::kRobust).
   ViewFusion fusion = ViewFusion::kIndependent;
-  /// c = log(P_d / (1 - P_d)) for kConsistent, else 0.
+  /// ε of kRobust: probability that a view is uninformative about a voxel of an object (hidden by
+  /// an unknown occluder or missed by its segmentation), i.e. one minus the per-view silhouette
+  /// recall. In (0, 1). ε <= 1 - P_d behaves like kConsistent; with P_d = 0.9, ε = 0.4 lets a voxel
+  /// that the other views explain survive two confidently contradicting views and not three
+  /// (docs/volume.md, "Robust view fusion", with the measured sensitivity).
+  double p_view_miss = 0.4;
+  /// c = log(P_d / (1 - P_d)) for kConsistent and kRobust, else 0.
   double ViewEvidenceOffset() const;
   double PriorLogitOffset() const { return ViewEvidenceOffset(); }
   /// Returns false and sets *error if a value is out of range.
   bool Check(std::string* error) const;
 };
+
+/// t = log L_∅ - log L_1 beyond which EvidenceFromLogLikelihoods saturates (|t| > this: ±c exactly).
+constexpr float kEvidenceSaturationMargin = 20.0f;
 
 /// Evidence map from an 8-bit mask (0..255 = probability of foreground m): L_fg = m, L_bg = 1 - m,
 /// so 𝒫_1 = P_d m + (1 - P_d)(1 - m) and 𝒫_∅ = (1 - P_d) m + P_d (1 - m). Both evidence
@@ -56,9 +75,14 @@ cv::Mat EvidenceFromMask(const cv::Mat& mask8u, const SilhouetteSensorOptions& o
 cv::Mat EvidenceFromLogLikelihoods(const cv::Mat& log_l_background, const cv::Mat& log_l_object,
                                    const SilhouetteSensorOptions& options);
 
-/// "independent" / "consistent".
+/// The kRobust outlier mixture applied to one consistent-form term e (<= ~0): log(ε + (1 - ε) e^e).
+inline double RobustViewTerm(double e, double p_view_miss) {
+  return std::log(p_view_miss + (1.0 - p_view_miss) * std::exp(e));
+}
+
+/// "independent" / "consistent" / "robust".
 const char* ToString(ViewFusion fusion);
-/// Parses "independent" or "consistent"; returns false otherwise.
+/// Parses "independent", "consistent" or "robust"; returns false otherwise.
 bool ParseViewFusion(std::string_view name, ViewFusion* fusion);
 
 }  // namespace obscura

@@ -41,6 +41,12 @@ struct DominantBuffer {
 struct DominantBufferOptions {
   /// Probabilities below this are not splatted (a voxel that is surely not k is no occluder).
   double p_min = 0.01;
+  /// Probabilities are splatted as min(p, p_cap); ties go to the nearer voxel, so with p_cap < 1
+  /// the dominant voxel of a line becomes the nearest one with p >= p_cap (its front surface)
+  /// instead of the argmax. 1 (default) = the paper's max. Measured on the two-person test with
+  /// p_cap = refined.dominant_p_max = 0.95: label precision 0.80 instead of 0.98, so it stays off.
+  /// In (0, 1].
+  double p_cap = 1.0;
   bool Check(std::string* error) const;
 };
 

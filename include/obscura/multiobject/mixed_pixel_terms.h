@@ -10,6 +10,10 @@
 /// 24, the walks f_i(l) of eqs. 21–23) is linear in the terms of one pixel, so that common
 /// factor cancels when a voxel's distribution is normalized, and no underflow occurs.
 /// Only the region of interest (the bounding box of the active voxels' footprints) is computed.
+/// Both the terms and their natural logs are stored (the coarse inference, eq. 24, sums logs; the
+/// refined walks of eqs. 21–23 need the linear values), in float: one exp per label per pixel,
+/// one log per label per pixel, computed once per view and frame and shared by every voxel that
+/// projects to the pixel.
 #pragma once
 
 #include <opencv2/core.hpp>
@@ -30,11 +34,16 @@ struct MixedPixelTerms {
   int image_width = 0;
   int num_labels = 0;
   std::vector<float> terms;
-  /// Row of L terms of global pixel index (y * image_width + x); the pixel must be in roi.
-  const float* AtPixel(int pixel_index) const {
+  std::vector<float> log_terms;  ///< log of `terms`, same layout
+  /// Offset of the row of global pixel index (y * image_width + x); the pixel must be in roi.
+  size_t Offset(int pixel_index) const {
     const int x = pixel_index % image_width, y = pixel_index / image_width;
-    return terms.data() + (static_cast<size_t>(y - roi.y) * roi.width + (x - roi.x)) * num_labels;
+    return (static_cast<size_t>(y - roi.y) * roi.width + (x - roi.x)) * num_labels;
   }
+  /// Row of L terms of global pixel index (y * image_width + x); the pixel must be in roi.
+  const float* AtPixel(int pixel_index) const { return terms.data() + Offset(pixel_index); }
+  /// Row of the L log terms of that pixel.
+  const float* LogAtPixel(int pixel_index) const { return log_terms.data() + Offset(pixel_index); }
 };
 
 /// log_background: log L_∅ (CV_32FC1); log_objects: log L_k of objects 1..m (CV_32FC1, same

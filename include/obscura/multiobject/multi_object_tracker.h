@@ -24,6 +24,7 @@
 
 #include <openvdb/openvdb.h>
 
+#include <filesystem>
 #include <functional>
 #include <opencv2/core.hpp>
 #include <string>
@@ -106,6 +107,8 @@ struct MultiObjectFrameResult {
   std::vector<TrackRecord> tracks;  ///< one row per known label
   std::vector<int> new_labels, reidentified_labels;
   int inference_passes = 0;
+  /// Voxel evaluations of the refined inference over all its passes (work counter).
+  size_t refined_evaluations = 0;
   MultiObjectTiming timing;
 };
 
@@ -122,6 +125,15 @@ class MultiObjectTracker {
   }
 
   MultiObjectFrameResult ProcessFrame(const MultiObjectFrameInput& input);
+
+  /// Saves the temporal state (Algorithm 1 across frames) under `dir` (created): the labels, their
+  /// per-view colour models, cylinder priors, last positions and presence, and the discovery
+  /// candidates, so that a crashed batch resumes where it stopped. Models are written as
+  /// object_<label>_view<i>.yml.gz, then state.yml (the commit point), each atomically.
+  void SaveState(const std::filesystem::path& dir) const;
+  /// Restores a state saved by a tracker with the same cameras (checked by name); volume and
+  /// options are this tracker's. Replaces every label. Throws InputError naming the file and key.
+  void LoadState(const std::filesystem::path& dir);
 
   int NumObjects() const { return static_cast<int>(objects_.size()); }
   const std::vector<ColorGmm>& ObjectModels(int object_index) const {

@@ -17,6 +17,7 @@
 
 #include <Eigen/Core>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "obscura/core/volume_spec.h"
@@ -65,6 +66,8 @@ class DiscoveryTracker {
     bool entered_at_boundary = false;
   };
   const std::vector<Candidate>& candidates() const { return candidates_; }
+  /// Restores saved candidates (MultiObjectTracker::LoadState).
+  void set_candidates(std::vector<Candidate> candidates) { candidates_ = std::move(candidates); }
 
  private:
   VolumeSpec volume_;

@@ -25,6 +25,7 @@
 /// that holds each sample; agrees up to footprint discretization).
 #pragma once
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -54,10 +55,15 @@ struct RefinedInferenceOptions {
 
 /// One voxel's per-view term: log f_i(l) for every label, given the dominant voxels of the L - 1
 /// non-empty labels on its line (entries with p < p_min absent), X's depth and the pixel's mixed
-/// terms. Adds log f_i(l) to log_f[l]. Shared by all implementations.
+/// terms. Adds log f_i(l) to log_f[l].
 void AccumulateViewTerms(const DominantVoxel* dominant, int num_labels, float depth_m,
                          const float* pixel_terms, double dominant_p_max, double exclusion_m,
                          double p_min, double* log_f);
+
+/// The same view's terms f_i(l) themselves (linear), written to f[0 .. num_labels). Shared by all
+/// implementations (they multiply them over the views, eq. 20).
+void ViewTerms(const DominantVoxel* dominant, int num_labels, float depth_m, const float* pixel_terms,
+               double dominant_p_max, double exclusion_m, double p_min, double* f);
 
 LabelDistributions ComputeRefinedPosteriors(const VoxelProjections& projections,
                                             const std::vector<MixedPixelTerms>& terms,

@@ -61,6 +61,10 @@ struct VoxelProjections {
   std::vector<int32_t> pixel;
   /// Per view: the bounding rectangle of all footprints (see Footprint), clipped to the image.
   std::vector<cv::Rect> roi;
+  /// Index v * num_views + i: the nearest pixel's index inside roi[i], (y - roi.y) * roi.width +
+  /// (x - roi.x), -1 if not seen: the row of the per-view buffers laid out over roi[i] (mixed
+  /// pixel terms, dominant voxels) without a division per lookup.
+  std::vector<int32_t> roi_index;
   bool Seen(size_t v, int view) const { return depth_m[v * num_views + view] > 0.f; }
 };
 

@@ -64,6 +64,12 @@ class ViewDepthBuffer {
   float MaxInFront(int pixel_index, float depth_m) const;
   /// max p over cells covering the pixel with depth > depth_m (0 if none).
   float MaxBehind(int pixel_index, float depth_m) const;
+  /// Camera depth of the nearest cell with p > 0 covering the pixel; false if none.
+  bool NearestDepth(int pixel_index, float* depth_m) const {
+    if (Empty(pixel_index)) return false;
+    *depth_m = front_[front_offsets_[pixel_index]].depth_m;
+    return true;
+  }
   /// Total splat entries before the staircase reduction (the rasterization work).
   size_t splat_entries() const { return splat_entries_; }
   size_t memory_bytes() const;

@@ -37,6 +37,11 @@ struct ContactSheetCell {
 /// Composes the sheet (8UC3). Cells of different sizes are allowed.
 cv::Mat RenderContactSheet(const std::vector<ContactSheetCell>& cells, const ContactSheetOptions& options);
 
+/// Tiles ready-made thumbnails (8UC3) with their captions, frame-major, wrapped at
+/// options.max_columns, each cell options.thumbnail_width wide (the layout of the contact sheet).
+cv::Mat TileCells(const std::vector<cv::Mat>& thumbnails, const std::vector<std::string>& captions,
+                  const ContactSheetOptions& options);
+
 /// One cell's image: the thumbnail with the tinted silhouette and its contour.
 cv::Mat RenderOverlay(const cv::Mat& image_bgr, const cv::Mat& silhouette, const ContactSheetOptions& options);
 

@@ -21,6 +21,7 @@
 #include <string>
 #include <vector>
 
+#include "obscura/appearance/appearance_store.h"
 #include "obscura/core/camera.h"
 #include "obscura/core/scene.h"
 #include "obscura/core/volume_spec.h"
@@ -36,6 +37,10 @@ struct MultiObjectStageOptions {
   multiobject::MultiObjectOptions tracker;
   /// Posterior threshold of the label grid (outputs.md: 0.5).
   double label_threshold = 0.5;
+  /// Learning / reuse of the known objects' colour GMMs (appearance store, cached under
+  /// models_dir). reconstruct sets it to ReconstructOptions::appearance, so that the evidence maps
+  /// and this stage share one cache (different GMM options would relearn it every run).
+  AppearanceStoreOptions store;
   bool Check(std::string* error) const;
 };
 
@@ -57,9 +62,14 @@ class MultiObjectStage {
                    const MultiObjectStageOptions& options, const std::filesystem::path& models_dir);
   ~MultiObjectStage();
 
-  /// One frame, called in frame order. bgr[i]: view i's 8UC3 image; log_background[i]: log L_∅ of
+  /// One frame, called in strictly increasing frame order (std::logic_error otherwise), from one
+  /// thread at a time (a serial stage of the frame pipeline). bgr[i]: view i's 8UC3 image; log_background[i]: log L_∅ of
   /// view i (CV_32FC1); hull: the frame's single-label probabilistic hull (may be null: the stage
-  /// computes its own from log_background against U).
+  /// computes its own from log_background against U); its voxel size must be the volume's
+  /// (std::invalid_argument otherwise). The returned grids follow outputs.md: grids.p_object[k - 1]
+  /// is label k's posterior (an empty grid for a label number not in use), grids.label holds label
+  /// ids and -1 for U, every grid carries `frame` and `time_s` metadata; pass them to
+  /// WriteDynamicVdb. tracks: one row per known label (state new | tracked | lost).
   MultiObjectStageFrame Process(int frame, double time_s, const std::vector<cv::Mat>& bgr,
                                 const std::vector<cv::Mat>& log_background,
                                 openvdb::FloatGrid::ConstPtr hull);

@@ -1,21 +1,28 @@
 // SPDX-License-Identifier: Apache-2.0
 /// @file reconstruct.h
-/// @brief `obscura reconstruct`: the per-frame driver of method part A (one dynamic label),
-///        writing the output contract of shared/spec/outputs.md.
+/// @brief `obscura reconstruct`: the per-frame driver of Algorithm 1 (method parts A-D): the
+///        probabilistic hull, the static occluder map (part B) and, with `--multi-object`, the
+///        multi-object stage (parts C, D), writing the output contract of shared/spec/outputs.md.
 ///
-/// Per frame t (docs/method.md, part A; docs/reconstruct.md):
+/// Per frame t (docs/method.md; docs/reconstruct.md):
 ///  1. read    every view's image (frames stream; the masks stream when masks are used);
 ///  2. likelihoods: one evidence map per view, log 𝒫_1 - log 𝒫_∅ per pixel (silhouette sensor,
 ///     appearance/silhouette_sensor.h): from the given masks, or from the per-camera background
 ///     model (learned from the background frames once, cached under `models_dir`) against the
 ///     uniform colour model U, with optional per-frame colour gain compensation;
 ///  3. hull    the probabilistic visual hull of eq. (24), sparse and coarse-to-fine (or dense);
-///  4. write   frames/NNNNNN/dynamic.vdb (grids p_object_1, p_unknown, label; metadata frame and
-///     time_s) and, with `meshes`, frames/NNNNNN/object_1.ply (iso-surface p = 0.5).
-/// The frames go through a TBB pipeline (read and write are serial, in frame order; likelihoods and
-/// hull run `max_frames_in_flight` frames at once) so that decoding overlaps compute.
-/// After the frames: report/ (contact sheet of the reconstruction reprojected on the camera images,
-/// index.html), then run.json, written last and atomically.
+///     with the occluder prior, occluder-aware (Sect. 3.1.6) with the map after frame t - 1;
+///  4. occluder update (eqs. 1-12) of the map with frame t (every `occluder.every`-th frame);
+///     multi-object stage (Algorithm 1: coarse, new objects, refined, localization) when enabled,
+///     whose object posterior then feeds the occluder update;
+///  5. write   frames/NNNNNN/dynamic.vdb (grids p_object_<k>, p_unknown, label; metadata frame and
+///     time_s) and, with `meshes`, frames/NNNNNN/object_<k>.ply (iso-surface p = 0.5);
+///     every `checkpoint_every` frames: checkpoint/ (occluder map + checkpoint.json).
+/// The frames go through a TBB pipeline: read (serial, in order) -> likelihoods (parallel,
+/// `max_frames_in_flight` frames at once; also the hull when it does not depend on the previous
+/// frame) -> inference (serial, in order: temporal state) -> write (serial, in order).
+/// After the frames: occluder/occluder.{ot,bt,vdb}, tracks.csv, report/, then run.json, written
+/// last and atomically.
 #pragma once
 
 #include <filesystem>
@@ -27,6 +34,10 @@
 #include "obscura/appearance/appearance_store.h"
 #include "obscura/appearance/foreground_evidence.h"
 #include "obscura/core/scene.h"
+#include "obscura/occluder/occluder_integrator.h"
+#include "obscura/occluder/occluder_map.h"
+#include "obscura/occluder/occlusion_prior.h"
+#include "obscura/pipeline/multi_object_stage.h"
 #include "obscura/volume/mesh_export.h"
 #include "obscura/volume/probabilistic_hull.h"
 
@@ -34,6 +45,31 @@ namespace obscura {
 
 /// Version of the output contract written to run.json.
 inline constexpr const char* kOutputContractVersion = "0.3.0";
+
+/// Static-occluder inference in the frame loop (method part B, Sect. 3.1; docs/reconstruct.md).
+struct ReconstructOccluderOptions {
+  /// Accumulate the occluder map (`--no-occluder`: false).
+  bool enabled = true;
+  /// Occluder-aware hull (Sect. 3.1.6) with the map after the previous frame (`--occluder-prior`).
+  /// Off by default: with background-subtraction evidence the map's reliable voxels are still
+  /// mostly false (plaza-s1: reliable precision 0.013) and silencing views through them lowered
+  /// foreground IoU from 0.375 to 0.227 (docs/reconstruct.md). The map is accumulated either way.
+  bool use_prior = false;
+  /// `--occluder-every K`: the map is updated with frame t iff t % K == 0 (absolute frame numbers,
+  /// so a continued run updates the same frames as one run over the whole range). >= 1.
+  int every = 1;
+  /// `--occluder-map FILE`: continue the accumulation of a saved occluder.ot (its resolution and
+  /// model constants are used; `map` is ignored then). Empty: a new map.
+  std::filesystem::path continue_from;
+  /// A new map: resolution (`--occluder-resolution`, default 0.04 m) and model constants.
+  OccluderMapOptions map;
+  OccluderIntegratorOptions integrator;
+  /// Which voxels act as occluders in the hull (reliable, R > 0.8, p(O) >= 0.5).
+  OcclusionPriorOptions prior;
+  /// The conservative occluder of the volume series and run.json (p > 0.5, R > 0.8).
+  OccluderThresholds thresholds;
+  bool Check(std::string* error) const;
+};
 
 struct ReconstructOptions {
   /// Output folder (required). Created if needed; files in it are replaced atomically.
@@ -69,6 +105,19 @@ struct ReconstructOptions {
   /// equal evidence.sensor.p_object_prior (one prior p(G = 1) of eq. 24; Check enforces it);
   /// its logit_offset is derived from evidence.sensor.fusion (PriorLogitOffset) by RunReconstruction.
   HullOptions hull;
+  /// Static occluder map (default on).
+  ReconstructOccluderOptions occluder;
+  /// `--multi-object`: labels 1..m and U, tracking and discovery (off by default). Needs
+  /// background models (log L_∅), also when masks are used. Its label_threshold is set to
+  /// `label_threshold` by RunReconstruction.
+  MultiObjectStageOptions multi_object;
+  /// Every this many frames (frames t with (t + 1) % N == 0) checkpoint/ gets the occluder map
+  /// and checkpoint.json (last completed frame, options hash), atomically. 0: no checkpoints.
+  int checkpoint_every = 25;
+  /// `--resume`: continue after the last checkpoint in out_dir/checkpoint (same options, else
+  /// UsageError); the result equals an uninterrupted run. Not with multi_object (its tracker
+  /// state is not checkpointed).
+  bool resume = false;
 
   /// Returns false and sets *error if a value is out of range.
   bool Check(std::string* error) const;
@@ -82,12 +131,25 @@ struct StageSeconds {
   double hull = 0;         // probabilistic hull
   double write = 0;        // dynamic.vdb (+ meshes)
   double report = 0;       // contact sheet + index.html
+  double occlusion = 0;    // per-view occlusion input of the hull from the map (when it changed)
+  double occluder = 0;     // occluder map updates
+  double multi_object = 0; // multi-object stage
+  double checkpoint = 0;   // checkpoint/ (map + checkpoint.json, tracks.csv)
+  double occluder_output = 0;  // occluder/occluder.{ot,bt,vdb} at the end
 };
 
 struct FrameRecord {
   int frame = 0;
   double read_s = 0, likelihoods_s = 0, hull_s = 0, write_s = 0;
-  double seconds() const { return read_s + likelihoods_s + hull_s + write_s; }
+  double occlusion_s = 0, occluder_s = 0, multi_object_s = 0;
+  /// The frame's latency: every stage it went through.
+  double seconds() const {
+    return read_s + likelihoods_s + hull_s + write_s + occlusion_s + occluder_s + multi_object_s;
+  }
+  bool occluder_updated = false;
+  long occluder_voxels_updated = 0;
+  int occluded_views = 0;  // views in which the occluder prior hid something from this frame's hull
+  int labels = 0;  // multi-object: object grids written
   long active_voxels = 0;  // finest-level voxels with a stored posterior (tiles counted fully)
   long occupied_voxels = 0;  // voxels with p >= label_threshold
   long active_tiles = 0;
@@ -108,7 +170,7 @@ struct ReconstructSummary {
   std::vector<FrameRecord> per_frame;  // in frame order
   StageSeconds stages;
   double total_s = 0;
-  double per_frame_median_s = 0;  // median over frames of a frame's read+likelihoods+hull+write
+  double per_frame_median_s = 0;  // median over frames of FrameRecord::seconds()
   double frames_per_s = 0;        // throughput of the frame loop
   double peak_rss_mb = 0;
   /// What the reprojections of the report frames were compared with: "masks" (the given masks) or
@@ -119,6 +181,11 @@ struct ReconstructSummary {
   std::filesystem::path run_json;
   std::filesystem::path contact_sheet;  // empty without report
   std::filesystem::path report_index;
+  /// occluder/occluder.{ot,bt,vdb} (empty without the occluder).
+  std::vector<std::filesystem::path> occluder_files;
+  std::filesystem::path tracks_csv;  // empty without the multi-object stage
+  /// --resume: the checkpointed frame the run continued after (-1: not resumed).
+  int resumed_after_frame = -1;
   nlohmann::json json;  // the run.json document
 };
 

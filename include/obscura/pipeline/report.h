@@ -1,8 +1,13 @@
 // SPDX-License-Identifier: Apache-2.0
 /// @file report.h
 /// @brief report/ of a run (shared/spec/outputs.md): the contact sheet PNG of the reconstruction
-///        reprojected on the camera images, and an index.html that shows it with the per-view
-///        reprojection IoU table.
+///        reprojected on the camera images, the plots that have data (docs/report.md), and an
+///        index.html that shows them with captions and the per-view reprojection IoU table.
+///
+/// Files (each only when its input is present): contact_sheet.png, occluder_top.png and
+/// occluder_side.png (input.occluder), occluder_volume.png (input.occluder_volume),
+/// label_volume.png (input.tracks or input.unknown_volume), tracks_top.png (input.tracks),
+/// label_overlay.png (frames with a `label` grid), index.html.
 ///
 /// For each report frame and view: the p >= threshold voxels are reprojected (reprojection.h) and
 /// compared with the reference silhouette (the given mask, or the sensor's per-pixel decision
@@ -21,6 +26,10 @@
 #include "obscura/multiobject/tracks_csv.h"
 #include "obscura/occluder/occluder_map.h"
 #include "obscura/pipeline/contact_sheet.h"
+#include "obscura/pipeline/plot_label_volume.h"
+#include "obscura/pipeline/plot_occluder_slices.h"
+#include "obscura/pipeline/plot_occluder_volume.h"
+#include "obscura/pipeline/plot_tracks.h"
 #include "obscura/pipeline/reconstruct.h"
 
 namespace obscura {
@@ -33,13 +42,6 @@ struct ReportFrame {
   /// Optional (multi-object runs): the frame's label grid (k >= 1 objects, -1 = U, 0 empty), drawn
   /// as per-label colour overlays on the camera images.
   openvdb::FloatGrid::ConstPtr label;
-};
-
-/// One point of the occluder-volume-over-time plot (the paper's Figs. 8-9).
-struct OccluderVolumeSample {
-  int frame = 0;
-  double volume_m3 = 0;           ///< voxels with p(O) >= 0.5 (map resolution^3 each)
-  double reliable_volume_m3 = 0;  ///< of which reliable (R > 0.8)
 };
 
 struct ReportInput {
@@ -57,12 +59,22 @@ struct ReportInput {
   /// Optional (multi-object runs): the tracks.csv rows: per-label volume over time (Fig. 14) and
   /// the top-view track plot.
   std::vector<multiobject::TrackRecord> tracks;
+  /// Optional (multi-object runs): volume of the unidentified label U per frame, the grey curve
+  /// of the per-label volume plot (Fig. 14: U rises when a person enters, before discovery).
+  std::vector<VolumeSample> unknown_volume;
 };
 
 struct ReportOptions {
   ContactSheetOptions sheet;
   /// Posterior threshold of the reprojected set.
   float threshold = 0.5f;
+  /// Occluder p(O) top and side views (plot_occluder_slices.h).
+  OccluderSliceOptions occluder_slices;
+  /// Top-view track plot (plot_tracks.h).
+  TrackPlotOptions tracks;
+  /// Opacity of the label overlays' fill, in [0, 1] (plot_label_overlay.h).
+  double label_overlay_alpha = 0.5;
+  bool Check(std::string* error) const;
 };
 
 struct ReportResult {
@@ -72,7 +84,8 @@ struct ReportResult {
   std::vector<std::filesystem::path> plots;  ///< every other PNG written (slices, series, tracks)
 };
 
-/// Renders and writes report/contact_sheet.png and report/index.html into `report_dir`.
+/// Renders and writes the report files into `report_dir`. Throws std::invalid_argument on invalid
+/// options.
 ReportResult WriteReport(const std::filesystem::path& report_dir, const std::vector<Camera>& cameras,
                          const ReportInput& input, const ReportOptions& options);
 

@@ -1,0 +1,85 @@
+// SPDX-License-Identifier: Apache-2.0
+/// @file occluder_stage.cc
+/// @brief The occluder part of the frame loop (see occluder_stage.h).
+#include "occluder_stage.h"
+
+#include <chrono>
+
+#include "obscura/core/error.h"
+#include "obscura/occluder/occluder_export.h"
+#include "obscura/occluder/occlusion_prior.h"
+
+namespace obscura::pipeline_internal {
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+double Since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+OccluderMap CheckedMap(OccluderMap map, const Scene& scene, const std::string& source) {
+  if (map.num_views() != static_cast<int>(scene.cameras.size()))
+    throw InputError(source + ": occluder map of a rig with " + std::to_string(map.num_views()) +
+                     " cameras, but " + scene.scene_file.string() + " has " +
+                     std::to_string(scene.cameras.size()));
+  return map;
+}
+}  // namespace
+
+OccluderStage::OccluderStage(const Scene& scene, const ReconstructOccluderOptions& options, OccluderMap map,
+                             const std::string& map_source)
+    : scene_(scene),
+      options_(options),
+      map_(CheckedMap(std::move(map), scene, map_source)),
+      map_source_(map_source),
+      // The occluder lattice is the reconstruction volume at the map's own resolution.
+      integrator_(scene.cameras, scene.volume, map_.resolution_m(), options.integrator) {}
+
+void OccluderStage::CheckNoOverlap(const FrameRange& frames) const {
+  for (int t = frames.first; t <= frames.last; ++t)
+    if (UpdatesFrame(t) && map_.HasFrame(t))
+      throw InputError(map_source_ + ": frame " + std::to_string(t) +
+                       " is already accumulated in this occluder map (its evidence would count twice); "
+                       "continue with frames after " + std::to_string(map_.frames().back()));
+}
+
+const std::vector<ViewOcclusion>& OccluderStage::Occlusion(double* seconds) {
+  const auto t0 = Clock::now();
+  if (options_.use_prior && occlusion_stale_) {
+    occlusion_ = BuildViewOcclusion(map_, scene_.cameras, options_.prior);
+    bool any = false;
+    for (const ViewOcclusion& v : occlusion_) any = any || !v.Empty();
+    // Nothing reliable yet: the hull is the plain eq. (24) (identical, and cheaper).
+    if (!any) occlusion_.clear();
+    occlusion_stale_ = false;
+  }
+  *seconds = Since(t0);
+  return occlusion_;
+}
+
+OccluderFrameUpdate OccluderStage::Update(const openvdb::FloatGrid& p_dynamic, const std::vector<cv::Mat>& share,
+                                          int frame) {
+  const auto t0 = Clock::now();
+  OccluderFrameUpdate u;
+  // Eqs. (1)-(11) in log-odds, reliability state of eq. (12), summed into the map.
+  u.summary = integrator_.Integrate(p_dynamic, share, frame, &map_);
+  occlusion_stale_ = true;
+  const OccluderMapInfo info = map_.Info(options_.thresholds);
+  u.volume.frame = frame;
+  u.volume.volume_m3 = info.occupied_volume_m3;
+  u.volume.reliable_volume_m3 = info.reliable_volume_m3;
+  u.seconds = Since(t0);
+  return u;
+}
+
+std::vector<fs::path> OccluderStage::WriteOutputs(const fs::path& out_dir) const {
+  const fs::path dir = out_dir / "occluder";
+  std::vector<fs::path> files{dir / "occluder.ot", dir / "occluder.bt", dir / "occluder.vdb"};
+  OccluderExportOptions exports;
+  exports.thresholds = options_.thresholds;
+  map_.Save(files[0]);  // full state: --occluder-map continues from it
+  ExportOccluderBt(map_, files[1], exports);
+  ExportOccluderVdb(map_, files[2], exports);
+  return files;
+}
+
+}  // namespace obscura::pipeline_internal
