@@ -30,7 +30,7 @@ struct ReconstructArgs {
   std::string out;
   std::string frames;
   std::string models;
-  std::string fusion = "independent";
+  std::string fusion = "auto";
   bool dense = false;
   bool meshes = false;
   bool no_gain = false;
@@ -73,7 +73,10 @@ void SetupReconstruct(CLI::App& root) {
   cmd->add_flag("--no-gain-compensation", a->no_gain, "Background path: no per-frame colour gain compensation");
   cmd->add_flag("--no-masks", a->no_masks, "Ignore the scene's masks: background subtraction");
   cmd->add_flag("--no-report", a->no_report, "Do not write report/ (contact sheet, index.html)");
-  cmd->add_option("--fusion", a->fusion, "View fusion rule: independent (eq. 24 as printed), consistent or robust (docs/volume.md)")
+  cmd->add_option("--fusion", a->fusion,
+                  "View fusion rule: auto, independent (eq. 24 as printed), consistent or robust "
+                  "(auto: consistent with masks, robust with background subtraction, independent "
+                  "with --multi-object; docs/reconstruct.md)")
       ->capture_default_str();
   cmd->add_option("--p-detect", a->p_detect, "Silhouette sensor P_d, in (0.5, 1)")->capture_default_str();
   cmd->add_option("--prior", a->prior, "Voxel prior p(G = 1), in (0, 1)")->capture_default_str();
@@ -109,8 +112,18 @@ void SetupReconstruct(CLI::App& root) {
     o.use_masks = !a->no_masks;
     o.report = !a->no_report;
     o.evidence.sensor.p_detect = a->p_detect;
-    if (!obscura::ParseViewFusion(a->fusion, &o.evidence.sensor.fusion))
-      throw obscura::UsageError("--fusion '" + a->fusion + "': expected 'independent', 'consistent' or 'robust'");
+    // auto: the rule that measured best for the evidence source (docs/reconstruct.md, "Fusion
+    // rule"): given masks are trusted (consistent = their visual hull); background subtraction
+    // misses people in some views (robust); the multi-object stage's active-set threshold is
+    // calibrated for the symmetric per-view sensor (independent).
+    const bool masks_used = !a->no_masks && scene.masks.has_value();
+    const std::string fusion = a->fusion != "auto" ? a->fusion
+                               : a->multi_object   ? "independent"
+                               : masks_used        ? "consistent"
+                                                   : "robust";
+    if (!obscura::ParseViewFusion(fusion, &o.evidence.sensor.fusion))
+      throw obscura::UsageError("--fusion '" + a->fusion +
+                                "': expected 'auto', 'independent', 'consistent' or 'robust'");
     o.evidence.sensor.p_object_prior = a->prior;
     o.hull.p_object_prior = a->prior;
     o.hull.coarsest_voxel_size_m = a->coarsest;
