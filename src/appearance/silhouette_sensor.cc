@@ -30,6 +30,22 @@ double SilhouetteSensorOptions::ViewEvidenceOffset() const {
   return fusion == ViewFusion::kIndependent ? 0.0 : std::log(p_detect / (1.0 - p_detect));
 }
 
+double SilhouetteSensorOptions::PixelDecisionLevel() const {
+  const double shifted = -ViewEvidenceOffset();  // the undecided term log 𝒫_1 - log 𝒫_∅ = 0, shifted
+  return fusion == ViewFusion::kRobust ? RobustViewTerm(shifted, p_view_miss) : shifted;
+}
+
+double SilhouetteSensorOptions::IndependentEvidence(double fused) const {
+  if (fusion == ViewFusion::kIndependent) return fused;
+  const double c = std::log(p_detect / (1.0 - p_detect));
+  double consistent_term = fused;  // E - c
+  if (fusion == ViewFusion::kRobust) {
+    const double x = (std::exp(fused) - p_view_miss) / (1.0 - p_view_miss);
+    consistent_term = x > 0 ? std::log(x) : -2.0 * c;
+  }
+  return std::clamp(consistent_term + c, -c, c);
+}
+
 const char* ToString(ViewFusion fusion) {
   switch (fusion) {
     case ViewFusion::kConsistent: return "consistent";

@@ -48,6 +48,20 @@ using pipeline_internal::WriteCheckpoint;
 
 namespace {
 
+/// The evidence map in the independent form log 𝒫_1 - log 𝒫_∅ that the occluder's foreground share
+/// inverts, whatever fusion rule shaped it (SilhouetteSensorOptions::IndependentEvidence).
+cv::Mat IndependentEvidenceMap(const cv::Mat& evidence, const SilhouetteSensorOptions& sensor) {
+  if (sensor.fusion == ViewFusion::kIndependent) return evidence;
+  cv::Mat out(evidence.size(), CV_32FC1);
+  for (int r = 0; r < evidence.rows; ++r) {
+    const float* in = evidence.ptr<float>(r);
+    float* o = out.ptr<float>(r);
+    for (int c = 0; c < evidence.cols; ++c) o[c] = static_cast<float>(sensor.IndependentEvidence(in[c]));
+  }
+  return out;
+}
+
+
 double Since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
 template <typename T>
@@ -344,7 +358,8 @@ ReconstructSummary RunReconstruction(const Scene& scene, const ReconstructOption
                   // m = L_1 / (L_0 + L_1) of the occluder model (foreground_share.h).
                   if (w->update_occluder)
                     w->share[v] = use_masks ? ForegroundShareFromMask(w->inputs[v])
-                                            : ForegroundShareFromEvidence(w->evidence[v], options.evidence.sensor.p_detect);
+                                            : ForegroundShareFromEvidence(IndependentEvidenceMap(w->evidence[v], options.evidence.sensor),
+                                                                          options.evidence.sensor.p_detect);
                 });
                 if (!w->keep_for_report) w->inputs.clear();
                 if (!w->keep_for_report && !multi_object) w->images.clear();
@@ -502,6 +517,7 @@ ReconstructSummary RunReconstruction(const Scene& scene, const ReconstructOption
     ReportInput report;
     report.title = scene.name.empty() ? scene.scene_file.string() : scene.name;
     report.reference = use_masks ? "masks" : "evidence";
+    const float decision_level = static_cast<float>(options.evidence.sensor.PixelDecisionLevel());
     for (const auto& c : scene.cameras) report.camera_names.push_back(c.name);
     for (const auto& w : kept) {
       ReportFrame f;
@@ -509,8 +525,10 @@ ReconstructSummary RunReconstruction(const Scene& scene, const ReconstructOption
       f.images = w->images;
       f.reference.resize(n_views);
       for (size_t v = 0; v < n_views; ++v) {
-        // The reference silhouette: the given mask, or the sensor's pixel-wise decision evidence > 0.
-        f.reference[v] = use_masks ? cv::Mat(w->inputs[v] >= 128) : cv::Mat(w->evidence[v] > 0.0f);
+        // The reference silhouette: the given mask, or the sensor's pixel-wise decision (evidence
+        // above the undecided level of the fusion rule in use: 0 for independent fusion).
+        f.reference[v] = use_masks ? cv::Mat(w->inputs[v] >= 128)
+                                   : cv::Mat(w->evidence[v] > decision_level);
       }
       f.p_object = w->hull.p_object;
       if (mo_stage) f.label = w->grids.label;

@@ -81,6 +81,42 @@ TEST(SilhouetteSensorOptions, CheckRejectsOutOfRange) {
 // Robust fusion: E' = log(ε + (1 - ε) exp(E - c)) of the consistent term, for masks and for
 // likelihoods, against the closed form; bounded below by log(ε + (1 - ε) e^{-2c}), 0 at certain
 // foreground.
+// The report's per-pixel foreground decision (evidence > level) must not depend on the fusion rule:
+// a pixel whose object likelihood is a little above the background's is foreground in all three.
+TEST(PixelDecisionLevel, SeparatesForegroundFromBackgroundPixelsForEveryFusion) {
+  for (ViewFusion fusion : {ViewFusion::kIndependent, ViewFusion::kConsistent, ViewFusion::kRobust}) {
+    SilhouetteSensorOptions options;
+    options.fusion = fusion;
+    const cv::Mat log_bg(1, 2, CV_32FC1, cv::Scalar(-10.0f));
+    cv::Mat log_obj(1, 2, CV_32FC1);
+    log_obj.at<float>(0, 0) = -9.5f;   // object explains the pixel better: foreground
+    log_obj.at<float>(0, 1) = -10.5f;  // background explains it better
+    const cv::Mat e = EvidenceFromLogLikelihoods(log_bg, log_obj, options);
+    const double level = options.PixelDecisionLevel();
+    EXPECT_GT(e.at<float>(0, 0), level) << ToString(fusion);
+    EXPECT_LT(e.at<float>(0, 1), level) << ToString(fusion);
+  }
+  SilhouetteSensorOptions independent;
+  EXPECT_EQ(independent.PixelDecisionLevel(), 0.0);
+}
+
+TEST(IndependentEvidence, UndoesEveryFusionTransform) {
+  const cv::Mat log_bg(1, 5, CV_32FC1, cv::Scalar(-10.0f));
+  cv::Mat log_obj(1, 5, CV_32FC1);
+  const float deltas[5] = {-3.0f, -0.7f, 0.0f, 0.4f, 2.5f};
+  for (int i = 0; i < 5; ++i) log_obj.at<float>(0, i) = -10.0f + deltas[i];
+  SilhouetteSensorOptions independent;
+  const cv::Mat reference = EvidenceFromLogLikelihoods(log_bg, log_obj, independent);
+  for (ViewFusion fusion : {ViewFusion::kConsistent, ViewFusion::kRobust}) {
+    SilhouetteSensorOptions options;
+    options.fusion = fusion;
+    const cv::Mat e = EvidenceFromLogLikelihoods(log_bg, log_obj, options);
+    for (int i = 0; i < 5; ++i)
+      EXPECT_NEAR(options.IndependentEvidence(e.at<float>(0, i)), reference.at<float>(0, i), 1e-4)
+          << ToString(fusion) << " delta " << deltas[i];
+  }
+}
+
 TEST(RobustFusion, IsTheOutlierMixtureOfTheConsistentTerm) {
   SilhouetteSensorOptions robust;
   robust.fusion = ViewFusion::kRobust;

@@ -58,6 +58,14 @@ struct SilhouetteSensorOptions {
   /// c = log(P_d / (1 - P_d)) for kConsistent and kRobust, else 0.
   double ViewEvidenceOffset() const;
   double PriorLogitOffset() const { return ViewEvidenceOffset(); }
+  /// The evidence-map value of a pixel the sensor cannot decide (log 𝒫_1 = log 𝒫_∅): a pixel is
+  /// foreground in the per-pixel decision iff its evidence is above this, whatever the fusion rule
+  /// (0 for kIndependent, -c for kConsistent, log(ε + (1 - ε) e^-c) for kRobust).
+  double PixelDecisionLevel() const;
+  /// Inverse of the fusion transform: the independent-form term log 𝒫_1 - log 𝒫_∅ (in [-c, c]) of
+  /// an evidence-map value made under `fusion` (identity for kIndependent). Consumers that need
+  /// the per-pixel sensor itself (the occluder's foreground share) use it.
+  double IndependentEvidence(double fused) const;
   /// Returns false and sets *error if a value is out of range.
   bool Check(std::string* error) const;
 };
