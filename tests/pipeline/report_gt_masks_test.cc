@@ -19,23 +19,16 @@
 #include "obscura/core/error.h"
 #include "obscura/core/scene.h"
 #include "obscura/pipeline/gt_masks.h"
+#include "report_temp_dir.h"
 
 namespace obscura {
 namespace {
 namespace fs = std::filesystem;
 
-class TempDir {
+/// The test's temporary folder (report_temp_dir.h).
+class TempDir : public testing::ReportTempDir {
  public:
-  TempDir() {
-    std::random_device rd;
-    path_ = fs::temp_directory_path() / ("obscura_gt_masks_" + std::to_string(rd()) + std::to_string(rd()));
-    fs::create_directories(path_);
-  }
-  ~TempDir() { fs::remove_all(path_); }
-  const fs::path& path() const { return path_; }
-
- private:
-  fs::path path_;
+  TempDir() : ReportTempDir("obscura_gt_masks_") {}
 };
 
 int RunObscura(const std::string& args) {
