@@ -5,6 +5,7 @@ obscura_add_library(eval
     frame_counts.cc
     label_matching.cc
     lattice.cc
+    occluder_concavity.cc
     occluder_score.cc
     revealed_occluder.cc
     tracks_csv.cc

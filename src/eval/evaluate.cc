@@ -323,6 +323,9 @@ EvalSummary EvaluateResult(const fs::path& dataset, const fs::path& result_dir, 
     const openvdb::FloatGrid::Ptr p_occluder = ReadFloatGrid(occluder_file, "p_occluder");
     const openvdb::FloatGrid::Ptr reliability = ReadFloatGrid(occluder_file, "reliability");
     summary.occluder = ScoreOccluder(*p_occluder, *reliability, *truth_mask, *revealed, h_o, scene.volume, options.occluder);
+    summary.occluder_concavity = ScoreOccluderConcavities(*p_occluder, *reliability, *truth_mask, h_o, *objects_union,
+                                                          scene.cameras, scene.volume, options.occluder,
+                                                          options.threaded);
     for (const std::string& w : summary.occluder->warnings) summary.warnings.push_back(w);
   }
   summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_time).count();
@@ -340,6 +343,31 @@ nlohmann::json OccluderSetJson(const OccluderSetScore& s) {
   return {{"predicted_voxels", s.predicted_voxels}, {"predicted_m3", s.predicted_m3},
           {"precision", OptionalJson(s.precision)},  {"recall", OptionalJson(s.recall)},
           {"recall_all", OptionalJson(s.recall_all)}};
+}
+
+nlohmann::json ConcavityCountsJson(const ConcavityCounts& c) {
+  return {{"concavity_voxels", c.concavity_voxels},
+          {"revealed_voxels", c.revealed_voxels},
+          {"scored_voxels", c.scored_voxels},
+          {"raw_occluder_fraction", OptionalJson(c.raw_occluder_fraction)},
+          {"reliable_occluder_fraction", OptionalJson(c.reliable_occluder_fraction)},
+          {"observed_free_fraction", OptionalJson(c.observed_free_fraction)}};
+}
+
+nlohmann::json ConcavityJson(const ConcavityScore& s) {
+  nlohmann::json j = ConcavityCountsJson(s.total);
+  j["truth_voxel_size_m"] = s.truth_voxel_size_m;
+  j["revealed_m3"] = s.revealed_m3;
+  nlohmann::json components = nlohmann::json::array();
+  for (const ConcavityComponent& c : s.components) {
+    nlohmann::json cj = ConcavityCountsJson(c.counts);
+    cj["min_world_m"] = {c.min_world_m.x(), c.min_world_m.y(), c.min_world_m.z()};
+    cj["max_world_m"] = {c.max_world_m.x(), c.max_world_m.y(), c.max_world_m.z()};
+    cj["occluder_voxels"] = c.occluder_voxels;
+    components.push_back(cj);
+  }
+  j["components"] = components;
+  return j;
 }
 
 std::string Fixed(const std::optional<double>& v, int digits) {
@@ -388,6 +416,7 @@ nlohmann::json ToJson(const EvalSummary& s) {
                      {"truth_voxels", o.truth_voxels},         {"revealed_voxels", o.revealed_voxels},
                      {"truth_m3", o.truth_m3},                 {"revealed_m3", o.revealed_m3},
                      {"raw", OccluderSetJson(o.raw)},          {"reliable", OccluderSetJson(o.reliable)}};
+    if (s.occluder_concavity) j["occluder"]["concavity"] = ConcavityJson(*s.occluder_concavity);
   } else {
     j["occluder"] = nullptr;
   }
@@ -429,6 +458,26 @@ std::string ToText(const EvalSummary& s) {
                                     std::pair<const char*, const OccluderSetScore*>{"reliable", &o.reliable}})
       out << "    " << name << "  precision " << Fixed(set->precision, 4) << "  recall " << Fixed(set->recall, 4)
           << "  recall_all " << Fixed(set->recall_all, 4) << "  (" << Fixed(set->predicted_m3, 4) << " m3)\n";
+    if (s.occluder_concavity) {
+      const ConcavityScore& c = *s.occluder_concavity;
+      auto counts = [&](const ConcavityCounts& n) {
+        std::ostringstream line;
+        line << "called occluder: raw " << Fixed(n.raw_occluder_fraction, 3) << ", reliable "
+             << Fixed(n.reliable_occluder_fraction, 3) << "; observed free " << Fixed(n.observed_free_fraction, 3)
+             << "  (" << n.scored_voxels << " voxels)";
+        return line.str();
+      };
+      out << "    concavities (revealed free space inside the true occluders' boxes, " << Fixed(c.revealed_m3, 4)
+          << " m3): " << counts(c.total) << "\n";
+      for (size_t k = 0; k < c.components.size(); ++k) {
+        const ConcavityComponent& comp = c.components[k];
+        if (comp.counts.scored_voxels == 0) continue;
+        out << "      occluder " << k + 1 << " [" << Fixed(comp.min_world_m.x(), 2) << ".." << Fixed(comp.max_world_m.x(), 2)
+            << ", " << Fixed(comp.min_world_m.y(), 2) << ".." << Fixed(comp.max_world_m.y(), 2) << ", "
+            << Fixed(comp.min_world_m.z(), 2) << ".." << Fixed(comp.max_world_m.z(), 2) << "] m: " << counts(comp.counts)
+            << "\n";
+      }
+    }
   } else {
     out << "  occluder            not scored\n";
   }

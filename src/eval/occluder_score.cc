@@ -86,6 +86,14 @@ std::int64_t CountVoxels(const openvdb::BoolGrid& mask) { return static_cast<std
 
 }  // namespace
 
+openvdb::BoolGrid::Ptr TruthWithinOneMapVoxel(const openvdb::BoolGrid& true_occluder, double truth_voxel_size_m,
+                                              double map_voxel_size_m) {
+  openvdb::BoolGrid::Ptr near = TruthOnMapLattice(true_occluder, truth_voxel_size_m, map_voxel_size_m);
+  openvdb::tools::dilateActiveValues(near->tree(), 1, openvdb::tools::NN_FACE_EDGE_VERTEX,
+                                     openvdb::tools::EXPAND_TILES);
+  return near;
+}
+
 OccluderScore ScoreOccluder(const openvdb::FloatGrid& p_occluder, const openvdb::FloatGrid& reliability,
                             const openvdb::BoolGrid& true_occluder, const openvdb::BoolGrid& revealed,
                             double truth_voxel_size_m, const VolumeSpec& volume,
@@ -128,9 +136,7 @@ OccluderScore ScoreOccluder(const openvdb::FloatGrid& p_occluder, const openvdb:
     });
   }
   // Truth within one map voxel: touch-set on the map lattice, dilated by its 26 neighbours.
-  openvdb::BoolGrid::Ptr truth_near = TruthOnMapLattice(true_occluder, truth_voxel_size_m, map_h);
-  openvdb::tools::dilateActiveValues(truth_near->tree(), 1, openvdb::tools::NN_FACE_EDGE_VERTEX,
-                                     openvdb::tools::EXPAND_TILES);
+  openvdb::BoolGrid::Ptr truth_near = TruthWithinOneMapVoxel(true_occluder, truth_voxel_size_m, map_h);
   score.raw = ScoreSet(*raw, raw_count, map_h, *truth_near, true_occluder, revealed, truth_voxel_size_m);
   score.reliable = ScoreSet(*reliable, reliable_count, map_h, *truth_near, true_occluder, revealed, truth_voxel_size_m);
   return score;

@@ -28,17 +28,31 @@ bool ContactSheetOptions::Check(std::string* error) const {
   return true;
 }
 
-cv::Mat RenderOverlay(const cv::Mat& image, const cv::Mat& silhouette, const ContactSheetOptions& options) {
+namespace {
+
+/// External contours of the >= 128 set of `mask`, found at full resolution and scaled by `scale`
+/// (thin silhouettes stay visible in the thumbnail).
+std::vector<std::vector<cv::Point>> ScaledContours(const cv::Mat& mask, double scale) {
+  const cv::Mat binary = mask >= 128;
+  std::vector<std::vector<cv::Point>> contours;
+  cv::findContours(binary, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_SIMPLE);
+  for (auto& contour : contours)
+    for (auto& p : contour) p = cv::Point(static_cast<int>(p.x * scale), static_cast<int>(p.y * scale));
+  return contours;
+}
+
+}  // namespace
+
+cv::Mat RenderOverlay(const cv::Mat& image, const cv::Mat& silhouette, const ContactSheetOptions& options,
+                      const cv::Mat& reference) {
   CV_Assert(!image.empty() && silhouette.type() == CV_8UC1 && silhouette.size() == image.size());
+  CV_Assert(reference.empty() || (reference.type() == CV_8UC1 && reference.size() == image.size()));
   cv::Mat bgr;
   if (image.channels() == 1) cv::cvtColor(image, bgr, cv::COLOR_GRAY2BGR);
   else bgr = image.clone();
   const double scale = static_cast<double>(options.thumbnail_width) / bgr.cols;
   const cv::Size thumb_size(options.thumbnail_width, std::max(1, static_cast<int>(std::lround(bgr.rows * scale))));
-  // Contours are found at full resolution, then scaled: thin silhouettes stay visible.
-  cv::Mat binary = silhouette >= 128;
-  std::vector<std::vector<cv::Point>> contours;
-  cv::findContours(binary, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_SIMPLE);
+  const cv::Mat binary = silhouette >= 128;
   cv::Mat thumb, mask_small;
   cv::resize(bgr, thumb, thumb_size, 0, 0, cv::INTER_AREA);
   cv::resize(binary, mask_small, thumb_size, 0, 0, cv::INTER_NEAREST);
@@ -46,9 +60,9 @@ cv::Mat RenderOverlay(const cv::Mat& image, const cv::Mat& silhouette, const Con
   cv::Mat blended;
   cv::addWeighted(thumb, 1.0 - options.tint_alpha, tinted, options.tint_alpha, 0.0, blended);
   blended.copyTo(thumb, mask_small);
-  for (auto& contour : contours)
-    for (auto& p : contour) p = cv::Point(static_cast<int>(p.x * scale), static_cast<int>(p.y * scale));
-  cv::drawContours(thumb, contours, -1, options.contour_bgr, 1, cv::LINE_AA);
+  if (!reference.empty())
+    cv::drawContours(thumb, ScaledContours(reference, scale), -1, options.reference_contour_bgr, 1, cv::LINE_AA);
+  cv::drawContours(thumb, ScaledContours(silhouette, scale), -1, options.contour_bgr, 1, cv::LINE_AA);
   return thumb;
 }
 
@@ -76,7 +90,7 @@ cv::Mat RenderContactSheet(const std::vector<ContactSheetCell>& cells, const Con
   std::vector<cv::Mat> thumbs;
   std::vector<std::string> captions;
   for (const auto& c : cells) {
-    thumbs.push_back(RenderOverlay(c.image_bgr, c.silhouette, options));
+    thumbs.push_back(RenderOverlay(c.image_bgr, c.silhouette, options, c.reference));
     captions.push_back(c.caption);
   }
   return TileCells(thumbs, captions, options);

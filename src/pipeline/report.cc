@@ -74,6 +74,7 @@ ReportResult WriteReport(const fs::path& report_dir, const std::vector<Camera>& 
       ContactSheetCell cell;
       cell.image_bgr = f.images[v];
       cell.silhouette = reprojected[v];
+      cell.reference = f.reference[v];
       cell.caption = "frame " + std::to_string(f.frame) + "  " + cameras[v].name + "  IoU " + Fixed(iou, 3);
       cells.push_back(std::move(cell));
     }
@@ -139,7 +140,8 @@ ReportResult WriteReport(const fs::path& report_dir, const std::vector<Camera>& 
        << "table{border-collapse:collapse}td,th{border:1px solid #555;padding:2px 6px;text-align:right}"
        << "img{max-width:100%}</style></head><body>\n<h1>" << HtmlEscape(input.title) << "</h1>\n"
        << "<p>Reconstruction (p &ge; " << Fixed(options.threshold, 2)
-       << ") reprojected on the camera images: tinted fill and contour. IoU against "
+       << ") reprojected on the camera images: magenta fill, yellow contour. The green contour is the "
+       << "reference the IoU is measured against: "
        << (input.reference == "masks" ? "the given masks" : "the per-pixel foreground decision (evidence &gt; 0)")
        << ".</p>\n<img src=\"contact_sheet.png\" alt=\"contact sheet\">\n<h2>Reprojection IoU per view</h2>\n"
        << "<table><tr><th>frame</th>";

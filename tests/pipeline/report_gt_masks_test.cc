@@ -19,16 +19,16 @@
 #include "obscura/core/error.h"
 #include "obscura/core/scene.h"
 #include "obscura/pipeline/gt_masks.h"
-#include "report_temp_dir.h"
+#include "common/temp_dir.h"
 
 namespace obscura {
 namespace {
 namespace fs = std::filesystem;
 
-/// The test's temporary folder (report_temp_dir.h).
-class TempDir : public testing::ReportTempDir {
+/// The test's temporary folder (tests/common/temp_dir.h).
+class TempDir : public testing::TempDir {
  public:
-  TempDir() : ReportTempDir("obscura_gt_masks_") {}
+  TempDir() : testing::TempDir("obscura_gt_masks_") {}
 };
 
 int RunObscura(const std::string& args) {

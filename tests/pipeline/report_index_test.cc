@@ -13,16 +13,16 @@
 #include <sstream>
 
 #include "obscura/pipeline/report.h"
-#include "report_temp_dir.h"
+#include "common/temp_dir.h"
 
 namespace obscura {
 namespace {
 namespace fs = std::filesystem;
 
-/// The test's temporary folder (report_temp_dir.h).
-class TempDir : public testing::ReportTempDir {
+/// The test's temporary folder (tests/common/temp_dir.h).
+class TempDir : public testing::TempDir {
  public:
-  TempDir() : ReportTempDir("obscura_report_index_") {}
+  TempDir() : testing::TempDir("obscura_report_index_") {}
 };
 
 Camera FrontCamera() {

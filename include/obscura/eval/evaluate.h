@@ -24,6 +24,8 @@
 /// - id_switches: changes of identity of the per-frame matchings (CountIdSwitches).
 /// - occluder.raw / occluder.reliable: precision and recall (occluder_score.h) against the
 ///   revealed true occluder (revealed_occluder.h).
+/// - occluder.concavity: how much of the revealed free space inside the true occluders' bounding
+///   boxes (an arch's passage, under a bench) the map calls occluder (occluder_concavity.h).
 #pragma once
 
 #include <filesystem>
@@ -34,6 +36,7 @@
 #include <vector>
 
 #include "obscura/core/scene.h"
+#include "obscura/eval/occluder_concavity.h"
 #include "obscura/eval/occluder_score.h"
 
 namespace obscura::eval {
@@ -94,6 +97,7 @@ struct EvalSummary {
   std::vector<int> unmatched_predicted_labels;
   std::int64_t predicted_voxels_outside_volume = 0;  // not scored
   std::optional<OccluderScore> occluder;
+  std::optional<ConcavityScore> occluder_concavity;  // free space inside the true occluders' boxes
   std::vector<FrameScore> per_frame;
   std::vector<std::string> warnings;
   double seconds = 0;

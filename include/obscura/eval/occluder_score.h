@@ -54,6 +54,12 @@ struct OccluderScore {
   std::vector<std::string> warnings;
 };
 
+/// Map-lattice mask (voxel `map_voxel_size_m`) of the map voxels within one map voxel of the truth:
+/// those that touch a true voxel (centre inside one, or containing one's centre) and their 26
+/// neighbours. A predicted voxel in it counts as correct for precision.
+openvdb::BoolGrid::Ptr TruthWithinOneMapVoxel(const openvdb::BoolGrid& true_occluder, double truth_voxel_size_m,
+                                              double map_voxel_size_m);
+
 /// `true_occluder` and `revealed` are masks on the gt occluder lattice (voxel size
 /// `truth_voxel_size_m`), already restricted to the volume; `p_occluder` and `reliability` are the
 /// grids of occluder/occluder.vdb (same lattice as each other).

@@ -23,8 +23,10 @@ struct ContactSheetOptions {
   /// Fill colour (BGR) and opacity of the reprojected silhouette.
   cv::Scalar tint_bgr = cv::Scalar(255, 0, 255);
   double tint_alpha = 0.4;
-  /// Contour colour (BGR).
+  /// Contour colour (BGR) of the reprojected silhouette.
   cv::Scalar contour_bgr = cv::Scalar(0, 255, 255);
+  /// Contour colour (BGR) of the reference silhouette the IoU is measured against (green).
+  cv::Scalar reference_contour_bgr = cv::Scalar(0, 220, 0);
   bool Check(std::string* error) const;
 };
 
@@ -32,6 +34,8 @@ struct ContactSheetCell {
   cv::Mat image_bgr;      // the camera image, 8UC3 (or 8UC1, shown as grey)
   cv::Mat silhouette;     // 8UC1 of the image size, >= 128 = reprojected reconstruction
   std::string caption;    // e.g. "frame 12  cam03  IoU 0.93"
+  cv::Mat reference;      // optional 8UC1 of the image size, >= 128 = the reference silhouette
+                          // (masks or the per-pixel decision): drawn as a second contour
 };
 
 /// Composes the sheet (8UC3). Cells of different sizes are allowed.
@@ -42,7 +46,9 @@ cv::Mat RenderContactSheet(const std::vector<ContactSheetCell>& cells, const Con
 cv::Mat TileCells(const std::vector<cv::Mat>& thumbnails, const std::vector<std::string>& captions,
                   const ContactSheetOptions& options);
 
-/// One cell's image: the thumbnail with the tinted silhouette and its contour.
-cv::Mat RenderOverlay(const cv::Mat& image_bgr, const cv::Mat& silhouette, const ContactSheetOptions& options);
+/// One cell's image: the thumbnail with the tinted silhouette and its contour; where `reference` is
+/// not empty, its contour too (options.reference_contour_bgr), so a low IoU shows where it comes from.
+cv::Mat RenderOverlay(const cv::Mat& image_bgr, const cv::Mat& silhouette, const ContactSheetOptions& options,
+                      const cv::Mat& reference = cv::Mat());
 
 }  // namespace obscura
