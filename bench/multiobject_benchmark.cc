@@ -7,8 +7,13 @@
 /// projections, colour likelihoods, coarse inference, dominant buffers, refined inference,
 /// discovery and localization. Counters give the per-stage seconds of the last frame and the
 /// active voxel count. Run: build-*/bench/bench_multiobject --benchmark_min_time=3
+/// MO_DECIDED_EMPTY_P=1 (environment) runs the full evaluation (MultiObjectOptions::decided_empty_p)
+/// for a same-run comparison; labelled_voxels counts the refined argmax != ∅.
 #include <benchmark/benchmark.h>
 #include <openvdb/openvdb.h>
+
+#include <algorithm>
+#include <cstdlib>
 
 #include "obscura/multiobject/analytic_scene.h"
 #include "obscura/multiobject/multi_object_tracker.h"
@@ -42,6 +47,7 @@ void BM_AlgorithmOnePerFrame_Cluster(benchmark::State& state) {
   volume.max_m = Eigen::Vector3d(2.0, 2.0, 2.0);
   volume.voxel_size_m = 0.02;
   MultiObjectOptions options;
+  if (const char* e = std::getenv("MO_DECIDED_EMPTY_P")) options.decided_empty_p = std::atof(e);
   MultiObjectTracker tracker(cameras, volume, options);
   for (const AnalyticPerson& p : persons) {
     std::vector<ColorGmm> models;
@@ -57,7 +63,16 @@ void BM_AlgorithmOnePerFrame_Cluster(benchmark::State& state) {
     r = tracker.ProcessFrame(in);
     benchmark::DoNotOptimize(r.refined.p.data());
   }
-  state.counters["active_voxels"] = static_cast<double>(r.active.size());
+  long labelled = 0, confident_empty = 0;
+  for (size_t v = 0; v < r.refined.voxels(); ++v) {
+    const float* p = r.refined.Row(v);
+    labelled += std::max_element(p, p + r.refined.num_labels) != p;
+    confident_empty += p[0] >= 0.99f;
+  }
+  state.counters["labelled_voxels"] = static_cast<double>(labelled);
+  state.counters["confident_empty_voxels"] = static_cast<double>(confident_empty);
+  state.counters["active_voxels"] = static_cast<double>(r.active.size() + r.decided_empty_voxels);
+  state.counters["decided_empty_voxels"] = static_cast<double>(r.decided_empty_voxels);
   state.counters["hull_s"] = r.timing.hull_s;
   state.counters["likelihoods_s"] = r.timing.likelihoods_s;
   state.counters["coarse_s"] = r.timing.coarse_s;

@@ -170,6 +170,8 @@ void RunPlaza(benchmark::State& state) {
   state.counters["s_tree"] = tree / n;
   state.counters["rss_mb_at_100"] = rss_100;
   state.counters["rss_mb_at_end"] = ResidentMb();
+  // Integrator scratch (sparse P_G, chunked evidence, depth buffers, 1 byte per lattice voxel).
+  state.counters["scratch_mb"] = static_cast<double>(integrator.ScratchBytes()) / (1024.0 * 1024.0);
   state.counters["map_mb"] = static_cast<double>(map.Info().memory_bytes) / (1024.0 * 1024.0);
 }
 

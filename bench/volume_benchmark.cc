@@ -14,9 +14,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
+#include <filesystem>
 
 #include "bench_scene.h"
+#include "obscura/core/frame_source.h"
+#include "obscura/core/scene.h"
 #include "obscura/volume/probabilistic_hull.h"
+#include "pipeline/view_evidence.h"
 
 namespace {
 
@@ -94,6 +99,41 @@ const bench::BenchScene& Courtyard() {
   return s;
 }
 
+// Real evidence: OBSCURA_BENCH_SCENE (a dataset's scene.yaml), OBSCURA_BENCH_FRAME (default: the
+// middle of its frame range) and OBSCURA_BENCH_MODELS (background/colour model cache, default a
+// temporary folder: the first run learns them), background subtraction with robust fusion (the
+// reconstruct default). Empty (skipped) without OBSCURA_BENCH_SCENE.
+struct RealEvidence {
+  bench::BenchScene scene;
+  double logit_offset = 0;
+  bool ok = false;
+};
+const RealEvidence& Real() {
+  static const RealEvidence r = [] {
+    RealEvidence out;
+    const char* scene_file = std::getenv("OBSCURA_BENCH_SCENE");
+    if (scene_file == nullptr) return out;
+    const Scene scene = LoadScene(scene_file);
+    const char* frame_env = std::getenv("OBSCURA_BENCH_FRAME");
+    const int frame = frame_env ? std::atoi(frame_env) : (scene.frame_range.first + scene.frame_range.last) / 2;
+    const char* models_env = std::getenv("OBSCURA_BENCH_MODELS");
+    const std::filesystem::path models =
+        models_env ? std::filesystem::path(models_env) : std::filesystem::temp_directory_path() / "obscura-bench-models";
+    ForegroundEvidenceOptions evidence;
+    evidence.sensor.fusion = ViewFusion::kRobust;
+    pipeline_internal::ViewEvidence views(scene, false, models, evidence, AppearanceStoreOptions{});
+    const FrameSource frames(scene, scene.frames, "frames", FrameSource::Kind::kColor);
+    out.scene.cameras = scene.cameras;
+    out.scene.volume = scene.volume;
+    for (size_t c = 0; c < scene.cameras.size(); ++c)
+      out.scene.evidence.push_back(views.Compute(static_cast<int>(c), frames.Read(static_cast<int>(c), frame)));
+    out.logit_offset = evidence.sensor.PriorLogitOffset();
+    out.ok = true;
+    return out;
+  }();
+  return r;
+}
+
 void RunHull(benchmark::State& state, const bench::BenchScene& scene, bool dense, double logit_offset = 0.0) {
   HullOptions options;
   options.dense = dense;
@@ -114,6 +154,27 @@ void RunHull(benchmark::State& state, const bench::BenchScene& scene, bool dense
     double iou, max_dp;
     Agreement(*sparse.p_object, *last, scene.volume, &iou, &max_dp);
     state.counters["sparse_iou"] = iou;
+    // Leaves of the sparse grid by the range of the exact (dense) posteriors over their voxels.
+    long r05 = 0, r10 = 0, r20 = 0, full = 0;
+    auto dense_acc = last->getConstAccessor();
+    for (auto leaf = sparse.p_object->tree().cbeginLeaf(); leaf; ++leaf) {
+      float mn = 1, mx = 0;
+      const openvdb::CoordBBox bb = leaf->getNodeBoundingBox();
+      for (auto it = bb.begin(); it; ++it) {
+        if (!dense_acc.isValueOn(*it)) continue;
+        const float p = dense_acc.getValue(*it);
+        mn = std::min(mn, p);
+        mx = std::max(mx, p);
+      }
+      r05 += mx - mn <= 0.05f;
+      r10 += mx - mn <= 0.1f;
+      r20 += mx - mn <= 0.2f;
+      full += leaf->isValueMaskOn();
+    }
+    state.counters["leaves_range_le_0.05"] = r05;
+    state.counters["leaves_range_le_0.10"] = r10;
+    state.counters["leaves_range_le_0.20"] = r20;
+    state.counters["leaves_full"] = full;
     state.counters["sparse_max_dp"] = max_dp;
   }
   state.counters["grid_MB"] = stats.memory_bytes / 1048576.0;
@@ -136,12 +197,25 @@ double RobustOffset() {
 }
 void BM_HullPlazaRobustSparse(benchmark::State& state) { RunHull(state, RobustPlaza(), false, RobustOffset()); }
 void BM_HullPlazaRobustDense(benchmark::State& state) { RunHull(state, RobustPlaza(), true, RobustOffset()); }
+void RunReal(benchmark::State& state, bool dense) {
+  if (!Real().ok) {
+    state.SkipWithError("set OBSCURA_BENCH_SCENE=<scene.yaml> (and OBSCURA_BENCH_MODELS, OBSCURA_BENCH_FRAME)");
+    for (auto _ : state) {
+    }
+    return;
+  }
+  RunHull(state, Real().scene, dense, Real().logit_offset);
+}
+void BM_HullRealSparse(benchmark::State& state) { RunReal(state, false); }
+void BM_HullRealDense(benchmark::State& state) { RunReal(state, true); }
 
 BENCHMARK(BM_HullPlazaSparse)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
 BENCHMARK(BM_HullPlazaDense)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
 BENCHMARK(BM_HullPlazaRobustSparse)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
 BENCHMARK(BM_HullPlazaRobustDense)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
 BENCHMARK(BM_HullPlazaNoisySparse)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
+BENCHMARK(BM_HullRealSparse)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
+BENCHMARK(BM_HullRealDense)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(2);
 BENCHMARK(BM_HullCourtyardSparse)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
 
 }  // namespace

@@ -42,3 +42,17 @@ appearance:
       prior: 0.05                   # p_s: prior of a background pixel being shadowed
       extra_sigma: 4.0              # levels: extra per-channel σ in shadow (ambient colour)
     uniform_weight: 0.5             # w_U of the foreground mixture when object GMMs exist
+    estimate_view_miss: false       # --fusion adaptive (auto with background subtraction): ε per view and image region from the data
+    view_miss_sample_frames: 12     # frames of the scene's frame_range (evenly spaced) the estimate uses
+    view_miss:                      # ViewMissEstimationOptions (appearance/view_miss_estimation.h, docs/appearance.md)
+      sample_spacing_m: 0.04        # sample-voxel lattice (about a limb's width)
+      initial_p_view_miss: 0.4      # EM start
+      min_p_view_miss: 0.02         # clamp of every estimate
+      max_p_view_miss: 0.8
+      max_iterations: 50
+      tolerance: 0.0001             # EM stops when no ε moves more
+      min_support_voxels: 50.0      # a view seeing fewer (p-weighted) sample voxels keeps the initial ε
+      cell_size_px: 16              # ε per image cell of this size
+      cell_prior_voxels: 20.0       # Beta prior of a cell towards its view's ε, in sample voxels
+      scale_steps: 4                # ε scaled by λ = k/4 · max_scale, the λ with the best reprojection IoU kept
+      max_scale: 1.0

@@ -2,6 +2,7 @@
 # See docs/multiobject.md for the meaning of each value and why it has this default.
 multiobject:
   p_active: 0.55          # voxels where the single-label hull p >= this are evaluated (majority of views)
+  decided_empty_p: 0.99   # voxels with p(∅) >= this after coarse / a refinement pass are final ∅ and dropped; 1 = off
   p_min_stored: 0.01      # output grids: smaller posteriors are background (0)
   discover: true          # create labels from U (Sect. 4.3)
   sensor:
@@ -27,6 +28,7 @@ multiobject:
     window_m: 0.5         # sliding window side
     p_label: 0.5
     min_volume_m3: 0.01   # a label is present ("tracked") from this volume
+    column_sum: true      # ground map = column sums of p_k (expected volume); false = the paper's column maxima
   discovery:
     min_volume_m3: 0.05
     track_min_volume_m3: 0.005

@@ -13,6 +13,9 @@ occluder:
   integrator:                       # OccluderIntegratorOptions
     p_dynamic_min: 0.01             # dynamic cells below are empty (the hull's p_min_stored)
     min_views: 3                    # voxels seen by fewer cameras are not inferable (no evidence)
+    corroborate: true               # view i uses min(P_G, q_-i): the other views' robust consistent posterior (docs/occluder.md, "Corroboration")
+    p_view_miss: 0.2                # ε of the corroboration: one of the other views misses a dynamic cell
+    chunk_voxels: 1048576           # evidence computed and added per chunk of lattice rows (scratch bound; result independent)
     threaded: true                  # TBB; results are identical serial or threaded
   thresholds:                       # OccluderThresholds: the conservative occluder
     p_threshold: 0.5                # p(O) > this

@@ -10,6 +10,7 @@ volume:
     p_uncertain_low: 0.05         # refinement band: cells entirely below become tiles ...
     p_uncertain_high: 0.95        # ... or entirely above; inside the band only narrow cells do
     max_tile_error_p: 0.025       # max |p_tile - p_voxel| of a tile made inside the band
+    collapse_leaves: true         # a leaf whose exact values (stored or not) lie within max(max_tile_error_p, p_min_stored) of their midpoint becomes a tile
     dense: false                  # evaluate and store every finest voxel (test oracle / baseline)
     threaded: true                # TBB; the result is identical with false
   mesh:                           # MeshExportOptions (mesh_export.h)

@@ -2,7 +2,11 @@
 /// @file cmd_occluder.cc
 /// @brief `obscura occluder info | export | merge`: inspect, convert and combine occluder maps
 ///        (occluder/occluder.ot, docs/occluder.md).
+#include <Eigen/Core>
+#include <algorithm>
+#include <cmath>
 #include <iostream>
+#include <nlohmann/json.hpp>
 #include <memory>
 #include <string>
 #include <vector>
@@ -37,12 +41,59 @@ void SetupOccluder(CLI::App& root) {
   auto info_t = std::make_shared<ThresholdArgs>();
   info->add_option("map", *info_path, "occluder.ot")->required();
   info->add_flag("--json", *info_json, "Print JSON instead of text");
+  auto info_box = std::make_shared<std::vector<double>>();
+  info->add_option("--box", *info_box,
+                   "Also count the voxels whose centres lie in this world box (metres): "
+                   "XMIN YMIN ZMIN XMAX YMAX ZMAX (e.g. an arch's passage)")
+      ->expected(6);
   AddThresholds(info, info_t.get());
-  info->callback([info_path, info_json, info_t] {
+  info->callback([info_path, info_json, info_t, info_box] {
     const obscura::OccluderMap map = obscura::OccluderMap::Load(*info_path);
     const obscura::OccluderMapInfo i = map.Info(info_t->Get());
-    if (*info_json) std::cout << obscura::ToJson(i).dump(2) << "\n";
-    else std::cout << obscura::ToText(i);
+    nlohmann::json box;
+    if (!info_box->empty()) {
+      const std::vector<double>& b = *info_box;
+      const double res = map.resolution_m();
+      long lattice = 1;
+      for (int a = 0; a < 3; ++a) {  // lattice centres (i * res) inside [min, max], same test as below
+        long count = 0;
+        for (long i = static_cast<long>(std::floor(b[a] / res)) - 1;
+             i <= static_cast<long>(std::ceil(b[3 + a] / res)) + 1; ++i)
+          count += static_cast<double>(i) * res >= b[a] && static_cast<double>(i) * res <= b[3 + a];
+        lattice *= count;
+      }
+      long with = 0, occupied = 0, reliable = 0, free = 0;
+      double sum_p = 0;
+      const obscura::OccluderThresholds t = info_t->Get();
+      map.ForEachVoxel([&](const Eigen::Vector3i& ijk, const obscura::OccluderVoxelState& s) {
+        for (int a = 0; a < 3; ++a) {
+          const double x = static_cast<double>(ijk[a]) * res;
+          if (x < b[a] || x > b[3 + a]) return;
+        }
+        ++with;
+        sum_p += s.p_occluder;
+        if (s.p_occluder > t.p_threshold) {
+          ++occupied;
+          if (s.reliability > t.reliability_min) ++reliable;
+        }
+        if (s.p_occluder < 0.5 * map.options().model.p_occluder_prior) ++free;
+      });
+      box = {{"min", {b[0], b[1], b[2]}}, {"max", {b[3], b[4], b[5]}}, {"lattice_voxels", lattice},
+             {"voxels_with_evidence", with}, {"occupied", occupied}, {"reliable", reliable},
+             {"free", free}, {"mean_p_with_evidence", with ? sum_p / with : 0.0}};
+    }
+    if (*info_json) {
+      nlohmann::json j = obscura::ToJson(i);
+      if (!box.is_null()) j["box"] = box;
+      std::cout << j.dump(2) << "\n";
+    } else {
+      std::cout << obscura::ToText(i);
+      if (!box.is_null())
+        std::cout << "box voxels:          " << box["lattice_voxels"] << " lattice, "
+                  << box["voxels_with_evidence"] << " with evidence, " << box["occupied"]
+                  << " occupied, " << box["reliable"] << " reliable, " << box["free"]
+                  << " free (mean p " << box["mean_p_with_evidence"] << ")\n";
+    }
   });
 
   auto* exp = cmd->add_subcommand("export", "Convert an occluder.ot to .bt (octovis) or .vdb");

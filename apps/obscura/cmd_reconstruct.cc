@@ -74,9 +74,10 @@ void SetupReconstruct(CLI::App& root) {
   cmd->add_flag("--no-masks", a->no_masks, "Ignore the scene's masks: background subtraction");
   cmd->add_flag("--no-report", a->no_report, "Do not write report/ (contact sheet, index.html)");
   cmd->add_option("--fusion", a->fusion,
-                  "View fusion rule: auto, independent (eq. 24 as printed), consistent or robust "
-                  "(auto: consistent with masks, robust with background subtraction, independent "
-                  "with --multi-object; docs/reconstruct.md)")
+                  "View fusion rule: auto, independent (eq. 24 as printed), consistent, robust "
+                  "(fixed p_view_miss) or adaptive (robust with the miss probability estimated per "
+                  "view and image region from the sequence) (auto: consistent with masks, adaptive "
+                  "with background subtraction, independent with --multi-object; docs/reconstruct.md)")
       ->capture_default_str();
   cmd->add_option("--p-detect", a->p_detect, "Silhouette sensor P_d, in (0.5, 1)")->capture_default_str();
   cmd->add_option("--prior", a->prior, "Voxel prior p(G = 1), in (0, 1)")->capture_default_str();
@@ -114,16 +115,19 @@ void SetupReconstruct(CLI::App& root) {
     o.evidence.sensor.p_detect = a->p_detect;
     // auto: the rule that measured best for the evidence source (docs/reconstruct.md, "Fusion
     // rule"): given masks are trusted (consistent = their visual hull); background subtraction
-    // misses people in some views (robust); the multi-object stage's active-set threshold is
-    // calibrated for the symmetric per-view sensor (independent).
+    // misses people in some views, how often depends on the view and the image region
+    // (adaptive: robust fusion with ε estimated from the data); the multi-object stage's
+    // active-set threshold is calibrated for the symmetric per-view sensor (independent).
     const bool masks_used = !a->no_masks && scene.masks.has_value();
-    const std::string fusion = a->fusion != "auto" ? a->fusion
-                               : a->multi_object   ? "independent"
-                               : masks_used        ? "consistent"
-                                                   : "robust";
+    std::string fusion = a->fusion != "auto" ? a->fusion
+                         : a->multi_object   ? "independent"
+                         : masks_used        ? "consistent"
+                                             : "adaptive";
+    o.evidence.estimate_view_miss = fusion == "adaptive";
+    if (fusion == "adaptive") fusion = "robust";
     if (!obscura::ParseViewFusion(fusion, &o.evidence.sensor.fusion))
       throw obscura::UsageError("--fusion '" + a->fusion +
-                                "': expected 'auto', 'independent', 'consistent' or 'robust'");
+                                "': expected 'auto', 'independent', 'consistent', 'robust' or 'adaptive'");
     o.evidence.sensor.p_object_prior = a->prior;
     o.hull.p_object_prior = a->prior;
     o.hull.coarsest_voxel_size_m = a->coarsest;

@@ -1,6 +1,7 @@
 obscura_add_library(appearance
   SOURCES
     silhouette_sensor.cc
+    view_miss_estimation.cc
     background_model.cc
     color_compensation.cc
     shadow_model.cc

@@ -16,6 +16,14 @@ bool ForegroundEvidenceOptions::Check(std::string* error) const {
     *error = "foreground.uniform_weight must be in (0, 1], got " + std::to_string(uniform_weight);
     return false;
   }
+  if (view_miss_sample_frames < 1) {
+    *error = "foreground.view_miss_sample_frames must be >= 1, got " + std::to_string(view_miss_sample_frames);
+    return false;
+  }
+  if (!view_miss.Check(error)) {
+    *error = "foreground.view_miss: " + *error;
+    return false;
+  }
   return true;
 }
 

@@ -51,7 +51,12 @@ cv::Mat BackgroundLogLikelihood(const cv::Mat& bgr, const BackgroundModel& backg
       float* g = log_gauss.ptr<float>(y);
       const float* sh = log_shadow.ptr<float>(y);
       for (int x = 0; x < bgr.cols; ++x) {
-        const float a = log_keep + g[x], b = log_ps + sh[x];  // b may be -inf (skipped)
+        const float a = log_keep + g[x];
+        if (sh[x] == -INFINITY) {  // skipped: log1p(exp(-inf)) = 0, the same value without exp/log
+          g[x] = a;
+          continue;
+        }
+        const float b = log_ps + sh[x];
         g[x] = a >= b ? a + std::log1p(std::exp(b - a)) : b + std::log1p(std::exp(a - b));
       }
     }

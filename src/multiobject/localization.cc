@@ -34,8 +34,9 @@ bool IsLabel(const float* row, int L, int k, double p_label) {
 }
 }  // namespace
 
-GroundPlaneMap ComputeGroundPlaneMap(const ActiveVoxels& active, const LabelDistributions& p,
-                                     int label_index) {
+namespace {
+GroundPlaneMap GroundMap(const ActiveVoxels& active, const LabelDistributions& p, int label_index,
+                         bool column_sum) {
   GroundPlaneMap map;
   map.voxel_size_m = active.voxel_size_m;
   if (active.size() == 0) return map;
@@ -51,9 +52,21 @@ GroundPlaneMap ComputeGroundPlaneMap(const ActiveVoxels& active, const LabelDist
   map.value.assign(static_cast<size_t>(map.width) * map.height, 0.f);
   for (size_t v = 0; v < active.size(); ++v) {
     float& m = map.value[(active.ijk[v].y() - lo.y()) * map.width + (active.ijk[v].x() - lo.x())];
-    m = std::max(m, p.Row(v)[label_index]);  // max over the vertical column
+    const float pk = p.Row(v)[label_index];
+    m = column_sum ? m + pk : std::max(m, pk);  // sum or max over the vertical column
   }
   return map;
+}
+}  // namespace
+
+GroundPlaneMap ComputeGroundPlaneMap(const ActiveVoxels& active, const LabelDistributions& p,
+                                     int label_index) {
+  return GroundMap(active, p, label_index, false);
+}
+
+GroundPlaneMap ComputeGroundPlaneVolumeMap(const ActiveVoxels& active, const LabelDistributions& p,
+                                           int label_index) {
+  return GroundMap(active, p, label_index, true);
 }
 
 double LabelVolumeM3(const ActiveVoxels& active, const LabelDistributions& p, int label_index,
@@ -68,7 +81,7 @@ Localization LocalizeLabel(const ActiveVoxels& active, const LabelDistributions&
   Localization out;
   out.volume_m3 = LabelVolumeM3(active, p, label_index, options.p_label);
   out.present = out.volume_m3 >= options.min_volume_m3 && out.volume_m3 > 0;
-  const GroundPlaneMap map = ComputeGroundPlaneMap(active, p, label_index);
+  const GroundPlaneMap map = GroundMap(active, p, label_index, options.column_sum);
   if (map.width == 0) return out;
   const int W = map.width, H = map.height;
   // Integral image of the column maxima.

@@ -26,6 +26,10 @@ bool MultiObjectOptions::Check(std::string* error) const {
     if (error) *error = "p_active must be in (0, 1)";
     return false;
   }
+  if (!(decided_empty_p > 0 && decided_empty_p <= 1)) {
+    if (error) *error = "decided_empty_p must be in (0, 1]";
+    return false;
+  }
   if (!(p_min_stored >= 0 && p_min_stored < 1)) {
     if (error) *error = "p_min_stored must be in [0, 1)";
     return false;
@@ -104,7 +108,7 @@ MultiObjectFrameResult MultiObjectTracker::ProcessFrame(const MultiObjectFrameIn
   }
   r.timing.hull_s = Since(t0);
   t0 = Clock::now();
-  const VoxelProjections proj = ProjectVoxels(cameras_, r.active);
+  VoxelProjections proj = ProjectVoxels(cameras_, r.active);
   r.timing.hull_s += Since(t0);
 
   // Object colour log-likelihood maps, inside each view's region of interest only.
@@ -144,8 +148,26 @@ MultiObjectFrameResult MultiObjectTracker::ProcessFrame(const MultiObjectFrameIn
         relocalized = true;
       }
     }
-    const LabelDistributions refined_priors =
+    LabelDistributions refined_priors =
         relocalized ? ComputeLabelPriors(r.active, states, options_.prior) : priors;
+    // Voxels decided empty leave the active set (MultiObjectOptions::decided_empty_p): after the
+    // coarse inference and after every refinement pass but the last.
+    auto drop_decided = [&](const LabelDistributions& decided_by) {
+      if (options_.decided_empty_p >= 1) return;
+      std::vector<uint32_t> keep;
+      keep.reserve(r.active.size());
+      for (size_t v = 0; v < r.active.size(); ++v)
+        if (decided_by.Row(v)[0] < options_.decided_empty_p) keep.push_back(static_cast<uint32_t>(v));
+      if (keep.size() == r.active.size()) return;
+      r.decided_empty_voxels += r.active.size() - keep.size();
+      r.active = SelectVoxels(r.active, keep);
+      proj = SelectProjections(proj, keep);
+      r.coarse = SelectRows(r.coarse, keep);
+      if (r.refined.num_labels == r.coarse.num_labels) r.refined = SelectRows(r.refined, keep);
+      refined_priors = SelectRows(refined_priors, keep);
+    };
+    r.refined = LabelDistributions{};
+    drop_decided(r.coarse);
     r.timing.coarse_s += Since(t);
     t = Clock::now();
     const RefinedInferenceOptions& refined = options_.refined;
@@ -156,6 +178,11 @@ MultiObjectFrameResult MultiObjectTracker::ProcessFrame(const MultiObjectFrameIn
       buffer_s += Since(tb);
       r.refined = ComputeRefinedPosteriors(proj, terms, buffers, refined_priors, refined, r.active.voxel_size_m);
       r.refined_evaluations += r.active.size();
+      if (pass + 1 < refined.passes) {
+        const auto td = Clock::now();
+        drop_decided(r.refined);
+        buffer_s += Since(td);
+      }
     }
     r.timing.buffers_s += buffer_s;
     r.timing.refined_s += Since(t) - buffer_s;

@@ -87,6 +87,45 @@ VoxelProjections ProjectVoxels(const std::vector<Camera>& cameras, const ActiveV
   return out;
 }
 
+ActiveVoxels SelectVoxels(const ActiveVoxels& active, const std::vector<uint32_t>& keep) {
+  ActiveVoxels out;
+  out.voxel_size_m = active.voxel_size_m;
+  out.ijk.reserve(keep.size());
+  for (uint32_t v : keep) out.ijk.push_back(active.ijk[v]);
+  return out;
+}
+
+VoxelProjections SelectProjections(const VoxelProjections& projections, const std::vector<uint32_t>& keep) {
+  VoxelProjections out;
+  const size_t n = static_cast<size_t>(projections.num_views);
+  out.num_views = projections.num_views;
+  out.roi = projections.roi;
+  out.uv.resize(keep.size() * n);
+  out.depth_m.resize(keep.size() * n);
+  out.pixel.resize(keep.size() * n);
+  if (!projections.roi_index.empty()) out.roi_index.resize(keep.size() * n);
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, keep.size(), 8192), [&](const tbb::blocked_range<size_t>& r) {
+    for (size_t j = r.begin(); j != r.end(); ++j) {
+      const size_t from = static_cast<size_t>(keep[j]) * n, to = j * n;
+      std::copy_n(projections.uv.begin() + from, n, out.uv.begin() + to);
+      std::copy_n(projections.depth_m.begin() + from, n, out.depth_m.begin() + to);
+      std::copy_n(projections.pixel.begin() + from, n, out.pixel.begin() + to);
+      if (!out.roi_index.empty()) std::copy_n(projections.roi_index.begin() + from, n, out.roi_index.begin() + to);
+    }
+  });
+  return out;
+}
+
+LabelDistributions SelectRows(const LabelDistributions& distributions, const std::vector<uint32_t>& keep) {
+  LabelDistributions out;
+  const size_t L = static_cast<size_t>(distributions.num_labels);
+  out.num_labels = distributions.num_labels;
+  out.p.resize(keep.size() * L);
+  for (size_t j = 0; j < keep.size(); ++j)
+    std::copy_n(distributions.p.begin() + keep[j] * L, L, out.p.begin() + j * L);
+  return out;
+}
+
 ActiveVoxels ActiveVoxelsInBox(const Eigen::Vector3i& index_min, const Eigen::Vector3i& index_max,
                                double voxel_size_m) {
   ActiveVoxels a;

@@ -45,6 +45,19 @@ OccluderVoxelState StateOf(const OccluderVoxelData& d, double prior_logit) {
   return s;
 }
 
+/// The classes of one voxel for the volume counts (shared by CountVolumes and the tracker).
+void AddClass(const OccluderVoxelData& d, double prior_logit, double p_free,
+              const OccluderThresholds& t, long sign, OccluderVolumeCounts* c) {
+  if (d.frames_with_evidence == 0) return;
+  const OccluderVoxelState s = StateOf(d, prior_logit);
+  c->voxels += sign;
+  if (s.p_occluder > t.p_threshold) {
+    c->occupied += sign;
+    if (s.reliability > t.reliability_min) c->reliable += sign;
+  }
+  if (s.p_occluder < p_free) c->free += sign;
+}
+
 bool SameModel(const OccluderMapOptions& a, const OccluderMapOptions& b) {
   return a.resolution_m == b.resolution_m && a.model.p_occluder_prior == b.model.p_occluder_prior &&
          a.model.p_detect == b.model.p_detect && a.model.p_false_alarm == b.model.p_false_alarm &&
@@ -140,11 +153,35 @@ int64_t OccluderMap::QuantizeLogOdds(double log_odds) {
 void OccluderMap::AddEvidence(const Eigen::Vector3i& ijk, int64_t evidence_q, int views_seen,
                               const uint8_t* view_reliability_q) {
   OccluderVoxelData& d = tree_->TouchLeaf(KeyOf(ijk))->data();
+  const double prior_logit = tracked_thresholds_ ? Logit(options_.model.p_occluder_prior) : 0.0;
+  const double p_free = 0.5 * options_.model.p_occluder_prior;
+  if (tracked_thresholds_) AddClass(d, prior_logit, p_free, *tracked_thresholds_, -1, &tracked_);
   d.log_odds_q += evidence_q;
   d.frames_with_evidence += 1;
   d.views_seen = static_cast<uint8_t>(std::max<int>(d.views_seen, views_seen));
   for (int i = 0; i < num_views_; ++i)
     d.view_reliability_max[i] = std::max(d.view_reliability_max[i], view_reliability_q[i]);
+  if (tracked_thresholds_) AddClass(d, prior_logit, p_free, *tracked_thresholds_, +1, &tracked_);
+}
+
+OccluderVolumeCounts OccluderMap::CountVolumes(const OccluderThresholds& thresholds) const {
+  OccluderVolumeCounts c;
+  const double prior_logit = Logit(options_.model.p_occluder_prior);
+  const double p_free = 0.5 * options_.model.p_occluder_prior;
+  tree_->ForEachLeaf([&](const octomap::OcTreeKey&, const OccluderVoxelData& d) {
+    AddClass(d, prior_logit, p_free, thresholds, +1, &c);
+  });
+  return c;
+}
+
+void OccluderMap::TrackVolumes(const OccluderThresholds& thresholds) {
+  tracked_ = CountVolumes(thresholds);
+  tracked_thresholds_ = thresholds;
+}
+
+std::optional<OccluderVolumeCounts> OccluderMap::TrackedVolumes() const {
+  if (!tracked_thresholds_) return std::nullopt;
+  return tracked_;
 }
 
 std::optional<OccluderVoxelState> OccluderMap::Find(const Eigen::Vector3i& ijk) const {
@@ -195,14 +232,11 @@ OccluderMapInfo OccluderMap::Info(const OccluderThresholds& thresholds) const {
     info.last_frame = frames_.back();
   }
   const double voxel_m3 = std::pow(options_.resolution_m, 3);
-  ForEachVoxel([&](const Eigen::Vector3i&, const OccluderVoxelState& s) {
-    ++info.voxels;
-    if (s.p_occluder > thresholds.p_threshold) {
-      info.occupied_volume_m3 += voxel_m3;
-      if (s.reliability > thresholds.reliability_min) info.reliable_volume_m3 += voxel_m3;
-    }
-    if (s.p_occluder < 0.5 * options_.model.p_occluder_prior) info.free_volume_m3 += voxel_m3;
-  });
+  const OccluderVolumeCounts c = CountVolumes(thresholds);
+  info.voxels = c.voxels;
+  info.occupied_volume_m3 = static_cast<double>(c.occupied) * voxel_m3;
+  info.reliable_volume_m3 = static_cast<double>(c.reliable) * voxel_m3;
+  info.free_volume_m3 = static_cast<double>(c.free) * voxel_m3;
   return info;
 }
 
@@ -219,15 +253,19 @@ void OccluderMap::Merge(const OccluderMap& other) {
     throw InputError("cannot merge occluder maps: frame " + std::to_string(common.front()) +
                      " (and " + std::to_string(common.size() - 1) +
                      " more) accumulated in both; merge needs disjoint frame ranges");
+  const double prior_logit = Logit(options_.model.p_occluder_prior);
+  const double p_free = 0.5 * options_.model.p_occluder_prior;
   other.tree_->ForEachLeaf([&](const octomap::OcTreeKey& key, const OccluderVoxelData& src) {
     if (src.frames_with_evidence == 0) return;
     OccluderOcTreeNode* node = tree_->TouchLeaf(key);
     OccluderVoxelData d = node->getValue();
+    if (tracked_thresholds_) AddClass(d, prior_logit, p_free, *tracked_thresholds_, -1, &tracked_);
     d.log_odds_q += src.log_odds_q;
     d.frames_with_evidence += src.frames_with_evidence;
     d.views_seen = std::max(d.views_seen, src.views_seen);
     for (int i = 0; i < kMaxViews; ++i)
       d.view_reliability_max[i] = std::max(d.view_reliability_max[i], src.view_reliability_max[i]);
+    if (tracked_thresholds_) AddClass(d, prior_logit, p_free, *tracked_thresholds_, +1, &tracked_);
     node->setValue(d);
   });
   std::vector<int> all;

@@ -7,6 +7,10 @@
 #include <spawn.h>
 #include <sys/wait.h>
 
+#include <openvdb/openvdb.h>
+
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <sstream>
@@ -131,6 +135,59 @@ fs::path GeneratePreset(const std::string& preset, const BenchOptions& options, 
   return dir / "scene.yaml";
 }
 
+namespace {
+
+openvdb::FloatGrid::Ptr ReadPObject(const fs::path& file) {
+  openvdb::io::File f(file.string());
+  f.open(false);
+  openvdb::GridBase::Ptr base = f.readGrid("p_object_1");
+  f.close();
+  openvdb::FloatGrid::Ptr grid = openvdb::gridPtrCast<openvdb::FloatGrid>(base);
+  if (!grid) throw std::runtime_error("bench: " + file.string() + ": p_object_1 is not a float grid");
+  return grid;
+}
+
+/// IoU of the p >= 0.5 sets and max |dp| of the sparse and dense dynamic.vdb of a few frames. The
+/// dense grid has every voxel of the volume active, so its active voxels are the volume.
+void CompareSparseDense(const fs::path& work_dir, const FrameRange& frames, BenchResult* r) {
+  openvdb::initialize();
+  const int count = std::min(5, frames.Count());
+  double worst_iou = 1.0, worst_dp = 0.0;
+  for (int n = 0; n < count; ++n) {
+    const int frame = count == 1 ? frames.first : frames.first + n * (frames.Count() - 1) / (count - 1);
+    char name[16];
+    std::snprintf(name, sizeof(name), "%06d", frame);
+    const openvdb::FloatGrid::Ptr sparse = ReadPObject(work_dir / "run-sparse" / "frames" / name / "dynamic.vdb");
+    const openvdb::FloatGrid::Ptr dense = ReadPObject(work_dir / "run-dense" / "frames" / name / "dynamic.vdb");
+    auto acc = sparse->getConstAccessor();
+    long inter = 0, uni = 0;
+    for (auto it = dense->cbeginValueOn(); it; ++it) {
+      const float pd = *it;
+      if (it.isTileValue()) {  // dense grids have no tiles; if one had, compare voxel by voxel
+        openvdb::CoordBBox bb;
+        it.getBoundingBox(bb);
+        for (auto c = bb.begin(); c; ++c) {
+          const float ps = acc.getValue(*c);
+          worst_dp = std::max(worst_dp, static_cast<double>(std::abs(ps - pd)));
+          inter += ps >= 0.5f && pd >= 0.5f;
+          uni += ps >= 0.5f || pd >= 0.5f;
+        }
+        continue;
+      }
+      const float ps = acc.getValue(it.getCoord());
+      worst_dp = std::max(worst_dp, static_cast<double>(std::abs(ps - pd)));
+      inter += ps >= 0.5f && pd >= 0.5f;
+      uni += ps >= 0.5f || pd >= 0.5f;
+    }
+    worst_iou = std::min(worst_iou, uni ? static_cast<double>(inter) / uni : 1.0);
+  }
+  r->agreement_iou = worst_iou;
+  r->agreement_max_dp = worst_dp;
+  r->agreement_frames = count;
+}
+
+}  // namespace
+
 BenchResult RunBench(const fs::path& scene_file, const BenchOptions& options) {
   std::string error;
   if (!options.Check(&error)) throw UsageError("bench: " + error);
@@ -159,6 +216,8 @@ BenchResult RunBench(const fs::path& scene_file, const BenchOptions& options) {
     r.dense = RunMode("dense", scene_file, r.frames, options);
   }
   if (r.dense.ran) {
+    r.hull_time_ratio = r.sparse.hull_s_per_frame > 0 ? r.dense.hull_s_per_frame / r.sparse.hull_s_per_frame : 0;
+    CompareSparseDense(options.work_dir, r.frames, &r);
     r.time_ratio = r.sparse.per_frame_median_s > 0 ? r.dense.per_frame_median_s / r.sparse.per_frame_median_s : 0;
     r.rss_ratio = r.sparse.peak_rss_mb > 0 ? r.dense.peak_rss_mb / r.sparse.peak_rss_mb : 0;
     r.grid_memory_ratio =
@@ -175,7 +234,10 @@ nlohmann::json BenchResult::ToJson() const {
           {"frames", {frames.first, frames.last}},
           {"sparse", ModeJson(sparse)},
           {"dense", ModeJson(dense)},
-          {"dense_over_sparse", {{"time", time_ratio}, {"peak_rss", rss_ratio}, {"grid_memory", grid_memory_ratio}}}};
+          {"dense_over_sparse",
+           {{"time", time_ratio}, {"hull_time", hull_time_ratio}, {"peak_rss", rss_ratio}, {"grid_memory", grid_memory_ratio}}},
+          {"sparse_vs_dense",
+           {{"frames_compared", agreement_frames}, {"iou_min", agreement_iou}, {"max_abs_dp", agreement_max_dp}}}};
 }
 
 std::string BenchResult::ToText() const {
@@ -196,8 +258,11 @@ std::string BenchResult::ToText() const {
     s << buf;
   }
   if (dense.ran) {
-    std::snprintf(buf, sizeof(buf), "  dense / sparse: time %.1fx, peak RSS %.1fx, grid memory %.1fx\n", time_ratio,
-                  rss_ratio, grid_memory_ratio);
+    std::snprintf(buf, sizeof(buf), "  dense / sparse: time %.1fx, hull %.1fx, peak RSS %.1fx, grid memory %.1fx\n",
+                  time_ratio, hull_time_ratio, rss_ratio, grid_memory_ratio);
+    s << buf;
+    std::snprintf(buf, sizeof(buf), "  sparse vs dense (%d frames): IoU(p >= 0.5) min %.4f, max |dp| %.4f\n",
+                  agreement_frames, agreement_iou, agreement_max_dp);
     s << buf;
   }
   return s.str();

@@ -4,6 +4,7 @@
 #include "occluder_stage.h"
 
 #include <chrono>
+#include <cmath>
 
 #include "obscura/core/error.h"
 #include "obscura/occluder/occluder_export.h"
@@ -32,7 +33,11 @@ OccluderStage::OccluderStage(const Scene& scene, const ReconstructOccluderOption
       map_(CheckedMap(std::move(map), scene, map_source)),
       map_source_(map_source),
       // The occluder lattice is the reconstruction volume at the map's own resolution.
-      integrator_(scene.cameras, scene.volume, map_.resolution_m(), options.integrator) {}
+      integrator_(scene.cameras, scene.volume, map_.resolution_m(), options.integrator) {
+  // One tree walk now; afterwards each update counts the volume changes of the voxels it touches
+  // (a full walk per frame cost 0.3-0.6 s on plaza).
+  map_.TrackVolumes(options_.thresholds);
+}
 
 void OccluderStage::CheckNoOverlap(const FrameRange& frames) const {
   for (int t = frames.first; t <= frames.last; ++t)
@@ -63,10 +68,11 @@ OccluderFrameUpdate OccluderStage::Update(const openvdb::FloatGrid& p_dynamic, c
   // Eqs. (1)-(11) in log-odds, reliability state of eq. (12), summed into the map.
   u.summary = integrator_.Integrate(p_dynamic, share, frame, &map_);
   occlusion_stale_ = true;
-  const OccluderMapInfo info = map_.Info(options_.thresholds);
+  const OccluderVolumeCounts counts = *map_.TrackedVolumes();
+  const double voxel_m3 = std::pow(map_.resolution_m(), 3);
   u.volume.frame = frame;
-  u.volume.volume_m3 = info.occupied_volume_m3;
-  u.volume.reliable_volume_m3 = info.reliable_volume_m3;
+  u.volume.volume_m3 = static_cast<double>(counts.occupied) * voxel_m3;
+  u.volume.reliable_volume_m3 = static_cast<double>(counts.reliable) * voxel_m3;
   u.seconds = Since(t0);
   return u;
 }

@@ -3,10 +3,14 @@
 /// @brief Evidence maps from masks or from background subtraction (see view_evidence.h).
 #include "view_evidence.h"
 
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
 #include <stdexcept>
 
 #include "obscura/appearance/pixel_likelihoods.h"
 #include "obscura/core/error.h"
+#include "obscura/core/frame_source.h"
 
 namespace obscura::pipeline_internal {
 namespace fs = std::filesystem;
@@ -27,14 +31,56 @@ ViewEvidence::ViewEvidence(const Scene& scene, bool use_masks, const fs::path& m
   objects_ = LearnOrLoadObjectModels(scene, models_dir, appearance);
   for (size_t c = 0; c < n; ++c)
     for (const auto& object : objects_) per_view_[c].push_back(&object.at(c));
+  if (!use_masks_ && options_.estimate_view_miss && options_.sensor.fusion == ViewFusion::kRobust)
+    EstimateViewMissFromScene(scene);
+}
+
+void ViewEvidence::EstimateViewMissFromScene(const Scene& scene) {
+  // Sample frames evenly over the scene's frame_range (not the run's range, so that split runs
+  // and --resume use the same ε), independent-form evidence of every view (view_miss_estimation.h).
+  const int n_views = static_cast<int>(scene.cameras.size());
+  const FrameRange range = scene.frame_range;
+  const int k = std::min(options_.view_miss_sample_frames, range.Count());
+  FrameSource frames(scene, scene.frames, "frames", FrameSource::Kind::kColor);
+  ForegroundEvidenceOptions independent = options_;
+  independent.sensor.fusion = ViewFusion::kIndependent;
+  std::vector<std::vector<cv::Mat>> evidence(k, std::vector<cv::Mat>(n_views));
+  std::vector<int> sample_frames;
+  for (int s = 0; s < k; ++s) {
+    const int f = range.first + static_cast<int>((s + 0.5) * range.Count() / k);
+    sample_frames.push_back(f);
+    for (int c = 0; c < n_views; ++c)
+      evidence[s][c] = ComputeForegroundEvidence(frames.Read(c, f), backgrounds_.at(c), independent,
+                                                 per_view_.at(c)).evidence;
+  }
+  view_miss_ = EstimateViewMiss(scene.cameras, scene.volume, evidence, options_.sensor, options_.view_miss);
+  view_miss_pixels_.resize(n_views);
+  std::string per_view;
+  for (int c = 0; c < n_views; ++c) {
+    view_miss_pixels_[c] = ViewMissPixelMap(view_miss_->p_view_miss_cells[c], view_miss_->cell_size_px,
+                                            cv::Size(scene.cameras[c].image_width, scene.cameras[c].image_height));
+    per_view += " " + scene.cameras[c].name + "=" + std::to_string(view_miss_->p_view_miss[c]).substr(0, 5);
+  }
+  std::string scores;
+  for (double v : view_miss_->scale_scores) scores += " " + std::to_string(v).substr(0, 5);
+  spdlog::info("view miss estimate from {} frames ({} sample voxels, {} EM iterations): scale {} (reprojection IoU per "
+               "scale:{}), eps per view:{}",
+               k, view_miss_->sample_voxels, view_miss_->iterations, view_miss_->scale, scores, per_view);
+}
+
+cv::Mat ViewEvidence::Fuse(int camera_index, cv::Mat evidence) const {
+  if (!view_miss_) return evidence;
+  return RobustEvidenceWithViewMiss(evidence, view_miss_pixels_.at(camera_index), options_.sensor.p_detect);
 }
 
 cv::Mat ViewEvidence::Compute(int camera_index, const cv::Mat& input) {
   if (use_masks_) return EvidenceFromMask(input, options_.sensor);
+  ForegroundEvidenceOptions options = options_;
+  if (view_miss_) options.sensor.fusion = ViewFusion::kIndependent;  // fused with the estimated ε below
   ForegroundEvidenceResult r =
-      ComputeForegroundEvidence(input, backgrounds_.at(camera_index), options_, per_view_.at(camera_index));
+      ComputeForegroundEvidence(input, backgrounds_.at(camera_index), options, per_view_.at(camera_index));
   CountGain(camera_index, r.compensation);
-  return r.evidence;
+  return Fuse(camera_index, r.evidence);
 }
 
 cv::Mat ViewEvidence::ComputeWithBackground(int camera_index, const cv::Mat& input, const cv::Mat& bgr,
@@ -50,7 +96,9 @@ cv::Mat ViewEvidence::ComputeWithBackground(int camera_index, const cv::Mat& inp
   *log_background = l.log_background;
   if (use_masks_) return EvidenceFromMask(input, options_.sensor);
   CountGain(camera_index, l.compensation);
-  return ForegroundEvidence(l, options_.sensor, options_.uniform_weight);
+  SilhouetteSensorOptions sensor = options_.sensor;
+  if (view_miss_) sensor.fusion = ViewFusion::kIndependent;
+  return Fuse(camera_index, ForegroundEvidence(l, sensor, options_.uniform_weight));
 }
 
 void ViewEvidence::CountGain(int camera_index, const ColorCompensation& compensation) {

@@ -14,6 +14,7 @@
 
 #include <filesystem>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -21,6 +22,7 @@
 
 #include "obscura/appearance/appearance_store.h"
 #include "obscura/appearance/foreground_evidence.h"
+#include "obscura/appearance/view_miss_estimation.h"
 #include "obscura/core/scene.h"
 
 namespace obscura::pipeline_internal {
@@ -51,6 +53,9 @@ class ViewEvidence {
   cv::Mat ComputeWithBackground(int camera_index, const cv::Mat& input, const cv::Mat& bgr,
                                 cv::Mat* log_background);
   const std::vector<GainStats>& Gains() const { return gains_; }
+  /// The per-view miss estimate (background path with evidence.estimate_view_miss and kRobust
+  /// fusion), else nullptr. Evidence maps then use its per-pixel ε instead of sensor.p_view_miss.
+  const ViewMissEstimate* ViewMiss() const { return view_miss_ ? &*view_miss_ : nullptr; }
   int ObjectModelCount() const { return static_cast<int>(objects_.size()); }
 
  private:
@@ -60,7 +65,12 @@ class ViewEvidence {
   std::vector<std::vector<ColorGmm>> objects_;           // [object][camera]
   std::vector<std::vector<const ColorGmm*>> per_view_;   // [camera][object]
   std::vector<GainStats> gains_;
+  std::optional<ViewMissEstimate> view_miss_;
+  std::vector<cv::Mat> view_miss_pixels_;  // [camera] per-pixel ε (CV_32FC1)
   void CountGain(int camera_index, const ColorCompensation& compensation);
+  void EstimateViewMissFromScene(const Scene& scene);
+  /// The fused evidence from independent-form evidence (the estimated ε), or `evidence` as is.
+  cv::Mat Fuse(int camera_index, cv::Mat evidence) const;
   std::mutex mutex_;
 };
 

@@ -14,6 +14,8 @@
 #include <cmath>
 #include <functional>
 #include <limits>
+#include <map>
+#include <mutex>
 #include <memory>
 #include <string>
 #include <stdexcept>
@@ -84,7 +86,13 @@ class HullEvaluator {
     }
     lo -= kBoundMargin;
     hi += kBoundMargin;
-    if (hi < logit_min_stored_) return Decision::kEmpty;  // sigmoid(hi) < p_min_stored
+    if (hi < logit_min_stored_) {  // sigmoid(hi) < p_min_stored
+      if (tile_p_lo) {  // the posterior interval of an empty cell too (leaf collapse, RefineLeaf)
+        *tile_p_lo = Sigmoid(lo);
+        *tile_p_hi = Sigmoid(hi);
+      }
+      return Decision::kEmpty;
+    }
     if (lo < 0.0 && hi >= 0.0) return Decision::kSplit;   // would straddle p = 0.5
     const double p_lo = Sigmoid(lo), p_hi = Sigmoid(hi);
     if (p_lo >= options_.p_uncertain_high || p_hi <= options_.p_uncertain_low ||
@@ -196,26 +204,38 @@ class SparseBuilder {
       if (!out->leaf) out->leaf = std::make_unique<LeafT>(openvdb::Coord(origin.x(), origin.y(), origin.z()), 0.0f, false);
       return out->leaf.get();
     };
-    // Range of the exact posteriors of the leaf's stored voxels (tiles contribute their interval).
+    // Interval of the exact posteriors of every voxel of the leaf box, stored or not: exact values,
+    // tile intervals, the bound intervals of empty cells, and for voxels dropped early by
+    // EvaluateExact (p < p_min_stored) the lower bound of their cell.
     double leaf_p_lo = 1.0, leaf_p_hi = 0.0;
+    auto widen = [&](double p_lo, double p_hi) {
+      leaf_p_lo = std::min(leaf_p_lo, p_lo);
+      leaf_p_hi = std::max(leaf_p_hi, p_hi);
+    };
     auto store_exact = [&](const Box& b, const double* lo, const double* hi) {
       eval_.EvaluateExact(b, acc, lo, hi);
       counts->count[0] += b.Voxels();
+      double dropped_p_lo = 0.0;  // lower bound of a dropped voxel's posterior (bounds of the cell)
+      if (lo) {
+        double l = eval_.logit_prior() - kBoundMargin;
+        for (size_t v = 0; v < n; ++v) l += lo[v];
+        dropped_p_lo = Sigmoid(l);
+      }
       for (int i = b.lo.x(); i <= b.hi.x(); ++i)
         for (int j = b.lo.y(); j <= b.hi.y(); ++j)
           for (int k = b.lo.z(); k <= b.hi.z(); ++k) {
             const int off = LeafOffset(i, j, k);
-            const double p = Sigmoid(acc[off]);  // eq. (24): p = sigmoid(logit prior + Σ_i E_i)
-            if (p >= options_.p_min_stored) {
-              leaf_of()->setValueOn(off, static_cast<float>(p));
-              leaf_p_lo = std::min(leaf_p_lo, p);
-              leaf_p_hi = std::max(leaf_p_hi, p);
+            if (acc[off] == -std::numeric_limits<double>::infinity()) {  // dropped: p < p_min_stored
+              widen(dropped_p_lo, options_.p_min_stored);
+              continue;
             }
+            const double p = Sigmoid(acc[off]);  // eq. (24): p = sigmoid(logit prior + Σ_i E_i)
+            widen(p, p);
+            if (p >= options_.p_min_stored) leaf_of()->setValueOn(off, static_cast<float>(p));
           }
     };
     auto fill = [&](const Box& b, float value, double p_lo, double p_hi) {
-      leaf_p_lo = std::min(leaf_p_lo, p_lo);
-      leaf_p_hi = std::max(leaf_p_hi, p_hi);
+      widen(p_lo, p_hi);
       LeafT* leaf = leaf_of();
       for (int i = b.lo.x(); i <= b.hi.x(); ++i)
         for (int j = b.lo.y(); j <= b.hi.y(); ++j)
@@ -235,7 +255,10 @@ class SparseBuilder {
       double* lo = lo_of(level);
       double* hi = hi_of(level);
       const Decision d = eval_.Classify(cell, plo, phi, lo, hi, &value, &p_lo, &p_hi);
-      if (d == Decision::kEmpty) return;
+      if (d == Decision::kEmpty) {
+        widen(p_lo, p_hi);
+        return;
+      }
       if (d == Decision::kTile) {
         if (level == 3) {
           out->tile = true;
@@ -267,10 +290,12 @@ class SparseBuilder {
           if (!cell.Empty()) refine(cell, start, parent_lo, parent_hi);
         }
     if (out->leaf && out->leaf->isEmpty()) out->leaf.reset();
-    // A full leaf whose exact posteriors lie in a narrow interval that does not straddle 0.5
-    // becomes a tile like any coarse cell (same rule, same error bound).
-    if (out->leaf && out->leaf->isValueMaskOn() && (leaf_p_lo >= 0.5 || leaf_p_hi < 0.5) &&
-        leaf_p_hi - leaf_p_lo <= 2.0 * options_.max_tile_error_p) {
+    // Leaf collapse: a leaf whose voxels' exact posteriors (stored or not) all lie within
+    // LeafTileErrorP() of their midpoint, on one side of 0.5, becomes a single tile. Its error is
+    // no larger than the grid already allows (tiles, and p_min_stored below which voxels are 0).
+    // The slack keeps the float-rounded tile within the bound.
+    if (out->leaf && (leaf_p_lo >= 0.5 || leaf_p_hi < 0.5) &&
+        leaf_p_hi - leaf_p_lo <= 2.0 * options_.LeafTileErrorP() - 1e-6) {
       out->leaf.reset();
       out->tile = true;
       out->tile_value = static_cast<float>(0.5 * (leaf_p_lo + leaf_p_hi));
@@ -354,14 +379,82 @@ bool HullOptions::Check(std::string* error) const {
   return true;
 }
 
+double HullOptions::LeafTileErrorP() const {
+  return collapse_leaves ? std::max(max_tile_error_p, p_min_stored) : max_tile_error_p;
+}
+
 namespace {
+
+std::shared_ptr<const openvdb::FloatTree> SeenMask(const std::vector<Camera>& cameras, const std::vector<cv::Mat>& evidence,
+                                                   const VolumeSpec& volume, const HullOptions& options);
 
 /// Keeps only the voxels seen by at least options.min_views views. The set of seen voxels is itself
 /// a hull: with evidence K inside every image and prior logit -(min_views - 0.5) K, a voxel's
 /// posterior is ~1 iff it is seen by >= min_views views, so the same coarse-to-fine machinery
 /// builds it sparsely (only the frustum borders are refined).
+/// The seen-voxel mask depends on the cameras, the volume and the options only, not on the
+/// evidence: it is computed once per configuration and reused by later frames (a few
+/// configurations are kept; the key holds every input bit for bit).
+std::string SeenMaskKey(const std::vector<Camera>& cameras, const VolumeSpec& volume, const HullOptions& options) {
+  std::string key;
+  char buf[64];
+  auto add = [&](double x) {
+    std::snprintf(buf, sizeof(buf), "%a,", x);
+    key += buf;
+  };
+  for (const Camera& c : cameras) {
+    key += c.name + ':';
+    add(c.image_width);
+    add(c.image_height);
+    for (int i = 0; i < 9; ++i) add(c.K(i / 3, i % 3));
+    for (int i = 0; i < 9; ++i) add(c.cam_from_world_R(i / 3, i % 3));
+    for (int i = 0; i < 3; ++i) add(c.cam_from_world_t(i));
+    for (int i = 0; i < c.dist.size(); ++i) add(c.dist(i));
+    key += ';';
+  }
+  for (int i = 0; i < 3; ++i) {
+    add(volume.min_m(i));
+    add(volume.max_m(i));
+  }
+  add(volume.voxel_size_m);
+  add(options.min_views);
+  add(options.coarsest_voxel_size_m);
+  add(options.dense);
+  add(options.collapse_leaves);
+  add(options.max_tile_error_p);
+  return key;
+}
+
+std::mutex g_seen_mutex;
+std::map<std::string, std::shared_ptr<const openvdb::FloatTree>> g_seen_masks;
+constexpr size_t kMaxSeenMasks = 4;
+
 void RestrictToSeenVoxels(const std::vector<Camera>& cameras, const std::vector<cv::Mat>& evidence,
                           const VolumeSpec& volume, const HullOptions& options, openvdb::FloatTree* tree) {
+  const std::string key = SeenMaskKey(cameras, volume, options);
+  std::shared_ptr<const openvdb::FloatTree> mask_tree;
+  {
+    std::lock_guard<std::mutex> lock(g_seen_mutex);
+    auto it = g_seen_masks.find(key);
+    if (it != g_seen_masks.end()) mask_tree = it->second;
+  }
+  if (!mask_tree) {  // computed outside the lock (TBB tasks must not block on it); a race only repeats work
+    mask_tree = SeenMask(cameras, evidence, volume, options);
+    std::lock_guard<std::mutex> lock(g_seen_mutex);
+    if (g_seen_masks.size() >= kMaxSeenMasks) g_seen_masks.clear();
+    g_seen_masks.emplace(key, mask_tree);
+  }
+  tree->topologyIntersection(*mask_tree);
+  // topologyIntersection deactivates values but keeps them: reset them to the background so that
+  // value lookups (not only active-value iteration) see an empty voxel.
+  // Inactive tiles of internal nodes keep their values too, so iterate tiles and voxels alike.
+  for (auto it = tree->beginValueOff(); it; ++it)
+    if (it.getValue() != 0.0f) it.setValue(0.0f);
+  openvdb::tools::pruneInactive(*tree);
+}
+
+std::shared_ptr<const openvdb::FloatTree> SeenMask(const std::vector<Camera>& cameras, const std::vector<cv::Mat>& evidence,
+                                                   const VolumeSpec& volume, const HullOptions& options) {
   constexpr float kSeenEvidence = 20.0f;
   std::vector<cv::Mat> seen;
   seen.reserve(evidence.size());
@@ -372,13 +465,7 @@ void RestrictToSeenVoxels(const std::vector<Camera>& cameras, const std::vector<
   mask_options.p_object_prior = 0.5;
   mask_options.p_min_stored = 0.25;  // posteriors are ~0 or ~1: any threshold in between
   const HullResult mask = ComputeProbabilisticHull(cameras, seen, volume, mask_options);
-  tree->topologyIntersection(mask.p_object->tree());
-  // topologyIntersection deactivates values but keeps them: reset them to the background so that
-  // value lookups (not only active-value iteration) see an empty voxel.
-  // Inactive tiles of internal nodes keep their values too, so iterate tiles and voxels alike.
-  for (auto it = tree->beginValueOff(); it; ++it)
-    if (it.getValue() != 0.0f) it.setValue(0.0f);
-  openvdb::tools::pruneInactive(*tree);
+  return std::make_shared<const openvdb::FloatTree>(mask.p_object->tree());
 }
 
 void ValidateOcclusion(const std::vector<Camera>& cameras, const std::vector<ViewOcclusion>& occlusion) {

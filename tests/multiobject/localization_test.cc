@@ -59,6 +59,43 @@ TEST(GroundPlaneMap, IsTheColumnMaximum) {
   EXPECT_FLOAT_EQ(m.At(1, 0), 0.31f);
 }
 
+TEST(GroundPlaneVolumeMap, IsTheColumnSum) {
+  ActiveVoxels active = ActiveVoxelsInBox(Eigen::Vector3i(0, 0, 0), Eigen::Vector3i(1, 0, 3), 0.1);
+  LabelDistributions p;
+  p.Resize(active.size(), 3);
+  for (size_t v = 0; v < active.size(); ++v) p.Row(v)[1] = 0.1f * active.ijk[v].z() + 0.01f * active.ijk[v].x();
+  const GroundPlaneMap m = ComputeGroundPlaneVolumeMap(active, p, 1);
+  EXPECT_FLOAT_EQ(m.At(0, 0), 0.6f);
+  EXPECT_FLOAT_EQ(m.At(1, 0), 0.64f);
+}
+
+TEST(LocalizeLabel, StrayVoxelsSpreadOverANeighbourDoNotPullTheWindowAway) {
+  // Label 1: a partly labelled person (a 0.3 m square, 10 voxels high, p = 0.9) and, 1 m away,
+  // one stray voxel of p = 0.9 in each column of a 0.5 m square (a neighbour in similar clothes).
+  // Column maxima favour the larger stray square; the expected volume per column does not.
+  const double s = 0.05;
+  ActiveVoxels active;
+  active.voxel_size_m = s;
+  LabelDistributions p;
+  p.num_labels = 3;
+  auto add = [&](int i, int j, int k, float p1) {
+    active.ijk.emplace_back(i, j, k);
+    p.p.insert(p.p.end(), {1.f - p1, p1, 0.f});
+  };
+  for (int i = 0; i < 6; ++i)
+    for (int j = 0; j < 6; ++j)
+      for (int k = 10; k < 20; ++k) add(i, j, k, 0.9f);
+  for (int i = 20; i < 30; ++i)
+    for (int j = 0; j < 10; ++j) add(i, j, 15, 0.9f);
+  LocalizationOptions opt;
+  ASSERT_TRUE(opt.column_sum) << "documented default";
+  const Localization sum = LocalizeLabel(active, p, 1, opt);
+  EXPECT_LE((sum.xy_m - Eigen::Vector2d(2.5 * s, 2.5 * s)).norm(), s);
+  opt.column_sum = false;
+  const Localization max = LocalizeLabel(active, p, 1, opt);
+  EXPECT_GT(max.xy_m.x(), 0.9) << "the paper's column maximum follows the strays";
+}
+
 TEST(SoftPrior, CylinderWeightHasTheDocumentedShape) {
   SoftPriorOptions o;
   EXPECT_DOUBLE_EQ(CylinderWeight(0.0, o), o.peak_weight);

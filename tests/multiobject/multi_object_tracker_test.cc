@@ -5,9 +5,12 @@
 #include "obscura/multiobject/multi_object_tracker.h"
 
 #include <gtest/gtest.h>
+#include <tbb/global_control.h>
 
 #include <cstdint>
+#include <algorithm>
 #include <filesystem>
+#include <map>
 
 #include "obscura/core/error.h"
 #include "obscura/multiobject/analytic_scene.h"
@@ -114,6 +117,89 @@ TEST(MultiObjectTracker, KnownObjectsAreTrackedAndWrittenAsGrids) {
     const openvdb::Coord c(static_cast<int>(std::lround(p.center_xy_m.x() / 0.05)),
                            static_cast<int>(std::lround(p.center_xy_m.y() / 0.05)), 18);
     EXPECT_EQ(g.label->tree().getValue(c), static_cast<float>(p.label));
+  }
+}
+
+/// Three known people in a row (the middle one occluded by the others in some views), two frames.
+std::vector<MultiObjectFrameResult> RunThreeKnownPeople(const MultiObjectOptions& options) {
+  const Rig rig = SmallRig();
+  MultiObjectTracker tracker(rig.cameras, rig.volume, options);
+  const cv::Vec3b colours[3] = {{40, 40, 200}, {200, 60, 30}, {30, 160, 60}};
+  std::vector<AnalyticPerson> persons;
+  for (int k = 0; k < 3; ++k) {
+    AnalyticPerson p = Walker(-0.5 + 0.5 * k, 0.15 * (k % 2));
+    p.label = k + 1;
+    p.bgr = colours[k];
+    persons.push_back(p);
+    std::vector<ColorGmm> models;
+    for (const Camera& c : rig.cameras) models.push_back(UniformColorModel(p.bgr, 8.0, p.label, c.name));
+    tracker.AddObject(p.label, models);
+  }
+  std::vector<MultiObjectFrameResult> out;
+  for (int f = 0; f < 2; ++f) out.push_back(tracker.ProcessFrame(Frame(rig, persons, f)));
+  return out;
+}
+
+int64_t VoxelKey(const Eigen::Vector3i& c) {
+  return (static_cast<int64_t>(c.x() + 4096) << 26) | (static_cast<int64_t>(c.y() + 4096) << 13) | (c.z() + 4096);
+}
+
+int Argmax(const LabelDistributions& d, size_t v) {
+  const float* p = d.Row(v);
+  return static_cast<int>(std::max_element(p, p + d.num_labels) - p);
+}
+
+TEST(MultiObjectTracker, DroppingDecidedEmptyVoxelsKeepsTheFullEvaluationsLabels) {
+  MultiObjectOptions full = FastOptions();
+  full.discover = false;
+  full.decided_empty_p = 1.0;  // every active voxel through every pass (the paper)
+  MultiObjectOptions dropped = full;
+  dropped.decided_empty_p = 0.99;
+  const MultiObjectFrameResult a = RunThreeKnownPeople(full).back();
+  const MultiObjectFrameResult b = RunThreeKnownPeople(dropped).back();
+  EXPECT_EQ(a.decided_empty_voxels, 0u);
+  ASSERT_GT(b.decided_empty_voxels, a.active.size() / 4) << "the scene must have decided voxels to drop";
+  EXPECT_LT(b.refined_evaluations, a.refined_evaluations);
+  std::map<int64_t, size_t> kept;
+  for (size_t v = 0; v < b.active.size(); ++v) kept[VoxelKey(b.active.ijk[v])] = v;
+  // Stated tolerance: at most 0.5 % of the full evaluation's labelled voxels change their argmax
+  // (a dropped voxel counts as ∅), and every dropped voxel was ∅ in the full evaluation but as many.
+  long labelled = 0, changed = 0, dropped_labelled = 0;
+  for (size_t v = 0; v < a.active.size(); ++v) {
+    const int la = Argmax(a.refined, v);
+    const auto it = kept.find(VoxelKey(a.active.ijk[v]));
+    const int lb = it == kept.end() ? 0 : Argmax(b.refined, it->second);
+    labelled += la != 0;
+    changed += la != lb && (la != 0 || lb != 0);
+    dropped_labelled += it == kept.end() && la != 0;
+  }
+  ASSERT_GT(labelled, 500);
+  EXPECT_LE(changed, 0.005 * labelled) << changed << " of " << labelled;
+  EXPECT_LE(dropped_labelled, 0.005 * labelled) << dropped_labelled << " of " << labelled;
+  for (size_t k = 0; k < a.tracks.size(); ++k) {
+    EXPECT_NEAR(a.tracks[k].x_m, b.tracks[k].x_m, 0.01) << "label " << a.tracks[k].label;
+    EXPECT_NEAR(a.tracks[k].y_m, b.tracks[k].y_m, 0.01) << "label " << a.tracks[k].label;
+  }
+}
+
+TEST(MultiObjectTracker, IdenticalInputGivesBitwiseIdenticalResultsWhateverTheThreadCount) {
+  // Every parallel loop of the tracker (hull, projections, terms, coarse, buffers, refined) writes
+  // disjoint outputs in a fixed order, so a second run, and a run on one thread, are bit for bit
+  // the same as the first.
+  MultiObjectOptions options = FastOptions();
+  options.discover = false;
+  const std::vector<MultiObjectFrameResult> a = RunThreeKnownPeople(options);
+  std::vector<MultiObjectFrameResult> b = RunThreeKnownPeople(options);
+  for (size_t f = 0; f < a.size(); ++f) EXPECT_EQ(a[f].refined.p, b[f].refined.p) << "second run, frame " << f;
+  {
+    tbb::global_control one_thread(tbb::global_control::max_allowed_parallelism, 1);
+    b = RunThreeKnownPeople(options);
+  }
+  ASSERT_EQ(a.size(), b.size());
+  for (size_t f = 0; f < a.size(); ++f) {
+    ASSERT_EQ(a[f].active.ijk, b[f].active.ijk) << "frame " << f;
+    EXPECT_EQ(a[f].coarse.p, b[f].coarse.p) << "frame " << f;
+    EXPECT_EQ(a[f].refined.p, b[f].refined.p) << "frame " << f;
   }
 }
 

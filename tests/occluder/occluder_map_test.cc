@@ -115,6 +115,29 @@ TEST(OccluderMap, MergeOfDisjointFrameSetsEqualsOneRun) {
   EXPECT_EQ(even.frames(), Range(0, kLast));
 }
 
+TEST(OccluderMap, TrackedVolumesEqualAFullCountAfterEveryUpdateAndMerge) {
+  // The per-frame volume series of reconstruct reads the tracked counts instead of walking the
+  // tree; they must equal a walk at every step, also across a merge and with a stricter
+  // threshold pair than the default.
+  for (const OccluderThresholds t : {OccluderThresholds{}, OccluderThresholds{0.3, 0.5}}) {
+    OccluderMap map = NewMap(), odd = NewMap();
+    map.TrackVolumes(t);
+    EXPECT_EQ(*map.TrackedVolumes(), map.CountVolumes(t));
+    for (int f = 0; f <= kLast; f += 2) {
+      RunFrames({f}, &map);
+      EXPECT_EQ(*map.TrackedVolumes(), map.CountVolumes(t)) << "frame " << f;
+    }
+    for (int f = 1; f <= kLast; f += 2) RunFrames({f}, &odd);
+    map.Merge(odd);
+    const OccluderVolumeCounts c = map.CountVolumes(t);
+    EXPECT_EQ(*map.TrackedVolumes(), c);
+    EXPECT_GT(c.occupied, 0);
+    EXPECT_GT(c.free, 0);
+    EXPECT_EQ(c.voxels, map.NumVoxels());
+  }
+  EXPECT_FALSE(NewMap().TrackedVolumes().has_value());
+}
+
 TEST(OccluderMap, RejectsDoubleCountedFrames) {
   OccluderMap a = NewMap(), b = NewMap();
   RunFrames({0, 1}, &a);
@@ -176,6 +199,37 @@ TEST(OccluderIntegrator, FloatGridAndLatticeInputsGiveTheSameMap) {
     EXPECT_GT(s.voxels_updated, 0) << s.message;
   }
   EXPECT_TRUE(from_grid.SameState(from_lattice));
+}
+
+TEST(OccluderIntegrator, ChunkedEvidenceGivesTheSameMapWithBoundedScratch) {
+  // The evidence is computed and added chunk by chunk (whole lattice rows); one row per chunk and
+  // an odd chunk size must give exactly the single-chunk map; the per-voxel scratch (9 + V bytes
+  // per voxel of a chunk) shrinks to one row's.
+  const auto& walk = SharedPillarWalk();
+  const long n_vox = Integrator().NumVoxels();
+  OccluderIntegratorOptions whole, one_row, odd;
+  whole.chunk_voxels = n_vox;
+  one_row.chunk_voxels = 1;
+  odd.chunk_voxels = 7777;
+  const double res = walk.scene.volume.voxel_size_m;
+  OccluderIntegrator a(walk.scene.cameras, walk.scene.volume, res, whole);
+  OccluderIntegrator b(walk.scene.cameras, walk.scene.volume, res, one_row);
+  OccluderIntegrator c(walk.scene.cameras, walk.scene.volume, res, odd);
+  OccluderMap ma = NewMap(), mb = NewMap(), mc = NewMap();
+  long updated = 0;
+  for (int f : {1, 4}) {
+    updated += a.IntegrateLattice(walk.hull[f], walk.foreground_share[f], f, &ma).voxels_updated;
+    const OccluderUpdateSummary sb = b.IntegrateLattice(walk.hull[f], walk.foreground_share[f], f, &mb);
+    c.IntegrateLattice(walk.hull[f], walk.foreground_share[f], f, &mc);
+    EXPECT_GT(sb.inferable_voxels, 0);
+  }
+  EXPECT_GT(updated, 1000);
+  EXPECT_TRUE(ma.SameState(mb));
+  EXPECT_TRUE(ma.SameState(mc));
+  const size_t views = static_cast<size_t>(walk.scene.num_cameras);
+  ASSERT_LT(b.ScratchBytes(), a.ScratchBytes());
+  EXPECT_GE(static_cast<double>(a.ScratchBytes() - b.ScratchBytes()), 0.9 * n_vox * (9 + views))
+      << "scratch: one chunk " << a.ScratchBytes() << " bytes, one-row chunks " << b.ScratchBytes();
 }
 
 TEST(OccluderIntegrator, SerialAndThreadedRunsAgreeExactly) {

@@ -6,9 +6,10 @@
 ///
 /// Precision is reported twice: "strict" counts a voxel as correct when its cell overlaps the
 /// pillar; "within one voxel" when its centre is at most one voxel (4 cm) outside the pillar.
-/// With the probabilistic hull as input the recovered pillar is dilated by about one voxel: rays
-/// that graze the hull's overestimate (the >= 5-of-8 region) without hitting the person, and free
-/// voxels hugging the pillar that only tangent rays can carve, collect positive evidence
+/// Without corroboration (the literal eq. 11 inputs) the pillar recovered from the probabilistic
+/// hull is dilated by about one voxel: rays through the hull's overestimate (the >= 5-of-8 region)
+/// that end on background give positive evidence in front. Corroborated viewing-line modes remove
+/// most of it; what remains are free voxels hugging the pillar that only tangent rays can carve
 /// (docs/occluder.md, "Known limits"). With the exact dynamic occupancy the strict precision is
 /// the model's own.
 #include <gtest/gtest.h>
@@ -116,10 +117,31 @@ TEST(OccluderScene, ReliableOccluderFromTheProbabilisticHullRecoversTheRevealedP
               "%.3f within one voxel; recall %.3f of %ld revealed pillar voxels\n",
               s.predicted, s.precision_strict, s.precision_one_voxel, s.recall, s.revealed);
   EXPECT_GT(s.revealed, 3000);
-  EXPECT_GE(s.recall, 0.7);
-  // Measured 0.735 strict / 0.768 within one voxel (the brief asked 0.9; see the file comment).
-  EXPECT_GE(s.precision_one_voxel, 0.72);
-  EXPECT_GE(s.precision_strict, 0.68);
+  EXPECT_GE(s.recall, 0.7);  // measured 0.874
+  // Measured 0.884 strict / 0.916 within one voxel with corroborated viewing-line modes
+  // (docs/occluder.md, "Corroboration"); the literal form gives 0.735 / 0.768 (test below).
+  EXPECT_GE(s.precision_one_voxel, 0.9);
+  EXPECT_GE(s.precision_strict, 0.86);
+}
+
+TEST(OccluderScene, WithoutCorroborationTheHullSurplusDilatesThePillar) {
+  // The paper's literal form (P_Ĝ, P_Ǧ from the hull posterior, which contains the explained view
+  // and is a majority vote): rays through the hull surplus that end on background add a shell of
+  // false occluder voxels. Corroboration must remove most of it at a similar recall.
+  const PillarWalk& walk = SharedPillarWalk();
+  OccluderIntegratorOptions literal;
+  literal.corroborate = false;
+  OccluderIntegrator integrator(walk.scene.cameras, walk.scene.volume, walk.scene.volume.voxel_size_m,
+                                literal);
+  const OccluderMap map = AccumulateWalk(walk, walk.hull, &integrator);
+  const RecoveryScore lit = ScoreReliableOccluder(walk, Lattice(), map);
+  const RecoveryScore cor = ScoreReliableOccluder(walk, Lattice(), HullMap());
+  std::printf("[occluder scene, probabilistic hull, literal eq. 11 inputs] %ld reliable voxels: "
+              "precision %.3f strict, %.3f within one voxel; recall %.3f\n",
+              lit.predicted, lit.precision_strict, lit.precision_one_voxel, lit.recall);
+  EXPECT_LT(lit.precision_strict, cor.precision_strict - 0.08);  // measured 0.735 vs 0.884
+  EXPECT_GT(lit.predicted, cor.predicted);
+  EXPECT_GE(cor.recall, lit.recall - 0.06);  // measured 0.907 vs 0.874
 }
 
 TEST(OccluderScene, ReliableOccluderFromTheExactDynamicShapeIsPrecise) {
@@ -128,9 +150,9 @@ TEST(OccluderScene, ReliableOccluderFromTheExactDynamicShapeIsPrecise) {
   std::printf("[occluder scene, exact dynamic shape] %ld reliable voxels: precision %.3f strict, "
               "%.3f within one voxel; recall %.3f of %ld revealed pillar voxels\n",
               s.predicted, s.precision_strict, s.precision_one_voxel, s.recall, s.revealed);
-  EXPECT_GE(s.recall, 0.7);
-  EXPECT_GE(s.precision_strict, 0.85);  // measured 0.880
-  EXPECT_GE(s.precision_one_voxel, 0.9);  // measured 0.918
+  EXPECT_GE(s.recall, 0.7);               // measured 0.857
+  EXPECT_GE(s.precision_strict, 0.87);     // measured 0.899 (0.880 without corroboration)
+  EXPECT_GE(s.precision_one_voxel, 0.9);   // measured 0.926 (0.918)
 }
 
 // Expected person volume Σ_X p(X) v over voxels within 0.5 m of the person's axis, m^3.

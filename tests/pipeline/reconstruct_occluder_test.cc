@@ -37,6 +37,10 @@ ReconstructOptions Options(const fs::path& out, int first, int last) {
   o.report = false;
   o.hull.coarsest_voxel_size_m = 0.64;
   o.occluder.use_prior = true;  // exercise the occluder-aware hull (off by default)
+  // Eight frames of one walk reveal the pillar from few directions, and corroborated modes keep
+  // each view's reliability term <= P_d: with the default R > 0.8 no voxel would act as a prior
+  // here. R > 0.5 lets the prior act on later frames (what the continuation tests must cover).
+  o.occluder.prior.reliability_min = 0.5;
   return o;
 }
 

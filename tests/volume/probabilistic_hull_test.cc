@@ -337,6 +337,39 @@ TEST(ProbabilisticHull, RobustFusionSurvivesUpToKViewsThatMissTheObject) {
   }
 }
 
+TEST(ProbabilisticHull, LeafCollapseSavesLeavesWithinTheStatedErrorAndKeepsTheHalfSet) {
+  // Robust fusion with noisy soft masks: the outer shell's partial leaves (posteriors around
+  // p_min_stored) are the ones that collapse to tiles.
+  const SphereScene s = MakeSphereScene();
+  SilhouetteSensorOptions sensor;
+  sensor.fusion = ViewFusion::kRobust;
+  std::vector<cv::Mat> ev;
+  cv::RNG rng(7);
+  for (const cv::Mat& m : Masks(s, /*soft=*/true)) {
+    cv::Mat e = EvidenceFromMask(m, sensor), noise(m.size(), CV_32FC1);
+    rng.fill(noise, cv::RNG::NORMAL, 0.0, 0.05);
+    ev.push_back(e + noise);
+  }
+  HullOptions options;
+  options.logit_offset = sensor.PriorLogitOffset();
+  ASSERT_DOUBLE_EQ(options.LeafTileErrorP(), 0.05);
+  const HullResult collapsed = ComputeProbabilisticHull(s.cameras, ev, s.volume, options);
+  options.collapse_leaves = false;
+  ASSERT_DOUBLE_EQ(options.LeafTileErrorP(), options.max_tile_error_p);
+  const HullResult kept = ComputeProbabilisticHull(s.cameras, ev, s.volume, options);
+  options.dense = true;
+  const HullResult dense = ComputeProbabilisticHull(s.cameras, ev, s.volume, options);
+  EXPECT_LT(collapsed.stats.leaf_nodes, kept.stats.leaf_nodes);
+  EXPECT_GT(collapsed.stats.active_tiles, kept.stats.active_tiles);
+  EXPECT_LT(collapsed.stats.memory_bytes, kept.stats.memory_bytes);
+  const Agreement with_dense = Compare(*collapsed.p_object, *dense.p_object, s.volume);
+  EXPECT_EQ(with_dense.mismatched_inside, 0);
+  EXPECT_LE(with_dense.max_abs_dp, 0.05);
+  const Agreement with_kept = Compare(*collapsed.p_object, *kept.p_object, s.volume);
+  EXPECT_EQ(with_kept.mismatched_inside, 0) << "collapse never moves a voxel across p = 0.5";
+  EXPECT_LE(with_kept.max_abs_dp, 2 * 0.05 + 1e-6);
+}
+
 TEST(ProbabilisticHull, EmptyImagesLeaveTheGridEmptyAfterTheCoarsestLevel) {
   const SphereScene s = MakeSphereScene();
   std::vector<cv::Mat> ev(s.cameras.size(), cv::Mat(120, 160, CV_32FC1, cv::Scalar(-2.0f)));

@@ -21,6 +21,7 @@
 #include "obscura/appearance/color_gmm.h"
 #include "obscura/appearance/pixel_likelihoods.h"
 #include "obscura/appearance/silhouette_sensor.h"
+#include "obscura/appearance/view_miss_estimation.h"
 
 namespace obscura {
 
@@ -37,6 +38,13 @@ struct ForegroundEvidenceOptions {
   /// w_U: weight of the uniform model in the foreground mixture when object models are given.
   /// In (0, 1]; 1 ignores the object models.
   double uniform_weight = 0.5;
+  /// With sensor.fusion == kRobust: estimate ε per view and image region from the sequence
+  /// (view_miss_estimation.h) instead of the constant sensor.p_view_miss. Used by the
+  /// reconstruction pipeline (`--fusion adaptive`, what `auto` picks for background subtraction).
+  bool estimate_view_miss = false;
+  /// Frames of the scene's frame_range (evenly spaced) the estimate is made from.
+  int view_miss_sample_frames = 12;
+  ViewMissEstimationOptions view_miss;
   bool Check(std::string* error) const;
   /// The likelihood part of these options.
   PixelLikelihoodOptions Likelihood() const {

@@ -9,6 +9,12 @@
 /// the columns inside it (sub-voxel). The label is "present" when the volume of its voxels
 /// (argmax = k with p >= p_label) reaches `min_volume_m3`. z is the mean height of those voxels
 /// inside the window.
+///
+/// `column_sum` (default true) replaces the column maximum by the column sum Σ_z p(G = k | I),
+/// the label's expected volume over the column (departure from the paper, docs/multiobject.md):
+/// with the maximum, a column holding one stray voxel of label k weighs as much as a column
+/// through the person, so scattered stray voxels next to a neighbour (similar clothes, a shared
+/// occlusion cone) outweigh a partly labelled person and the window jumps to the neighbour.
 #pragma once
 
 #include <Eigen/Core>
@@ -26,6 +32,8 @@ struct LocalizationOptions {
   double p_label = 0.5;
   /// Smallest volume (m³) of a label's voxels for it to count as present (tracked) this frame.
   double min_volume_m3 = 0.01;
+  /// Ground map from column sums (expected label volume per column) instead of column maxima.
+  bool column_sum = true;
   bool Check(std::string* error) const;
 };
 
@@ -40,6 +48,10 @@ struct GroundPlaneMap {
 
 GroundPlaneMap ComputeGroundPlaneMap(const ActiveVoxels& active, const LabelDistributions& p,
                                      int label_index);
+
+/// Column sums Σ_z p of one label (the label's expected voxel count per column), same layout.
+GroundPlaneMap ComputeGroundPlaneVolumeMap(const ActiveVoxels& active, const LabelDistributions& p,
+                                           int label_index);
 
 struct Localization {
   bool present = false;           ///< volume >= min_volume_m3

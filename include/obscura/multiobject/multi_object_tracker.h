@@ -64,6 +64,15 @@ struct MultiObjectOptions {
   /// (every voxel of a person, also one hidden by a static occluder in a minority of views) and
   /// drops the even-split ties, which outnumber the objects about 10:1 at 2 cm with 8 views.
   double p_active = 0.55;
+  /// Voxels whose posterior has p(∅) >= decided_empty_p after the coarse inference (eq. 24) or
+  /// after a refinement pass other than the last are decided empty: they keep that posterior and
+  /// leave the active set (later passes, discovery, localization, output grids; below
+  /// p_min_stored they would not be stored anyway). Every non-empty label of such a voxel is below
+  /// 1 − decided_empty_p <= dominant.p_min, so it splats nothing into the dominant buffers; only
+  /// its own later re-evaluation is skipped. Measured on the cluster benchmark: 0.99 drops 68 % of
+  /// the active voxels (after pass 1), refined evaluations 2.34 M -> 1.52 M, and changes 0.1 % of
+  /// the labelled voxels (test: <= 0.5 %). In (0, 1]; 1 = every active voxel through every pass.
+  double decided_empty_p = 0.99;
   /// Output grids: posteriors below this are not stored (background 0).
   double p_min_stored = 0.01;
   /// Create labels from U (Sect. 4.3). false: only the known objects.
@@ -109,6 +118,8 @@ struct MultiObjectFrameResult {
   int inference_passes = 0;
   /// Voxel evaluations of the refined inference over all its passes (work counter).
   size_t refined_evaluations = 0;
+  /// Active voxels dropped as decided empty by the coarse inference (decided_empty_p), all passes.
+  size_t decided_empty_voxels = 0;
   MultiObjectTiming timing;
 };
 

@@ -83,6 +83,14 @@ Footprint VoxelFootprint(const Camera& camera, const Eigen::Vector2f& uv, float 
 /// Projects every active voxel into every camera (TBB over voxels).
 VoxelProjections ProjectVoxels(const std::vector<Camera>& cameras, const ActiveVoxels& active);
 
+/// The rows `keep` (ascending voxel indices) of each: the active voxels, their projections (the
+/// regions of interest stay those of the full set, so buffers laid out over them remain valid) and
+/// per-voxel distributions. Used to drop the voxels the coarse inference has decided (see
+/// MultiObjectOptions::decided_empty_p).
+ActiveVoxels SelectVoxels(const ActiveVoxels& active, const std::vector<uint32_t>& keep);
+VoxelProjections SelectProjections(const VoxelProjections& projections, const std::vector<uint32_t>& keep);
+LabelDistributions SelectRows(const LabelDistributions& distributions, const std::vector<uint32_t>& keep);
+
 /// Every voxel of the lattice box [index_min, index_max] (tests: a dense active set).
 ActiveVoxels ActiveVoxelsInBox(const Eigen::Vector3i& index_min, const Eigen::Vector3i& index_max,
                                double voxel_size_m);

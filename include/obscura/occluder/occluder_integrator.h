@@ -5,17 +5,22 @@
 /// Design: the occluder lattice is the reconstruction volume at the map's resolution. Per frame:
 ///  1. the dynamic posterior p(G) (a FloatGrid at any resolution, e.g. the probabilistic hull of
 ///     method part A) is max-pooled onto the occluder lattice (P_G of every occluder voxel);
-///  2. per view, the pooled cells with p >= p_dynamic_min are splatted once into a
-///     ViewDepthBuffer (max-projection with depth; never a ray march per voxel);
+///  2. per view, the pooled cells with p >= p_dynamic_min, corroborated by the other views
+///     (`corroborate`), are splatted once into a ViewDepthBuffer (max-projection with depth;
+///     never a ray march per voxel);
 ///  3. every voxel seen by >= min_views cameras is projected into each view (incrementally along
 ///     lattice rows) and reads P_Ĝ, P_Ǧ and the foreground share m at its pixel; a voxel gets
 ///     evidence only if something dynamic is on at least one of its viewing lines or at X
 ///     (otherwise eq. 10 carries no information about O and we add exactly nothing);
 ///  4. evidence log F_t(1) - log F_t(0) (eq. 10) and the per-view reliability terms (eq. 12) are
-///     computed in parallel into reusable dense buffers, then added to the OctoMap tree serially
-///     in lattice order (deterministic; consecutive voxels share the tree path).
+///     computed in parallel, one chunk of lattice rows at a time, into reusable chunk buffers,
+///     then added to the OctoMap tree serially in lattice order (deterministic for any chunk size;
+///     consecutive voxels share the tree path).
 /// "In front of X" / "behind X" exclude a band of half an occluder voxel around X's depth.
-/// All scratch memory is allocated once per lattice and reused, so memory stays flat over time.
+/// Scratch memory is sparse or blockwise: P_G is kept as the sorted list of dynamic cells, and the
+/// per-voxel evidence is computed and added chunk by chunk (`chunk_voxels`), so memory grows with
+/// the dynamic content, not with the volume; it is reused across frames, so it stays flat over
+/// time. Dense per-lattice state: only the 1-byte count of cameras that see each voxel.
 #pragma once
 
 #include <openvdb/openvdb.h>
@@ -39,6 +44,24 @@ struct OccluderIntegratorOptions {
   /// Voxels seen by fewer cameras are not inferable and never receive evidence (the paper's
   /// minimum: two views for the dynamic shape plus one occluded view, Sect. 6).
   int min_views = 3;
+  /// Corroborated viewing-line modes (docs/occluder.md, "Corroboration"): for view i, a dynamic
+  /// cell on i's viewing line counts with min(P_G, q_-i), where q_-i is the probability that the
+  /// cell is dynamic according to the *other* views alone, under the robust consistent sensor
+  /// (silhouette_sensor.h, ViewFusion::kRobust): logit q_-i = c + Σ_{j != i} log(ε + (1 - ε)
+  /// exp(E_j - c)), c = log(P_d / (1 - P_d)), E_j the view-j evidence at the cell centre from its
+  /// foreground share. View i's own pixel is the observation eq. (11) explains, so it must not be
+  /// in the prior of X̌ (the hull's P_G already contains it), and a cell that another view
+  /// contradicts (hull majority-vote surplus, ghosts) cannot make view i's background pixel read as
+  /// "vanished behind X". false: the hull's P_G for every view (the paper's literal form).
+  bool corroborate = true;
+  /// ε of the corroboration: probability that one of the other views misses a truly dynamic cell
+  /// (segmentation miss, unmodelled occluder). One confidently contradicting view lowers q_-i from
+  /// P_d to 0.65 at ε = 0.2, two to 0.28. In (0, 1).
+  double p_view_miss = 0.2;
+  /// Lattice voxels whose evidence is computed before it is added to the tree (whole lattice rows;
+  /// at least one row). Bounds the scratch memory: (9 + V) bytes per voxel of a chunk instead of
+  /// the whole lattice. The result does not depend on it (tested).
+  long chunk_voxels = 1L << 20;
   /// Use TBB (false: serial; the result is identical either way).
   bool threaded = true;
   bool Check(std::string* error) const;
@@ -78,8 +101,11 @@ class OccluderIntegrator {
                                          const std::vector<cv::Mat>& foreground_share, int frame,
                                          OccluderMap* map);
 
-  /// Max-pools p_object onto the occluder lattice (values below p_dynamic_min dropped).
+  /// Max-pools p_object onto the occluder lattice (values below p_dynamic_min dropped), dense.
   void PoolDynamicGrid(const openvdb::FloatGrid& p_object, std::vector<float>* p_dynamic) const;
+  /// The same, sparse: ascending lattice indices of the cells with p >= p_dynamic_min and their p.
+  void PoolDynamicGridSparse(const openvdb::FloatGrid& p_object, std::vector<long>* index,
+                             std::vector<float>* p) const;
 
   const VolumeSpec& lattice() const { return lattice_; }
   const Eigen::Vector3i& dims() const { return dims_; }
@@ -97,6 +123,9 @@ class OccluderIntegrator {
 
  private:
   struct Scratch;
+  /// Integrate on the sparse P_G in scratch_ (sparse_index / sparse_p).
+  OccluderUpdateSummary IntegrateSparse(const std::vector<cv::Mat>& foreground_share, int frame,
+                                        OccluderMap* map);
   std::vector<Camera> cameras_;
   VolumeSpec lattice_;
   Eigen::Vector3i index_min_, dims_;

@@ -72,6 +72,17 @@ struct OccluderMapInfo {
   OccluderThresholds thresholds;
 };
 
+/// Voxel counts by class (the volumes of OccluderMapInfo are these counts times resolution^3).
+struct OccluderVolumeCounts {
+  long voxels = 0;    ///< voxels with evidence
+  long occupied = 0;  ///< p > p_threshold
+  long reliable = 0;  ///< p > p_threshold and R > reliability_min
+  long free = 0;      ///< p < P_o / 2
+  bool operator==(const OccluderVolumeCounts& o) const {
+    return voxels == o.voxels && occupied == o.occupied && reliable == o.reliable && free == o.free;
+  }
+};
+
 nlohmann::json ToJson(const OccluderMapInfo& info);
 std::string ToText(const OccluderMapInfo& info);
 
@@ -126,6 +137,14 @@ class OccluderMap {
                                              const OccluderVoxelState& state)>& fn) const;
   long NumVoxels() const;
   OccluderMapInfo Info(const OccluderThresholds& thresholds = {}) const;
+  /// Voxel counts by class: one walk over the tree (what Info uses).
+  OccluderVolumeCounts CountVolumes(const OccluderThresholds& thresholds) const;
+  /// Keeps voxel counts for `thresholds` up to date from now on: one walk now, then AddEvidence
+  /// and Merge update them per touched voxel, so a per-frame volume series costs no tree walk.
+  /// TrackedVolumes() == CountVolumes(thresholds) at all times (tested).
+  void TrackVolumes(const OccluderThresholds& thresholds);
+  /// The tracked counts; nullopt unless TrackVolumes was called.
+  std::optional<OccluderVolumeCounts> TrackedVolumes() const;
 
   /// Adds the evidence of `other` (a run over a disjoint frame range of the same rig): sums the
   /// log-odds, takes the max of the per-view reliability maxima. Throws InputError if the
@@ -144,6 +163,8 @@ class OccluderMap {
   int num_views_ = 0;
   std::vector<int> frames_;
   std::unique_ptr<OccluderOcTree> tree_;
+  std::optional<OccluderThresholds> tracked_thresholds_;
+  OccluderVolumeCounts tracked_;
 };
 
 }  // namespace obscura

@@ -60,6 +60,12 @@ struct BenchResult {
   BenchMode sparse, dense;
   /// dense / sparse ratios (0 when dense did not run).
   double time_ratio = 0, rss_ratio = 0, grid_memory_ratio = 0;
+  /// Dense over sparse hull stage time (run.json timing.stages.hull), when dense ran.
+  double hull_time_ratio = 0;
+  /// Sparse vs dense p_object_1 (acceptance: IoU of the p >= 0.5 sets >= 0.99, max |dp| <= 0.05),
+  /// worst over up to 5 evenly spaced frames of the range; agreement_frames = frames compared.
+  double agreement_iou = 0, agreement_max_dp = 0;
+  int agreement_frames = 0;
   nlohmann::json ToJson() const;
   std::string ToText() const;
 };

@@ -73,12 +73,21 @@ struct HullOptions {
   /// the band, every tile value is within max(max_tile_error_p, p_uncertain_low / 2,
   /// (1 - p_uncertain_high) / 2) of the exact per-voxel posterior (0.025 with the defaults).
   double max_tile_error_p = 0.025;
+  /// Leaf collapse: after the exact evaluation of a leaf (8^3 voxels), the leaf becomes one tile
+  /// (its voxels' midpoint value) when the exact posteriors of all its voxels, stored or not, lie
+  /// within LeafTileErrorP() = max(max_tile_error_p, p_min_stored) of it and on one side of 0.5:
+  /// the error the grid already has (tiles; voxels below p_min_stored read 0), at a fraction of the
+  /// memory (a leaf costs 2.2 kB, a tile nothing). false: only full leaves whose values lie within
+  /// max_tile_error_p collapse. The p >= 0.5 set is unchanged either way.
+  bool collapse_leaves = true;
   /// Evaluate and store every finest voxel of the volume (test oracle / benchmark baseline).
   bool dense = false;
   /// Use TBB; false = serial. The result is identical either way.
   bool threaded = true;
   /// Returns false and sets *error if a value is out of range.
   bool Check(std::string* error) const;
+  /// Largest |p_tile - p_voxel| of a collapsed leaf (see collapse_leaves).
+  double LeafTileErrorP() const;
 };
 
 struct HullStats {

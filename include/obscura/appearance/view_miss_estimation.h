@@ -1,0 +1,88 @@
+// SPDX-License-Identifier: Apache-2.0
+/// @file view_miss_estimation.h
+/// @brief Per-view miss probabilities ε_i of robust view fusion (silhouette_sensor.h,
+///        ViewFusion::kRobust), estimated from the data by EM instead of one fixed constant.
+///
+/// Model (method part A with the Sect. 3.1.6 outlier form): for a voxel x of an object, view i is
+/// "missing" (an unmodelled occluder hides x, or its segmentation misses the object there) with
+/// probability ε_i, and then it sees background: P(I_i | G = 1) = ε_i 𝒫_∅ + (1 − ε_i) 𝒫_1. The
+/// voxel posterior is the robust fusion used by the hull,
+///   logit p(x) = logit p(G) + c + Σ_i log(ε_i + (1 − ε_i) exp(E_i(x) − c)),   c = log(P_d/(1−P_d)),
+/// with E_i the independent-form evidence log 𝒫_1 − log 𝒫_∅ at the projection of x. EM over a
+/// lattice of sample voxels: E-step p(x) and the responsibility of the missing component
+///   r_i(x) = ε_i / (ε_i + (1 − ε_i) exp(E_i(x))),
+/// M-step ε_i = Σ_x p(x) r_i(x) / Σ_x p(x) (over the voxels that view i sees), clamped to
+/// [min_p_view_miss, max_p_view_miss]. A view that often contradicts what the others agree on (an
+/// occluder in front of the people, camouflage) gets a large ε_i and can be outvoted; a reliable
+/// view gets a small one and carves (ghosts of crowded scenes stay carved).
+#pragma once
+
+#include <opencv2/core.hpp>
+#include <string>
+#include <vector>
+
+#include "obscura/appearance/silhouette_sensor.h"
+#include "obscura/core/camera.h"
+#include "obscura/core/volume_spec.h"
+
+namespace obscura {
+
+struct ViewMissEstimationOptions {
+  /// Spacing of the sample-voxel lattice over the scene volume, metres (about a limb's width).
+  double sample_spacing_m = 0.04;
+  /// ε_i at the start of EM (the fixed default of robust fusion).
+  double initial_p_view_miss = 0.4;
+  /// Clamp of the estimates. min: below 1 − P_d robust fusion is consistent fusion anyway;
+  /// max: a view is never ignored completely.
+  double min_p_view_miss = 0.02;
+  double max_p_view_miss = 0.8;
+  /// EM stops after this many iterations or when no ε_i moves by more than `tolerance`.
+  int max_iterations = 50;
+  double tolerance = 1e-4;
+  /// Views with fewer sample voxels than this (weighted by p) keep initial_p_view_miss.
+  double min_support_voxels = 50.0;
+  /// ε is estimated per view and per image cell of this size (pixels): occluders and camouflage
+  /// are where they are in the image, so a view misses people in some regions only.
+  int cell_size_px = 16;
+  /// Strength of the view's overall ε_i as the prior of a cell (Beta prior, in sample voxels): a
+  /// cell with few sample voxels keeps about ε_i, one with many gets its own rate.
+  double cell_prior_voxels = 20.0;
+  /// The estimated ε map is scaled by λ = k / scale_steps, k = 0..scale_steps, and the λ whose
+  /// fused hull reprojects best onto the views' pixel decisions is kept (0: always λ = 1).
+  int scale_steps = 4;
+  /// Largest λ tried.
+  double max_scale = 1.0;
+  bool Check(std::string* error) const;
+};
+
+struct ViewMissEstimate {
+  std::vector<double> p_view_miss;   // ε_i per view (over all its cells), times `scale`
+  std::vector<double> p_view_miss_em;  // ε_i per view as EM estimated it (before the scale)
+  std::vector<cv::Mat> p_view_miss_cells;  // per view: CV_32FC1 ε per image cell
+  int cell_size_px = 16;
+  double scale = 1.0;                // the λ kept
+  std::vector<double> scale_scores;  // mean per-view reprojection IoU for each λ
+  std::vector<double> support;       // Σ_x p(x) over the voxels view i sees
+  int iterations = 0;
+  long sample_voxels = 0;            // voxels kept for EM (candidates), over all frames
+};
+
+/// `evidence[f][i]`: independent-form evidence map (CV_32FC1, log 𝒫_1 − log 𝒫_∅, i.e. made with
+/// ViewFusion::kIndependent) of view i in sample frame f. `sensor` gives P_d and p(G).
+ViewMissEstimate EstimateViewMiss(const std::vector<Camera>& cameras, const VolumeSpec& volume,
+                                  const std::vector<std::vector<cv::Mat>>& evidence,
+                                  const SilhouetteSensorOptions& sensor,
+                                  const ViewMissEstimationOptions& options = {});
+
+/// The per-pixel ε map (CV_32FC1, image size) of one view: the cell map resized bilinearly (cell
+/// centres at (k + 1/2) cell_size_px).
+cv::Mat ViewMissPixelMap(const cv::Mat& cells, int cell_size_px, cv::Size image_size);
+
+/// The robust evidence (ViewFusion::kRobust form) with a per-pixel ε: log(ε + (1 − ε) e^{E − c}),
+/// E = `independent_evidence` (made with ViewFusion::kIndependent), c = log(P_d/(1−P_d)). With a
+/// constant map equal to p_view_miss this is the kRobust evidence map. The hull's logit_offset
+/// stays SilhouetteSensorOptions::PriorLogitOffset() of kRobust (c).
+cv::Mat RobustEvidenceWithViewMiss(const cv::Mat& independent_evidence, const cv::Mat& p_view_miss_pixels,
+                                   double p_detect);
+
+}  // namespace obscura

@@ -1,0 +1,270 @@
+// SPDX-License-Identifier: Apache-2.0
+/// @file view_miss_estimation.cc
+/// @brief EM estimate of the per-view miss probabilities of robust fusion (view_miss_estimation.h).
+#include "obscura/appearance/view_miss_estimation.h"
+
+#include <algorithm>
+#include <cmath>
+#include <opencv2/core/utility.hpp>
+#include <opencv2/imgproc.hpp>
+#include <sstream>
+
+namespace obscura {
+
+bool ViewMissEstimationOptions::Check(std::string* error) const {
+  std::ostringstream msg;
+  if (!(sample_spacing_m > 0)) msg << "sample_spacing_m must be > 0; ";
+  if (!(min_p_view_miss > 0 && min_p_view_miss <= max_p_view_miss && max_p_view_miss < 1))
+    msg << "need 0 < min_p_view_miss <= max_p_view_miss < 1; ";
+  if (!(initial_p_view_miss >= min_p_view_miss && initial_p_view_miss <= max_p_view_miss))
+    msg << "initial_p_view_miss must be in [min_p_view_miss, max_p_view_miss]; ";
+  if (max_iterations < 0) msg << "max_iterations must be >= 0; ";
+  if (!(tolerance > 0)) msg << "tolerance must be > 0; ";
+  if (!(min_support_voxels >= 0)) msg << "min_support_voxels must be >= 0; ";
+  if (scale_steps < 0) msg << "scale_steps must be >= 0; ";
+  if (!(max_scale > 0)) msg << "max_scale must be > 0; ";
+  if (cell_size_px < 1) msg << "cell_size_px must be >= 1; ";
+  if (!(cell_prior_voxels > 0)) msg << "cell_prior_voxels must be > 0; ";
+  *error = msg.str();
+  return error->empty();
+}
+
+namespace {
+constexpr float kNotSeen = 1e30f;  // marks a view that does not see the sample voxel
+}
+
+ViewMissEstimate EstimateViewMiss(const std::vector<Camera>& cameras, const VolumeSpec& volume,
+                                  const std::vector<std::vector<cv::Mat>>& evidence,
+                                  const SilhouetteSensorOptions& sensor,
+                                  const ViewMissEstimationOptions& options) {
+  const int n = static_cast<int>(cameras.size());
+  const double c = std::log(sensor.p_detect / (1.0 - sensor.p_detect));
+  const double prior_logit = std::log(sensor.p_object_prior / (1.0 - sensor.p_object_prior)) + c;
+  ViewMissEstimate out;
+  out.p_view_miss.assign(n, options.initial_p_view_miss);
+  out.support.assign(n, 0.0);
+  // Sample voxels: keep those that at least half of the views seeing them call foreground
+  // (E_i > 0). Any other voxel has p < 0.5 for every ε_i <= 0.5 of a view that misses, and carries
+  // no information about how often views miss objects; dropping them keeps EM small.
+  std::vector<float> rows;  // n values per kept voxel: E_i, or kNotSeen
+  std::vector<int> cells;   // n values per kept voxel: the image cell of its projection in view i
+  std::vector<int> pixels;  // n values per kept voxel: v * width + u of its projection in view i
+  std::vector<Eigen::Vector3f> centers;
+  std::vector<int> sample_frame;
+  const double h = options.sample_spacing_m;
+  const int cs = options.cell_size_px;
+  const Eigen::Vector3d lo = volume.min_m, hi = volume.max_m;
+  std::vector<cv::Size> grid(n);
+  for (int i = 0; i < n; ++i)
+    grid[i] = cv::Size((cameras[i].image_width + cs - 1) / cs, (cameras[i].image_height + cs - 1) / cs);
+  std::vector<float> e(n);
+  std::vector<int> cell(n), pixel(n);
+  for (size_t f = 0; f < evidence.size(); ++f) {
+    const auto& frame = evidence[f];
+    if (static_cast<int>(frame.size()) != n) continue;
+    for (double z = lo.z() + h / 2; z < hi.z(); z += h)
+      for (double y = lo.y() + h / 2; y < hi.y(); y += h)
+        for (double x = lo.x() + h / 2; x < hi.x(); x += h) {
+          const Eigen::Vector3d p(x, y, z);
+          int seen = 0, fg = 0;
+          for (int i = 0; i < n; ++i) {
+            e[i] = kNotSeen;
+            cell[i] = 0;
+            Eigen::Vector2d px;
+            if (!cameras[i].Project(p, &px)) continue;
+            const int u = static_cast<int>(std::floor(px.x() + 0.5)), v = static_cast<int>(std::floor(px.y() + 0.5));
+            const cv::Mat& m = frame[i];
+            if (u < 0 || v < 0 || u >= m.cols || v >= m.rows) continue;
+            e[i] = std::clamp(m.at<float>(v, u), static_cast<float>(-c), static_cast<float>(c));
+            pixel[i] = v * m.cols + u;
+            cell[i] = std::min(v / cs, grid[i].height - 1) * grid[i].width + std::min(u / cs, grid[i].width - 1);
+            ++seen;
+            fg += e[i] > 0;
+          }
+          if (seen >= 2 && 2 * fg >= seen) {
+            rows.insert(rows.end(), e.begin(), e.end());
+            cells.insert(cells.end(), cell.begin(), cell.end());
+            pixels.insert(pixels.end(), pixel.begin(), pixel.end());
+            centers.emplace_back(p.cast<float>());
+            sample_frame.push_back(static_cast<int>(f));
+          }
+        }
+  }
+  const long count = static_cast<long>(rows.size()) / std::max(n, 1);
+  out.sample_voxels = count;
+  std::vector<cv::Mat> cell_eps(n), cell_num(n), cell_den(n);
+  for (int i = 0; i < n; ++i) {
+    cell_eps[i] = cv::Mat(grid[i], CV_64FC1, cv::Scalar(options.initial_p_view_miss));
+    cell_num[i] = cv::Mat(grid[i], CV_64FC1);
+    cell_den[i] = cv::Mat(grid[i], CV_64FC1);
+  }
+  std::vector<double> exp_e(rows.size()), exp_ec(rows.size());
+  for (size_t k = 0; k < rows.size(); ++k)
+    if (rows[k] != kNotSeen) exp_e[k] = std::exp(rows[k]), exp_ec[k] = std::exp(rows[k] - c);
+  std::vector<double> term(n), eps(n);
+  for (int it = 0; it < options.max_iterations; ++it) {
+    for (int i = 0; i < n; ++i) cell_num[i].setTo(0.0), cell_den[i].setTo(0.0);
+    for (long x = 0; x < count; ++x) {
+      const size_t base = static_cast<size_t>(x) * n;
+      double logit = prior_logit;  // E-step: the robust fusion of the hull, per-view, per-cell ε
+      for (int i = 0; i < n; ++i) {
+        eps[i] = reinterpret_cast<const double*>(cell_eps[i].data)[cells[base + i]];
+        term[i] = rows[base + i] != kNotSeen ? std::log(eps[i] + (1.0 - eps[i]) * exp_ec[base + i]) : 0.0;
+        logit += term[i];
+      }
+      for (int i = 0; i < n; ++i) {
+        if (rows[base + i] == kNotSeen) continue;
+        // Leave-one-out: is x occupied according to the other views? Weighting view i's misses by
+        // its own fused posterior would drop exactly the voxels it misses (the estimate then
+        // collapses towards consistent fusion whatever the data).
+        const double p = 1.0 / (1.0 + std::exp(-(logit - term[i])));
+        const double r = eps[i] / (eps[i] + (1.0 - eps[i]) * exp_e[base + i]);  // missing component
+        reinterpret_cast<double*>(cell_num[i].data)[cells[base + i]] += p * r;
+        reinterpret_cast<double*>(cell_den[i].data)[cells[base + i]] += p;
+      }
+    }
+    double moved = 0.0;
+    for (int i = 0; i < n; ++i) {  // M-step: the view's rate, then each cell shrunk towards it
+      const double num = cv::sum(cell_num[i])[0], den = cv::sum(cell_den[i])[0];
+      out.support[i] = den;
+      if (den >= options.min_support_voxels)
+        out.p_view_miss[i] = std::clamp(num / den, options.min_p_view_miss, options.max_p_view_miss);
+      const double a = options.cell_prior_voxels, g = out.p_view_miss[i];
+      for (int k = 0; k < static_cast<int>(cell_eps[i].total()); ++k) {
+        double& ce = reinterpret_cast<double*>(cell_eps[i].data)[k];
+        const double next = std::clamp((reinterpret_cast<const double*>(cell_num[i].data)[k] + a * g) /
+                                           (reinterpret_cast<const double*>(cell_den[i].data)[k] + a),
+                                       options.min_p_view_miss, options.max_p_view_miss);
+        moved = std::max(moved, std::abs(next - ce));
+        ce = next;
+      }
+    }
+    out.iterations = it + 1;
+    if (moved < options.tolerance) break;
+  }
+  // Which strength of the outlier model explains the views best? The voxel model above cannot
+  // tell a view that misses a person (an occluder: keep the voxel) from a view that correctly
+  // sees background through a ghost (carve it): both are "the others agree, view i says ∅". The
+  // image can: a ghost adds no pixel that the true voxels do not already explain, a missed person
+  // does. So ε is scaled by λ in {0, 1/4, ..., 1} (λ = 0: consistent fusion), every sample frame's
+  // fused p >= 0.5 set is reprojected into every view (each sample voxel as a square of its
+  // projected size), and the λ with the best mean per-view IoU against the pixel decisions
+  // (E_i > 0) is kept (silhouette consistency, the visual hull's own criterion).
+  const int steps = options.scale_steps;
+  std::vector<std::vector<char>> occupied(steps + 1, std::vector<char>(count, 0));
+  for (int s_i = 0; s_i <= steps; ++s_i) {
+    const double lambda = steps > 0 ? options.max_scale * s_i / steps : 1.0;
+    for (long x = 0; x < count; ++x) {
+      const size_t base = static_cast<size_t>(x) * n;
+      double logit = prior_logit;
+      for (int i = 0; i < n; ++i) {
+        if (rows[base + i] == kNotSeen) continue;
+        const double ep = std::clamp(lambda * reinterpret_cast<const double*>(cell_eps[i].data)[cells[base + i]],
+                                     options.min_p_view_miss, options.max_p_view_miss);
+        logit += std::log(ep + (1.0 - ep) * exp_ec[base + i]);
+      }
+      occupied[s_i][x] = logit > 0;
+    }
+  }
+  // Projected half-size of every voxel that any λ keeps (occupancy grows with λ).
+  std::vector<unsigned char> half(rows.size(), 0);
+  for (long x = 0; x < count; ++x) {
+    if (!occupied[steps][x]) continue;
+    const Eigen::Vector3d p = centers[x].cast<double>();
+    for (int i = 0; i < n; ++i) {
+      const size_t k = static_cast<size_t>(x) * n + i;
+      if (rows[k] == kNotSeen) continue;
+      Eigen::Vector2d p0, pa;
+      if (!cameras[i].Project(p, &p0)) continue;
+      double r = 0.0;
+      for (int a = 0; a < 3; ++a) {
+        Eigen::Vector3d q = p;
+        q[a] += h / 2;
+        if (cameras[i].Project(q, &pa)) r = std::max(r, (pa - p0).norm());
+      }
+      half[k] = static_cast<unsigned char>(std::min(std::floor(r), 255.0));
+    }
+  }
+  // Sample voxels are stored frame after frame: [frame_begin[f], frame_begin[f + 1]) are frame f's.
+  std::vector<long> frame_begin(evidence.size() + 1, count);
+  for (long x = count - 1; x >= 0; --x) frame_begin[sample_frame[x]] = x;
+  for (long f = static_cast<long>(evidence.size()) - 1; f >= 0; --f)
+    frame_begin[f] = std::min(frame_begin[f], frame_begin[f + 1]);
+  out.scale_scores.assign(steps + 1, 0.0);
+  for (int s_i = 0; s_i <= steps; ++s_i) {
+    std::vector<double> inter(n, 0.0), uni(n, 0.0);
+    for (size_t f = 0; f < evidence.size(); ++f) {
+      if (static_cast<int>(evidence[f].size()) != n) continue;
+      for (int i = 0; i < n; ++i) {
+        const cv::Mat& m = evidence[f][i];
+        cv::Mat painted(m.size(), CV_8UC1, cv::Scalar(0));
+        for (long x = frame_begin[f]; x < frame_begin[f + 1]; ++x) {
+          const size_t k = static_cast<size_t>(x) * n + i;
+          if (!occupied[s_i][x] || rows[k] == kNotSeen) continue;
+          const int u = pixels[k] % m.cols, v = pixels[k] / m.cols, r = half[k];
+          cv::rectangle(painted, cv::Point(u - r, v - r), cv::Point(u + r, v + r), cv::Scalar(255), cv::FILLED);
+        }
+        const cv::Mat decided = m > 0.0f;
+        inter[i] += cv::countNonZero(painted & decided);
+        uni[i] += cv::countNonZero(painted | decided);
+      }
+    }
+    double score = 0.0;
+    int views = 0;
+    for (int i = 0; i < n; ++i)
+      if (uni[i] > 0) score += inter[i] / uni[i], ++views;
+    out.scale_scores[s_i] = views > 0 ? score / views : 0.0;
+  }
+  out.p_view_miss_em = out.p_view_miss;
+  int best = steps;
+  for (int s_i = 0; s_i <= steps; ++s_i)
+    if (out.scale_scores[s_i] > out.scale_scores[best]) best = s_i;
+  out.scale = steps > 0 ? options.max_scale * best / steps : 1.0;
+  for (int i = 0; i < n; ++i) {
+    cell_eps[i] = cv::max(cv::min(cell_eps[i] * out.scale, options.max_p_view_miss), options.min_p_view_miss);
+    out.p_view_miss[i] = std::clamp(out.p_view_miss[i] * out.scale, options.min_p_view_miss, options.max_p_view_miss);
+  }
+  out.cell_size_px = cs;
+  out.p_view_miss_cells.resize(n);
+  for (int i = 0; i < n; ++i) cell_eps[i].convertTo(out.p_view_miss_cells[i], CV_32FC1);
+  return out;
+}
+
+cv::Mat ViewMissPixelMap(const cv::Mat& cells, int cell_size_px, cv::Size image_size) {
+  CV_Assert(cells.type() == CV_32FC1 && cell_size_px >= 1);
+  cv::Mat out(image_size, CV_32FC1);
+  for (int v = 0; v < image_size.height; ++v) {
+    const double cy = std::clamp((v + 0.5) / cell_size_px - 0.5, 0.0, cells.rows - 1.0);
+    const int y0 = static_cast<int>(cy), y1 = std::min(y0 + 1, cells.rows - 1);
+    const double wy = cy - y0;
+    float* dst = out.ptr<float>(v);
+    for (int u = 0; u < image_size.width; ++u) {
+      const double cx = std::clamp((u + 0.5) / cell_size_px - 0.5, 0.0, cells.cols - 1.0);
+      const int x0 = static_cast<int>(cx), x1 = std::min(x0 + 1, cells.cols - 1);
+      const double wx = cx - x0;
+      dst[u] = static_cast<float>((1 - wy) * ((1 - wx) * cells.at<float>(y0, x0) + wx * cells.at<float>(y0, x1)) +
+                                  wy * ((1 - wx) * cells.at<float>(y1, x0) + wx * cells.at<float>(y1, x1)));
+    }
+  }
+  return out;
+}
+
+cv::Mat RobustEvidenceWithViewMiss(const cv::Mat& independent_evidence, const cv::Mat& p_view_miss_pixels,
+                                   double p_detect) {
+  CV_Assert(independent_evidence.type() == CV_32FC1 && p_view_miss_pixels.type() == CV_32FC1 &&
+            independent_evidence.size() == p_view_miss_pixels.size());
+  const float c = static_cast<float>(std::log(p_detect / (1.0 - p_detect)));
+  cv::Mat out(independent_evidence.size(), CV_32FC1);
+  cv::parallel_for_(cv::Range(0, out.rows), [&](const cv::Range& rows) {
+    for (int y = rows.start; y < rows.end; ++y) {
+      const float* e = independent_evidence.ptr<float>(y);
+      const float* eps = p_view_miss_pixels.ptr<float>(y);
+      float* dst = out.ptr<float>(y);
+      for (int x = 0; x < out.cols; ++x)  // Sect. 3.1.6 form, RobustViewTerm with a per-pixel ε
+        dst[x] = std::log(eps[x] + (1.0f - eps[x]) * std::exp(e[x] - c));
+    }
+  });
+  return out;
+}
+
+}  // namespace obscura
