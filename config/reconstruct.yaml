@@ -25,6 +25,7 @@ evidence:                    # ForegroundEvidenceOptions (appearance/foreground_
   view_miss_sample_frames: 12 # frames of the scene's frame_range (evenly spaced) the estimate uses
   view_miss:                 # ViewMissEstimationOptions (appearance/view_miss_estimation.h, docs/appearance.md)
     sample_spacing_m: 0.04   # sample-voxel lattice (about a limb's width)
+    max_sample_points: 2000000  # bigger volumes sample on a coarser lattice (cost bound)
     initial_p_view_miss: 0.4 # EM start
     min_p_view_miss: 0.02    # clamp of every estimate
     max_p_view_miss: 0.8

@@ -11,9 +11,16 @@
 
 namespace obscura {
 
+double ViewMissEstimationOptions::SpacingFor(const VolumeSpec& volume) const {
+  const double points = volume.VolumeM3() / (sample_spacing_m * sample_spacing_m * sample_spacing_m);
+  if (!(points > static_cast<double>(max_sample_points))) return sample_spacing_m;
+  return std::cbrt(volume.VolumeM3() / static_cast<double>(max_sample_points));
+}
+
 bool ViewMissEstimationOptions::Check(std::string* error) const {
   std::ostringstream msg;
   if (!(sample_spacing_m > 0)) msg << "sample_spacing_m must be > 0; ";
+  if (max_sample_points < 1000) msg << "max_sample_points must be >= 1000; ";
   if (!(min_p_view_miss > 0 && min_p_view_miss <= max_p_view_miss && max_p_view_miss < 1))
     msg << "need 0 < min_p_view_miss <= max_p_view_miss < 1; ";
   if (!(initial_p_view_miss >= min_p_view_miss && initial_p_view_miss <= max_p_view_miss))
@@ -51,7 +58,7 @@ ViewMissEstimate EstimateViewMiss(const std::vector<Camera>& cameras, const Volu
   std::vector<int> pixels;  // n values per kept voxel: v * width + u of its projection in view i
   std::vector<Eigen::Vector3f> centers;
   std::vector<int> sample_frame;
-  const double h = options.sample_spacing_m;
+  const double h = options.SpacingFor(volume);
   const int cs = options.cell_size_px;
   const Eigen::Vector3d lo = volume.min_m, hi = volume.max_m;
   std::vector<cv::Size> grid(n);

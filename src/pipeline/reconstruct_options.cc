@@ -123,6 +123,7 @@ nlohmann::json ToJson(const ReconstructOptions& o) {
                    {"view_miss_sample_frames", o.evidence.view_miss_sample_frames},
                    {"view_miss",
                     {{"sample_spacing_m", o.evidence.view_miss.sample_spacing_m},
+                     {"max_sample_points", o.evidence.view_miss.max_sample_points},
                      {"initial_p_view_miss", o.evidence.view_miss.initial_p_view_miss},
                      {"min_p_view_miss", o.evidence.view_miss.min_p_view_miss},
                      {"max_p_view_miss", o.evidence.view_miss.max_p_view_miss},

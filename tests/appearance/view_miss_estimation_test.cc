@@ -179,6 +179,24 @@ TEST(ViewMissEstimation, ConstantMapEqualsRobustFusionEvidence) {
   EXPECT_LT(cv::norm(got, expected, cv::NORM_INF), 1e-5);
 }
 
+TEST(ViewMissEstimation, LargeVolumesSampleOnACoarserLatticeWithBoundedPoints) {
+  ViewMissEstimationOptions o;
+  VolumeSpec plaza;
+  plaza.min_m = Eigen::Vector3d(-3, -3, 0);
+  plaza.max_m = Eigen::Vector3d(3, 3, 2.2);
+  EXPECT_DOUBLE_EQ(o.SpacingFor(plaza), o.sample_spacing_m);  // 1.24 M points at 4 cm: unchanged
+  VolumeSpec courtyard;
+  courtyard.min_m = Eigen::Vector3d(-20, -20, 0);
+  courtyard.max_m = Eigen::Vector3d(20, 20, 4);
+  const double h = o.SpacingFor(courtyard);
+  EXPECT_GT(h, o.sample_spacing_m);
+  EXPECT_NEAR(courtyard.VolumeM3() / (h * h * h), static_cast<double>(o.max_sample_points), 1.0);
+  o.max_sample_points = 10;
+  std::string error;
+  EXPECT_FALSE(o.Check(&error));
+  EXPECT_NE(error.find("max_sample_points"), std::string::npos);
+}
+
 TEST(ViewMissEstimation, OptionsCheckNamesTheBadKey) {
   ViewMissEstimationOptions o;
   std::string error;

@@ -30,6 +30,13 @@ namespace obscura {
 struct ViewMissEstimationOptions {
   /// Spacing of the sample-voxel lattice over the scene volume, metres (about a limb's width).
   double sample_spacing_m = 0.04;
+  /// Cost bound for large scenes: when the volume holds more sample points than this at
+  /// sample_spacing_m, the spacing grows to (volume / max_sample_points)^(1/3) (the rates are
+  /// per-view statistics; a coarser lattice estimates them from fewer, larger samples). Plaza-sized
+  /// volumes (79 m^3: 1.2 M points at 4 cm) are unaffected; courtyard (6400 m^3) samples at 15 cm.
+  long max_sample_points = 2000000;
+  /// The spacing actually used for `volume` (sample_spacing_m, or larger per max_sample_points).
+  double SpacingFor(const VolumeSpec& volume) const;
   /// ε_i at the start of EM (the fixed default of robust fusion).
   double initial_p_view_miss = 0.4;
   /// Clamp of the estimates. min: below 1 − P_d robust fusion is consistent fusion anyway;
