@@ -159,30 +159,11 @@ size_t OccluderIntegrator::ScratchBytes() const {
 
 void OccluderIntegrator::PoolDynamicGrid(const openvdb::FloatGrid& p_object,
                                          std::vector<float>* p_dynamic) const {
+  std::vector<long> index;
+  std::vector<float> p;
+  PoolDynamicGridSparse(p_object, &index, &p);
   p_dynamic->assign(static_cast<size_t>(NumVoxels()), 0.0f);
-  const double res = lattice_.voxel_size_m;
-  const float p_min = static_cast<float>(options_.p_dynamic_min);
-  const Eigen::Vector3i index_max = lattice_.IndexMax();
-  auto deposit = [&](const openvdb::Coord& c, float p) {
-    const openvdb::Vec3d w = p_object.indexToWorld(c);
-    const Eigen::Vector3i ijk(static_cast<int>(std::lround(w.x() / res)),
-                              static_cast<int>(std::lround(w.y() / res)),
-                              static_cast<int>(std::lround(w.z() / res)));
-    if ((ijk.array() < index_min_.array()).any() || (ijk.array() > index_max.array()).any()) return;
-    float& slot = (*p_dynamic)[static_cast<size_t>(Index(ijk))];
-    slot = std::max(slot, p);
-  };
-  for (auto it = p_object.cbeginValueOn(); it; ++it) {
-    const float p = *it;
-    if (!(p >= p_min)) continue;
-    if (it.isVoxelValue()) {
-      deposit(it.getCoord(), p);
-    } else {
-      openvdb::CoordBBox bbox;
-      it.getBoundingBox(bbox);
-      for (auto c = bbox.begin(); c; ++c) deposit(*c, p);
-    }
-  }
+  for (size_t a = 0; a < index.size(); ++a) (*p_dynamic)[static_cast<size_t>(index[a])] = p[a];
 }
 
 void OccluderIntegrator::PoolDynamicGridSparse(const openvdb::FloatGrid& p_object,
