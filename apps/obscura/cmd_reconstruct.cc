@@ -4,6 +4,8 @@
 ///        [--no-occluder] [--occluder-map FILE] [--multi-object] [--resume] ...`:
 ///        parses options, calls RunReconstruction (pipeline/reconstruct.h), prints where the
 ///        results are. Options map 1:1 onto ReconstructOptions (config/reconstruct.yaml).
+#include <malloc.h>
+
 #include <fstream>
 #include <iostream>
 #include <iterator>
@@ -15,6 +17,21 @@
 #include "obscura/pipeline/reconstruct.h"
 
 namespace {
+
+/// Per-frame buffers (images, likelihood and evidence maps, pyramids: 0.3-11 MB each) are freed and
+/// reallocated every frame. glibc serves such blocks with mmap or returns the heap top to the
+/// kernel, so each frame page-faults all of them again (~7% of the CPU time on plaza). A fixed
+/// mmap threshold above the largest per-frame block and a trim threshold of 256 MB keep them in the
+/// heap for reuse. Process-wide, so the CLI sets it (a library should not change its host's
+/// allocator); set once, before the first frame.
+void KeepFreedFrameBuffersInTheHeap() {
+  static const bool done = [] {
+    mallopt(M_MMAP_THRESHOLD, 64 << 20);
+    mallopt(M_TRIM_THRESHOLD, 256 << 20);
+    return true;
+  }();
+  (void)done;
+}
 
 /// This process's command line (from /proc/self/cmdline), for run.json.
 std::string CommandLine() {
@@ -141,6 +158,7 @@ void SetupReconstruct(CLI::App& root) {
     o.multi_object.enabled = a->multi_object;
     o.checkpoint_every = a->checkpoint_every;
     o.resume = a->resume;
+    KeepFreedFrameBuffersInTheHeap();
     const obscura::ReconstructSummary s = obscura::RunReconstruction(scene, o, CommandLine());
     std::cout << "reconstructed frames " << s.frames.first << ".." << s.frames.last << " ("
               << s.per_frame.size() << " frames, silhouettes from " << s.evidence_source << ") in "

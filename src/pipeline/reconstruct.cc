@@ -5,7 +5,6 @@
 #include "obscura/pipeline/reconstruct.h"
 
 #include <spdlog/spdlog.h>
-#include <malloc.h>
 #include <sys/resource.h>
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_pipeline.h>
@@ -171,20 +170,6 @@ nlohmann::json OccluderJson(const OccluderStage& stage, const std::vector<Occlud
   return j;
 }
 
-/// Per-frame buffers (images, likelihood and evidence maps, pyramids: 0.3-11 MB each) are freed and
-/// reallocated every frame. glibc serves such blocks with mmap or returns the heap top to the
-/// kernel, so each frame page-faults all of them again (~7% of the CPU time on plaza). A fixed
-/// mmap threshold above the largest per-frame block and a trim threshold of 256 MB keep them in the
-/// heap for reuse. Process-wide; set once, before the first frame.
-void KeepFreedFrameBuffersInTheHeap() {
-  static const bool done = [] {
-    mallopt(M_MMAP_THRESHOLD, 64 << 20);
-    mallopt(M_TRIM_THRESHOLD, 256 << 20);
-    return true;
-  }();
-  (void)done;
-}
-
 }  // namespace
 
 double PeakRssMb() {
@@ -196,7 +181,6 @@ double PeakRssMb() {
 ReconstructSummary RunReconstruction(const Scene& scene, const ReconstructOptions& options_in,
                                      const std::string& command_line) {
   const auto t_start = Clock::now();
-  KeepFreedFrameBuffersInTheHeap();
   ReconstructOptions options = options_in;
   // The fusion rule of the sensor fixes the hull's prior term (silhouette_sensor.h ViewFusion).
   options.hull.logit_offset = options.evidence.sensor.PriorLogitOffset();
