@@ -19,6 +19,7 @@
 namespace obscura {
 namespace {
 
+using testing::ForEachVoxel;
 using testing::MakeSphereScene;
 using testing::SphereScene;
 
@@ -98,17 +99,7 @@ SilhouetteSensorOptions Consistent() {
 }
 
 std::vector<cv::Mat> Evidence(const std::vector<cv::Mat>& masks, const SilhouetteSensorOptions& sensor) {
-  std::vector<cv::Mat> ev;
-  for (const cv::Mat& m : masks) ev.push_back(EvidenceFromMask(m, sensor));
-  return ev;
-}
-
-template <typename Fn>
-void ForEachVoxel(const VolumeSpec& v, const Fn& fn) {
-  const Eigen::Vector3i lo = v.IndexMin(), hi = v.IndexMax();
-  for (int i = lo.x(); i <= hi.x(); ++i)
-    for (int j = lo.y(); j <= hi.y(); ++j)
-      for (int k = lo.z(); k <= hi.z(); ++k) fn(Eigen::Vector3i(i, j, k));
+  return testing::EvidenceFromMasks(masks, sensor);
 }
 
 // Per view, the mask value at the voxel centre's nearest pixel (-1: not seen).

@@ -20,6 +20,7 @@ namespace obscura {
 namespace {
 
 using testing::CountViews;
+using testing::ForEachVoxel;
 using testing::MakeSphereScene;
 using testing::RenderSphereMask;
 using testing::SphereScene;
@@ -33,17 +34,7 @@ std::vector<cv::Mat> Masks(const SphereScene& s, bool soft) {
 std::vector<cv::Mat> Evidence(const std::vector<cv::Mat>& masks, double p_detect = 0.9) {
   SilhouetteSensorOptions sensor;
   sensor.p_detect = p_detect;
-  std::vector<cv::Mat> ev;
-  for (const cv::Mat& m : masks) ev.push_back(EvidenceFromMask(m, sensor));
-  return ev;
-}
-
-template <typename Fn>
-void ForEachVoxel(const VolumeSpec& v, const Fn& fn) {
-  const Eigen::Vector3i lo = v.IndexMin(), hi = v.IndexMax();
-  for (int i = lo.x(); i <= hi.x(); ++i)
-    for (int j = lo.y(); j <= hi.y(); ++j)
-      for (int k = lo.z(); k <= hi.z(); ++k) fn(Eigen::Vector3i(i, j, k));
+  return testing::EvidenceFromMasks(masks, sensor);
 }
 
 struct Agreement {

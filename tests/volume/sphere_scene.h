@@ -18,6 +18,7 @@
 
 #include <opencv2/core.hpp>
 
+#include "obscura/appearance/silhouette_sensor.h"
 #include "obscura/core/camera.h"
 #include "obscura/core/volume_spec.h"
 
@@ -95,6 +96,22 @@ inline void CountViews(const std::vector<Camera>& cams, const std::vector<cv::Ma
     const int x = static_cast<int>(std::floor(px.x() + 0.5)), y = static_cast<int>(std::floor(px.y() + 0.5));
     if (masks[c].at<uint8_t>(y, x) >= 128) ++*inside;
   }
+}
+
+/// Evidence maps of binary/soft masks under `sensor` (EvidenceFromMask per view).
+inline std::vector<cv::Mat> EvidenceFromMasks(const std::vector<cv::Mat>& masks, const SilhouetteSensorOptions& sensor) {
+  std::vector<cv::Mat> ev;
+  for (const cv::Mat& m : masks) ev.push_back(EvidenceFromMask(m, sensor));
+  return ev;
+}
+
+/// Calls fn(ijk) for every finest voxel of `v` (z innermost).
+template <typename Fn>
+void ForEachVoxel(const VolumeSpec& v, const Fn& fn) {
+  const Eigen::Vector3i lo = v.IndexMin(), hi = v.IndexMax();
+  for (int i = lo.x(); i <= hi.x(); ++i)
+    for (int j = lo.y(); j <= hi.y(); ++j)
+      for (int k = lo.z(); k <= hi.z(); ++k) fn(Eigen::Vector3i(i, j, k));
 }
 
 }  // namespace obscura::testing
