@@ -1,6 +1,7 @@
 # SPDX-License-Identifier: Apache-2.0
 obscura_add_library(eval
   SOURCES
+    discovery_score.cc
     evaluate.cc
     frame_counts.cc
     label_matching.cc

@@ -15,6 +15,7 @@
 
 #include "obscura/core/error.h"
 #include "obscura/core/progress.h"
+#include "obscura/eval/discovery_score.h"
 #include "obscura/eval/frame_counts.h"
 #include "obscura/eval/label_matching.h"
 #include "obscura/eval/lattice.h"
@@ -202,7 +203,7 @@ EvalSummary EvaluateResult(const fs::path& dataset, const fs::path& result_dir, 
   summary.id_switches = switches.total;
 
   // Frame scores and pooled sums.
-  std::int64_t sum_inter = 0, sum_union = 0, sum_predicted = 0, sum_correct = 0;
+  std::int64_t sum_inter = 0, sum_union = 0, sum_predicted = 0, sum_correct = 0, sum_on_objects = 0;
   double sum_ghost_m3 = 0;
   std::map<int, ObjectScore> objects;
   for (int t : true_labels) {
@@ -221,6 +222,7 @@ EvalSummary EvaluateResult(const fs::path& dataset, const fs::path& result_dir, 
     sum_union += uni;
     std::int64_t correct = 0;
     for (const auto& [pair, n] : c.overlap) {
+      if (pair.second > 0) sum_on_objects += n;
       const auto m = truth_of_predicted.find(pair.first);
       if (m != truth_of_predicted.end() && m->second == pair.second) correct += n;
     }
@@ -253,6 +255,7 @@ EvalSummary EvaluateResult(const fs::path& dataset, const fs::path& result_dir, 
   }
   summary.foreground_iou = Ratio(sum_inter, sum_union);
   summary.label_precision = Ratio(sum_correct, sum_predicted);
+  summary.label_accuracy_on_objects = Ratio(sum_correct, sum_on_objects);
   summary.ghost_m3_per_frame = data.empty() ? 0 : sum_ghost_m3 / data.size();
   double iou_sum = 0;
   for (auto& [t, obj] : objects) {
@@ -302,6 +305,27 @@ EvalSummary EvaluateResult(const fs::path& dataset, const fs::path& result_dir, 
     if (summary.track_samples > 0) summary.track_error_mm = err_sum / summary.track_samples;
     for (auto& [t, obj] : objects)
       if (obj.track_samples > 0) obj.track_error_mm = err_by_object[t] / obj.track_samples;
+
+    // Discovery (a multi-object run: it wrote tracks.csv). Presence from the gt voxels; "wholly
+    // inside" from objects.json where it says so.
+    PresenceByFrame presence;
+    std::vector<std::set<int>> present_labels(data.size());
+    for (size_t i = 0; i < data.size(); ++i) {
+      const int frame = data[i].counts.frame;
+      const auto wholly = truth.wholly_inside.find(frame);
+      for (const auto& [t, n] : data[i].counts.true_voxels) {
+        if (n <= 0) continue;
+        bool inside = true;
+        if (wholly != truth.wholly_inside.end()) {
+          const auto w = wholly->second.find(t);
+          if (w != wholly->second.end()) inside = w->second;
+        }
+        presence[frame][t] = {true, inside};
+      }
+      for (const auto& [p, n] : data[i].counts.predicted_voxels)
+        if (p >= 1 && n > 0) present_labels[i].insert(p);
+    }
+    summary.discovery = ScoreDiscovery(frames, frame_matches, present_labels, presence);
   }
   for (auto& [t, obj] : objects) summary.objects.push_back(obj);
 
@@ -338,6 +362,63 @@ EvalSummary EvaluateResult(const fs::path& dataset, const fs::path& result_dir, 
 namespace {
 
 nlohmann::json OptionalJson(const std::optional<double>& v) { return v ? nlohmann::json(*v) : nlohmann::json(nullptr); }
+nlohmann::json OptionalJson(const std::optional<int>& v) { return v ? nlohmann::json(*v) : nlohmann::json(nullptr); }
+
+nlohmann::json DiscoveryJson(const DiscoveryScore& d) {
+  nlohmann::json objects = nlohmann::json::array();
+  for (const ObjectDiscovery& o : d.objects) {
+    nlohmann::json episodes = nlohmann::json::array();
+    for (const EntryEpisode& e : o.episodes)
+      episodes.push_back({{"first_frame", e.first_frame},
+                          {"last_frame", e.last_frame},
+                          {"entered_frame", OptionalJson(e.entered_frame)},
+                          {"labelled_frame", OptionalJson(e.labelled_frame)},
+                          {"latency_frames", OptionalJson(e.latency_frames)},
+                          {"labels", e.labels}});
+    objects.push_back({{"truth_label", o.truth_label},
+                       {"episodes", episodes},
+                       {"keeps_label", o.keeps_label ? nlohmann::json(*o.keeps_label) : nlohmann::json(nullptr)}});
+  }
+  nlohmann::json spurious = nlohmann::json::array();
+  for (const SpuriousLabel& l : d.spurious)
+    spurious.push_back({{"label", l.label},
+                        {"frames_spurious", l.frames_spurious},
+                        {"longest_run_frames", l.longest_run_frames},
+                        {"longest_run_first_frame", l.longest_run_first_frame}});
+  return {{"max_latency_frames", OptionalJson(d.max_latency_frames)},
+          {"episodes_entered", d.episodes_entered},
+          {"episodes_never_labelled", d.episodes_never_labelled},
+          {"episodes_with_several_labels", d.episodes_with_several_labels},
+          {"objects_losing_label", d.objects_losing_label},
+          {"max_spurious_run_frames", d.max_spurious_run_frames},
+          {"objects", objects},
+          {"spurious_labels", spurious}};
+}
+
+std::string DiscoveryText(const DiscoveryScore& d) {
+  std::ostringstream out;
+  out << "  discovery           max latency " << (d.max_latency_frames ? std::to_string(*d.max_latency_frames) : "n/a")
+      << " frames, " << d.episodes_entered << " entries (" << d.episodes_never_labelled << " never labelled, "
+      << d.episodes_with_several_labels << " with several labels), " << d.objects_losing_label
+      << " objects lose their label on re-entry, longest spurious label " << d.max_spurious_run_frames << " frames\n";
+  for (const ObjectDiscovery& o : d.objects) {
+    out << "    object " << o.truth_label << ":";
+    for (const EntryEpisode& e : o.episodes) {
+      out << " [" << e.first_frame << ".." << e.last_frame << " entered "
+          << (e.entered_frame ? std::to_string(*e.entered_frame) : "-") << " labelled "
+          << (e.labelled_frame ? std::to_string(*e.labelled_frame) : "-") << " labels";
+      if (e.labels.empty()) out << " none";
+      for (int l : e.labels) out << " " << l;
+      out << "]";
+    }
+    if (o.keeps_label) out << (*o.keeps_label ? "  keeps its label" : "  LOSES its label");
+    out << "\n";
+  }
+  for (const SpuriousLabel& l : d.spurious)
+    out << "    spurious label " << l.label << ": " << l.frames_spurious << " frames, longest run "
+        << l.longest_run_frames << " from frame " << l.longest_run_first_frame << "\n";
+  return out.str();
+}
 
 nlohmann::json OccluderSetJson(const OccluderSetScore& s) {
   return {{"predicted_voxels", s.predicted_voxels}, {"predicted_m3", s.predicted_m3},
@@ -390,6 +471,7 @@ nlohmann::json ToJson(const EvalSummary& s) {
   j["foreground_iou"] = OptionalJson(s.foreground_iou);
   j["object_iou"] = OptionalJson(s.object_iou);
   j["label_precision"] = OptionalJson(s.label_precision);
+  j["label_accuracy_on_objects"] = OptionalJson(s.label_accuracy_on_objects);
   j["ghost_m3_per_frame"] = s.ghost_m3_per_frame;
   j["track_error_mm"] = OptionalJson(s.track_error_mm);
   j["track_samples"] = s.track_samples;
@@ -420,6 +502,7 @@ nlohmann::json ToJson(const EvalSummary& s) {
   } else {
     j["occluder"] = nullptr;
   }
+  j["discovery"] = s.discovery ? DiscoveryJson(*s.discovery) : nlohmann::json(nullptr);
   j["warnings"] = s.warnings;
   j["seconds"] = s.seconds;
   return j;
@@ -433,12 +516,14 @@ std::string ToText(const EvalSummary& s) {
   out << "  foreground_iou      " << Fixed(s.foreground_iou, 4) << "\n";
   out << "  object_iou          " << Fixed(s.object_iou, 4) << "  (" << s.objects_matched << " of " << s.objects_true
       << " true objects matched)\n";
-  out << "  label_precision     " << Fixed(s.label_precision, 4) << "\n";
+  out << "  label_precision     " << Fixed(s.label_precision, 4) << "  (on true objects: "
+      << Fixed(s.label_accuracy_on_objects, 4) << ")\n";
   out << "  ghost_m3_per_frame  " << Fixed(s.ghost_m3_per_frame, 5) << "\n";
   out << "  track_error_mm      " << Fixed(s.track_error_mm, 1);
   if (s.track_truth.empty()) out << "  (no tracks.csv)\n";
   else out << "  (" << s.track_samples << " samples, truth: " << s.track_truth << ")\n";
   out << "  id_switches         " << s.id_switches << "\n";
+  if (s.discovery) out << DiscoveryText(*s.discovery);
   for (const ObjectScore& o : s.objects) {
     out << "  object " << o.truth_label << " <- ";
     if (o.predicted_label) out << "label " << *o.predicted_label;

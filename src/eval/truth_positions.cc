@@ -54,8 +54,10 @@ void ReadPerFrame(const json& frames, TruthPositions* out) {
     for (const json& o : *objects) {
       int label = 0;
       Eigen::Vector2d xy;
-      if (o.is_object() && IntField(o, "label", &label) && !Skipped(o) && ReadPosition(o, &xy))
-        out->by_frame[frame][label] = xy;
+      if (!o.is_object() || !IntField(o, "label", &label)) continue;
+      if (!Skipped(o) && ReadPosition(o, &xy)) out->by_frame[frame][label] = xy;
+      const auto inside = o.find("in_volume");
+      if (inside != o.end() && inside->is_boolean()) out->wholly_inside[frame][label] = inside->get<bool>();
     }
   }
 }

@@ -6,3 +6,4 @@ obscura_add_test(eval/revealed_occluder SOURCES revealed_occluder_test.cc DEPS O
 obscura_add_test(eval/evaluate SOURCES evaluate_test.cc DEPS Obscura::eval)
 obscura_add_test(eval/eval_cli SOURCES eval_cli_test.cc DEPS Obscura::eval)
 obscura_add_test(eval/occluder_concavity SOURCES occluder_concavity_test.cc DEPS Obscura::eval)
+obscura_add_test(eval/discovery_score SOURCES discovery_score_test.cc DEPS Obscura::eval)

@@ -192,6 +192,48 @@ TEST(EvaluateResult, TrackErrorIsTheGroundPlaneDistanceOfMatchedLabels) {
   EXPECT_NEAR(*c.track_error_mm, 30.0, 1e-9);
 }
 
+TEST(EvaluateResult, DiscoveryLatencyReentryAndSpuriousLabelsFromTheFolders) {
+  // Object 1: partly in at frame 1, wholly in at 2 and 3 (objects.json), gone at 4, back at 5.
+  // Predicted label 5 covers it from frame 3 on; label 9 is a ghost far away at frames 0-1.
+  EvalDataset ds(6);
+  const openvdb::CoordBBox person = Box(0, 0, 5, 9, 9, 20), ghost = Box(-20, -20, 5, -15, -15, 10);
+  for (int f = 0; f < 6; ++f) {
+    ds.WriteTruth(f, f == 0 || f == 4 ? EmptyGrid("label") : BoxGrid(person, 1.0f));
+    auto result = EmptyGrid("label");
+    if (f == 3 || f == 5) SetBox(*result, person, 5.0f);
+    if (f <= 1) SetBox(*result, ghost, 9.0f);
+    ds.WriteResult(f, result);
+  }
+  testing::WriteText(ds.dataset() / "gt/objects.json",
+                     R"({"frames": [{"frame": 1, "objects": [{"label": 1, "ground": [0.1, 0.1], "in_volume": false}]},
+                                    {"frame": 2, "objects": [{"label": 1, "ground": [0.1, 0.1], "in_volume": true}]},
+                                    {"frame": 3, "objects": [{"label": 1, "ground": [0.1, 0.1], "in_volume": true}]},
+                                    {"frame": 5, "objects": [{"label": 1, "ground": [0.1, 0.1], "in_volume": true}]}]})");
+  testing::WriteText(ds.result() / "tracks.csv", "frame,label,x,y,z,volume_m3,state\n3,5,0.1,0.1,0.9,0.1,new\n");
+  const EvalSummary s = EvaluateResult(ds.dataset(), ds.result(), NoOccluder());
+  ASSERT_TRUE(s.discovery);
+  const DiscoveryScore& d = *s.discovery;
+  ASSERT_EQ(d.objects.size(), 1u);
+  ASSERT_EQ(d.objects[0].episodes.size(), 2u);
+  EXPECT_EQ(d.objects[0].episodes[0].first_frame, 1);
+  EXPECT_EQ(d.objects[0].episodes[0].entered_frame, 2);
+  EXPECT_EQ(d.objects[0].episodes[0].latency_frames, 1);
+  EXPECT_EQ(d.objects[0].episodes[1].latency_frames, 0);
+  EXPECT_EQ(d.objects[0].keeps_label, true);
+  EXPECT_EQ(d.max_latency_frames, 1);
+  ASSERT_EQ(d.spurious.size(), 1u);
+  EXPECT_EQ(d.spurious[0].label, 9);
+  EXPECT_EQ(d.max_spurious_run_frames, 2);
+  // Every predicted voxel on the person carries its matched label; the ghost is off every object.
+  EXPECT_DOUBLE_EQ(*s.label_accuracy_on_objects, 1.0);
+  EXPECT_LT(*s.label_precision, 1.0);
+  EXPECT_NE(ToText(s).find("keeps its label"), std::string::npos);
+  EXPECT_EQ(ToJson(s)["discovery"]["max_spurious_run_frames"], 2);
+
+  std::filesystem::remove(ds.result() / "tracks.csv");  // a single-label run: no discovery block
+  EXPECT_FALSE(EvaluateResult(ds.dataset(), ds.result(), NoOccluder()).discovery);
+}
+
 TEST(EvaluateResult, OccluderPrecisionAndRecallOnAWallWithAPersonBehind) {
   // Camera cam0 (at index x = -100.7) looks along +x through a one-voxel wall (x = -4, y and z in
   // [-10, 10] x [15, 35]) at a person (x = 5..8, y = -8..-3) behind it: the revealed wall is the

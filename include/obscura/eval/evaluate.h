@@ -22,6 +22,10 @@
 /// - track_error_mm: mean ground-plane distance between tracks.csv positions of matched labels
 ///   (rows with state "lost" skipped) and the true positions (objects.json, else voxel centroids).
 /// - id_switches: changes of identity of the per-frame matchings (CountIdSwitches).
+/// - label_accuracy_on_objects: label_precision restricted to predicted voxels on a true object.
+/// - discovery (with tracks.csv): per true object its entry episodes, the frames from wholly
+///   entering to its label, the labels it had, whether re-entry kept it; spurious label lifetimes
+///   (discovery_score.h).
 /// - occluder.raw / occluder.reliable: precision and recall (occluder_score.h) against the
 ///   revealed true occluder (revealed_occluder.h).
 /// - occluder.concavity: how much of the revealed free space inside the true occluders' bounding
@@ -36,6 +40,7 @@
 #include <vector>
 
 #include "obscura/core/scene.h"
+#include "obscura/eval/discovery_score.h"
 #include "obscura/eval/occluder_concavity.h"
 #include "obscura/eval/occluder_score.h"
 
@@ -87,6 +92,9 @@ struct EvalSummary {
   std::optional<double> foreground_iou;
   std::optional<double> object_iou;
   std::optional<double> label_precision;
+  /// Correctly labelled / predicted foreground voxels that lie on a true object: the labels'
+  /// accuracy where the geometry is right (label_precision also counts the hull's surplus).
+  std::optional<double> label_accuracy_on_objects;
   double ghost_m3_per_frame = 0;
   std::optional<double> track_error_mm;
   int track_samples = 0;
@@ -97,7 +105,8 @@ struct EvalSummary {
   std::vector<int> unmatched_predicted_labels;
   std::int64_t predicted_voxels_outside_volume = 0;  // not scored
   std::optional<OccluderScore> occluder;
-  std::optional<ConcavityScore> occluder_concavity;  // free space inside the true occluders' boxes
+  std::optional<ConcavityScore> occluder_concavity;
+  std::optional<DiscoveryScore> discovery;  // with tracks.csv (a multi-object run)  // free space inside the true occluders' boxes
   std::vector<FrameScore> per_frame;
   std::vector<std::string> warnings;
   double seconds = 0;

@@ -23,6 +23,9 @@ namespace obscura::eval {
 struct TruthPositions {
   /// frame -> true label -> ground-plane position (x, y), metres.
   std::map<int, std::map<int, Eigen::Vector2d>> by_frame;
+  /// frame -> true label -> whether the object is wholly inside the volume ("in_volume" of the
+  /// per-frame layout), where the file says so (discovery metrics, discovery_score.h).
+  std::map<int, std::map<int, bool>> wholly_inside;
   /// Where they came from: "objects.json" or "occupancy_centroid".
   std::string source;
   bool Has(int frame, int label) const;
