@@ -7,7 +7,6 @@
 #include <gtest/gtest.h>
 #include <tbb/global_control.h>
 
-#include <unistd.h>
 
 #include <cstdlib>
 #include <fstream>
@@ -15,6 +14,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <sstream>
 
+#include "common/temp_dir.h"
 #include "obscura/core/calibration_io.h"
 #include "obscura/core/error.h"
 #include "obscura/core/scene.h"
@@ -25,17 +25,11 @@ namespace obscura::synth {
 namespace {
 namespace fs = std::filesystem;
 
-fs::path TestRoot() { return fs::temp_directory_path() / ("obscura_synth_test_" + std::to_string(::getpid())); }
-
-// Removes this process's test datasets when the test program ends.
-class RemoveTestRoot : public ::testing::Environment {
- public:
-  void TearDown() override {
-    std::error_code ec;
-    fs::remove_all(TestRoot(), ec);
-  }
-};
-[[maybe_unused]] ::testing::Environment* const kRemoveTestRoot = ::testing::AddGlobalTestEnvironment(new RemoveTestRoot);
+// This process's test datasets, removed when the test program ends.
+fs::path TestRoot() {
+  static const obscura::testing::TempDir root("obscura_synth_test_");
+  return root.path();
+}
 
 fs::path TestDir(const std::string& name) {
   const fs::path dir = TestRoot() / name;
