@@ -6,7 +6,8 @@
 ///        resident memory after 100 and after all frames (flat memory = no per-frame growth
 ///        beyond the map's own new voxels).
 ///
-/// Run: bench_occluder --benchmark_filter=Plaza/ (timing, 20 frames) or
+/// Run: bench_occluder --benchmark_filter=Plaza/ (timing, 10 frames; PlazaNoCull: the same
+///      without frustum culling; Courtyard / CourtyardNoCull: 40 x 40 x 4 m, 10^8 voxels) or
 ///      bench_occluder --benchmark_filter=PlazaMemory$ (1000 frames, several minutes;
 ///      PlazaMemoryShort: 200 frames). The memory modes print RSS every 100 frames on stderr.
 #include <benchmark/benchmark.h>
@@ -75,26 +76,39 @@ struct PlazaFrame {
   std::vector<cv::Mat> share;
 };
 
+/// The rig and volume of a benchmark scene: plaza (6 x 6 x 2.2 m, 9 cameras 720x480, 3 people)
+/// or courtyard (40 x 40 x 4 m, 12 cameras 1280x720 on a 30 m ring at 8 m, 8 people, as the
+/// synth preset).
+struct SceneSpec {
+  double half_extent_m, height_m, ring_radius_m, camera_z_m, focal_px;
+  int cameras, width, height, people;
+  double people_ring0_m, people_ring_step_m;
+};
+const SceneSpec kPlazaSpec{3.0, 2.2, 5.5, 2.8, 420, 9, 720, 480, 3, 1.0, 0.6};
+const SceneSpec kCourtyardSpec{20.0, 4.0, 30.0, 8.0, 834, 12, 1280, 720, 8, 2.0, 2.0};
+
 struct Plaza {
   std::vector<Camera> cameras;
   obscura::VolumeSpec volume;
   std::vector<PlazaFrame> frames;  // distinct people configurations, cycled
-  Plaza() {
+  explicit Plaza(const SceneSpec& spec = kPlazaSpec) {
     openvdb::initialize();
-    volume.min_m = Eigen::Vector3d(-3, -3, 0);
-    volume.max_m = Eigen::Vector3d(3, 3, 2.2);
+    volume.min_m = Eigen::Vector3d(-spec.half_extent_m, -spec.half_extent_m, 0);
+    volume.max_m = Eigen::Vector3d(spec.half_extent_m, spec.half_extent_m, spec.height_m);
     volume.voxel_size_m = 0.04;
-    for (int i = 0; i < 9; ++i) {
-      const double a = 2 * M_PI * i / 9;
-      cameras.push_back(LookAt(Eigen::Vector3d(5.5 * std::cos(a), 5.5 * std::sin(a), 2.8),
-                               Eigen::Vector3d(0, 0, 1), 720, 480, 420));
+    for (int i = 0; i < spec.cameras; ++i) {
+      const double a = 2 * M_PI * i / spec.cameras;
+      cameras.push_back(LookAt(Eigen::Vector3d(spec.ring_radius_m * std::cos(a),
+                                               spec.ring_radius_m * std::sin(a), spec.camera_z_m),
+                               Eigen::Vector3d(0, 0, 1), spec.width, spec.height, spec.focal_px));
     }
     const double r = 0.2, h = 1.75, dyn = 0.02;
     for (int k = 0; k < 6; ++k) {
       std::vector<Eigen::Vector3d> people;
-      for (int p = 0; p < 3; ++p) {
-        const double a = 2 * M_PI * p / 3 + 0.35 * k;
-        people.emplace_back((1.0 + 0.6 * p) * std::cos(a), (1.0 + 0.6 * p) * std::sin(a), 0.0);
+      for (int p = 0; p < spec.people; ++p) {
+        const double a = 2 * M_PI * p / spec.people + 0.35 * k;
+        const double rho = spec.people_ring0_m + spec.people_ring_step_m * p;
+        people.emplace_back(rho * std::cos(a), rho * std::sin(a), 0.0);
       }
       PlazaFrame f;
       f.p_object = openvdb::FloatGrid::create(0.0f);
@@ -135,19 +149,25 @@ const Plaza& SharedPlaza() {
   static const Plaza plaza;
   return plaza;
 }
+const Plaza& SharedCourtyard() {
+  static const Plaza courtyard(kCourtyardSpec);
+  return courtyard;
+}
 
-void RunPlaza(benchmark::State& state) {
-  const Plaza& plaza = SharedPlaza();
-  obscura::OccluderIntegrator integrator(plaza.cameras, plaza.volume, 0.04);
+void RunPlazaWith(benchmark::State& state, bool cull_frusta, const Plaza& plaza = SharedPlaza()) {
+  obscura::OccluderIntegratorOptions integrator_options;
+  integrator_options.cull_frusta = cull_frusta;
+  obscura::OccluderIntegrator integrator(plaza.cameras, plaza.volume, 0.04, integrator_options);
   obscura::OccluderMapOptions options;
   obscura::OccluderMap map(options, static_cast<int>(plaza.cameras.size()));
   long frame = 0;
-  double rss_100 = 0, updated = 0, pool = 0, buffers = 0, evidence = 0, tree = 0;
+  double rss_100 = 0, updated = 0, visited = 0, pool = 0, buffers = 0, evidence = 0, tree = 0;
   const double cpu0 = ProcessCpuSeconds();
   for (auto _ : state) {
     const PlazaFrame& f = plaza.frames[frame % plaza.frames.size()];
     const auto s = integrator.Integrate(*f.p_object, f.share, static_cast<int>(frame), &map);
     updated += s.voxels_updated;
+    visited += s.voxels_visited;
     pool += s.seconds_pool;
     buffers += s.seconds_buffers;
     evidence += s.seconds_evidence;
@@ -163,6 +183,7 @@ void RunPlaza(benchmark::State& state) {
   // Process CPU time over all threads: on a loaded machine wall time overstates the cost.
   state.counters["cpu_s_per_frame"] = (ProcessCpuSeconds() - cpu0) / n;
   state.counters["voxels_updated"] = updated / n;
+  state.counters["voxels_visited"] = visited / n;
   state.counters["map_voxels"] = static_cast<double>(map.NumVoxels());
   state.counters["s_pool"] = pool / n;
   state.counters["s_buffers"] = buffers / n;
@@ -170,12 +191,22 @@ void RunPlaza(benchmark::State& state) {
   state.counters["s_tree"] = tree / n;
   state.counters["rss_mb_at_100"] = rss_100;
   state.counters["rss_mb_at_end"] = ResidentMb();
-  // Integrator scratch (sparse P_G, chunked evidence, depth buffers, 1 byte per lattice voxel).
+  // Integrator scratch (sparse P_G, chunked evidence, depth buffers, per-block pixel boxes).
   state.counters["scratch_mb"] = static_cast<double>(integrator.ScratchBytes()) / (1024.0 * 1024.0);
   state.counters["map_mb"] = static_cast<double>(map.Info().memory_bytes) / (1024.0 * 1024.0);
 }
 
+void RunPlaza(benchmark::State& state) { RunPlazaWith(state, true); }
+/// The reference path (every lattice voxel projected into every view), for the culling speed-up.
+void RunPlazaNoCull(benchmark::State& state) { RunPlazaWith(state, false); }
+/// Courtyard-sized (10^8 lattice voxels): the culling's case. 3 frames each.
+void RunCourtyard(benchmark::State& state) { RunPlazaWith(state, true, SharedCourtyard()); }
+void RunCourtyardNoCull(benchmark::State& state) { RunPlazaWith(state, false, SharedCourtyard()); }
+
 BENCHMARK(RunPlaza)->Name("OccluderUpdate/Plaza")->Iterations(10)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(RunPlazaNoCull)->Name("OccluderUpdate/PlazaNoCull")->Iterations(10)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(RunCourtyard)->Name("OccluderUpdate/Courtyard")->Iterations(3)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(RunCourtyardNoCull)->Name("OccluderUpdate/CourtyardNoCull")->Iterations(3)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(RunPlaza)->Name("OccluderUpdate/PlazaMemoryShort")->Iterations(200)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(RunPlaza)->Name("OccluderUpdate/PlazaMemory")->Iterations(1000)->Unit(benchmark::kMillisecond)->UseRealTime();
 

@@ -6,8 +6,10 @@
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
+#include <tbb/task_group.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -61,6 +63,9 @@ struct RowProjector {
   }
 };
 
+/// How a block of voxel centres projects into one view.
+enum class BlockSight { kNone, kSome, kAll };
+
 template <typename Body>
 void ForRange(long n, bool threaded, const Body& body) {
   if (!threaded) {
@@ -80,9 +85,22 @@ struct OccluderIntegrator::Scratch {
   std::vector<ViewDepthBuffer> buffers;   // one per view
   std::vector<float> cell_terms;          // cells x views: robust view term (NaN: not seen)
   std::vector<ProbabilityCells> view_cells;  // per view: corroborated cells
-  std::vector<int64_t> evidence_q;        // per voxel of the current chunk
-  std::vector<uint8_t> has_evidence;      // per voxel of the current chunk
-  std::vector<uint8_t> reliability_q;     // per voxel of the current chunk x view
+  /// Evidence of one chunk of lattice rows. Two of them: the tree takes chunk c while the
+  /// evidence of chunk c + 1 is computed.
+  struct Chunk {
+    std::vector<int64_t> evidence_q;      // per voxel of the chunk
+    std::vector<uint8_t> has_evidence;    // per voxel of the chunk (valid in row_any rows)
+    std::vector<uint8_t> views_seen;      // per voxel of the chunk: cameras that see it
+    std::vector<uint8_t> reliability_q;   // per voxel of the chunk x view
+    std::vector<uint8_t> row_any;         // per lattice row of the chunk: has evidence
+    size_t Bytes() const {
+      return evidence_q.capacity() * sizeof(int64_t) + has_evidence.capacity() +
+             views_seen.capacity() + reliability_q.capacity() + row_any.capacity();
+    }
+  };
+  Chunk chunks[2];
+  std::vector<uint32_t> block_views;      // per culling block: views whose box touches coverage
+  std::vector<uint8_t> block_dynamic;     // per culling block: holds a dynamic cell
 };
 
 bool OccluderIntegratorOptions::Check(std::string* error) const {
@@ -114,25 +132,135 @@ OccluderIntegrator::OccluderIntegrator(std::vector<Camera> cameras, const Volume
   if ((index_min_.array() < -32768).any() || (index_max.array() > 32767).any())
     throw InputError("volume exceeds the OctoMap key range at occluder resolution " +
                      std::to_string(resolution_m) + " m (+-32768 voxels per axis)");
-  const long n = NumVoxels();
-  views_seen_.assign(static_cast<size_t>(n), 0);
-  const long rows = static_cast<long>(dims_.y()) * dims_.z();
-  ForRange(rows, options_.threaded, [&](long r0, long r1) {
+  BuildBlocks();
+}
+
+namespace {
+/// Conservative pixel box of the voxel centres in the world box [lo, hi] (a block) in one camera,
+/// and whether all, some or none of them are seen (PixelOfPoint's test: in front of the camera,
+/// rounded pixel inside the image). For a pinhole camera u and v are linear-fractional in the
+/// point, so over a box with every corner in front of the camera their extremes are at the
+/// corners; the box is widened by one pixel for rounding. A box that straddles the camera plane,
+/// or a camera with lens distortion, gets the whole image ("some").
+BlockSight BlockPixelBox(const Camera& cam, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi,
+                         int* u0, int* u1, int* v0, int* v1) {
+  const double kMargin = 1e-6;  // metres of depth, far above the rounding of the projection
+  double z_min = std::numeric_limits<double>::infinity(), z_max = -z_min;
+  double u_min = z_min, u_max = -z_min, v_min = z_min, v_max = -z_min;
+  const Eigen::Matrix3d& K = cam.K;
+  bool all_in_front = true;
+  for (int c = 0; c < 8; ++c) {
+    const Eigen::Vector3d corner((c & 1) ? hi.x() : lo.x(), (c & 2) ? hi.y() : lo.y(),
+                                 (c & 4) ? hi.z() : lo.z());
+    const Eigen::Vector3d p = cam.PointInCamera(corner);
+    z_min = std::min(z_min, p.z());
+    z_max = std::max(z_max, p.z());
+    if (!(p.z() > Camera::kMinDepthM + kMargin)) {
+      all_in_front = false;
+      continue;
+    }
+    const double u = (K(0, 0) * p.x() + K(0, 1) * p.y()) / p.z() + K(0, 2);
+    const double v = K(1, 1) * p.y() / p.z() + K(1, 2);
+    u_min = std::min(u_min, u);
+    u_max = std::max(u_max, u);
+    v_min = std::min(v_min, v);
+    v_max = std::max(v_max, v);
+  }
+  const int w = cam.image_width, h = cam.image_height;
+  if (z_max < Camera::kMinDepthM - kMargin) return BlockSight::kNone;
+  if (!all_in_front || cam.HasDistortion()) {
+    *u0 = 0, *u1 = w - 1, *v0 = 0, *v1 = h - 1;
+    return BlockSight::kSome;
+  }
+  // Pixel of a centre: floor(u + 0.5) in [0, w - 1]; one pixel of slack on each side.
+  *u0 = std::max(0, static_cast<int>(std::floor(u_min + 0.5)) - 1);
+  *u1 = std::min(w - 1, static_cast<int>(std::floor(u_max + 0.5)) + 1);
+  *v0 = std::max(0, static_cast<int>(std::floor(v_min + 0.5)) - 1);
+  *v1 = std::min(h - 1, static_cast<int>(std::floor(v_max + 0.5)) + 1);
+  if (*u1 < *u0 || *v1 < *v0) return BlockSight::kNone;
+  const bool all_inside = u_min >= 0.0 && u_max <= w - 1.0 && v_min >= 0.0 && v_max <= h - 1.0;
+  return all_inside ? BlockSight::kAll : BlockSight::kSome;
+}
+}  // namespace
+
+long OccluderIntegrator::BlockOf(long index) const {
+  const int B = kCullBlockVoxels;
+  const long i = index % dims_.x();
+  const long rest = index / dims_.x();
+  const long j = rest % dims_.y(), k = rest / dims_.y();
+  return ((k / B) * blocks_.y() + j / B) * blocks_.x() + i / B;
+}
+
+void OccluderIntegrator::BuildBlocks() {
+  const int B = kCullBlockVoxels;
+  const int n = static_cast<int>(cameras_.size());
+  const double res = lattice_.voxel_size_m;
+  blocks_ = (dims_.array() + (B - 1)) / B;
+  const long num_blocks = static_cast<long>(blocks_.prod());
+  block_boxes_.assign(static_cast<size_t>(num_blocks) * n, PixelBox{});
+  std::vector<long> inferable(static_cast<size_t>(num_blocks), 0);
+  ForRange(num_blocks, options_.threaded, [&](long b0, long b1) {
+    std::vector<int> some;
     RowProjector proj;
-    for (long r = r0; r < r1; ++r) {
-      const int j = index_min_.y() + static_cast<int>(r % dims_.y());
-      const int k = index_min_.z() + static_cast<int>(r / dims_.y());
-      const Eigen::Vector3d start = Eigen::Vector3i(index_min_.x(), j, k).cast<double>() * resolution_m;
-      for (const Camera& cam : cameras_) {
-        proj.Start(cam, start, resolution_m);
-        for (int di = 0; di < dims_.x(); ++di) {
-          int pix;
-          float depth;
-          if (proj.Pixel(di, &pix, &depth)) ++views_seen_[r * dims_.x() + di];
-        }
+    for (long b = b0; b < b1; ++b) {
+      const Eigen::Vector3i bijk(static_cast<int>(b % blocks_.x()),
+                                 static_cast<int>((b / blocks_.x()) % blocks_.y()),
+                                 static_cast<int>(b / (static_cast<long>(blocks_.x()) * blocks_.y())));
+      const Eigen::Vector3i lo = bijk * B;                                     // lattice offsets
+      const Eigen::Vector3i hi = (lo.array() + B).min(dims_.array()) - 1;  // inclusive
+      const Eigen::Vector3d lo_m = (index_min_ + lo).cast<double>() * res;
+      const Eigen::Vector3d hi_m = (index_min_ + hi).cast<double>() * res;
+      int all = 0;
+      some.clear();
+      for (int v = 0; v < n; ++v) {
+        int u0, u1, v0, v1;
+        const BlockSight sight = BlockPixelBox(cameras_[v], lo_m, hi_m, &u0, &u1, &v0, &v1);
+        if (sight == BlockSight::kNone) continue;
+        PixelBox& box = block_boxes_[static_cast<size_t>(b) * n + v];
+        box.u0 = static_cast<int16_t>(u0), box.u1 = static_cast<int16_t>(u1);
+        box.v0 = static_cast<int16_t>(v0), box.v1 = static_cast<int16_t>(v1);
+        if (sight == BlockSight::kAll) ++all; else some.push_back(v);
+      }
+      // Voxels seen by >= min_views cameras (the summary's inferable count).
+      const long block_voxels = ((hi - lo).array() + 1).cast<long>().prod();
+      if (all >= options_.min_views) {
+        inferable[b] = block_voxels;
+      } else if (all + static_cast<int>(some.size()) >= options_.min_views) {
+        for (int k = lo.z(); k <= hi.z(); ++k)
+          for (int j = lo.y(); j <= hi.y(); ++j) {
+            const Eigen::Vector3d start =
+                Eigen::Vector3i(index_min_.x(), index_min_.y() + j, index_min_.z() + k).cast<double>() * res;
+            for (int di = lo.x(); di <= hi.x(); ++di) {
+              int count = all;
+              for (int v : some) {
+                proj.Start(cameras_[v], start, res);
+                int pix;
+                float depth;
+                if (proj.Pixel(di, &pix, &depth)) ++count;
+              }
+              if (count >= options_.min_views) ++inferable[b];
+            }
+          }
       }
     }
   });
+  inferable_voxels_ = 0;
+  for (long c : inferable) inferable_voxels_ += c;
+}
+
+int OccluderIntegrator::ViewsSeen(long index) const {
+  const Eigen::Vector3i ijk = IjkOf(index);
+  const double res = lattice_.voxel_size_m;
+  const Eigen::Vector3d start = Eigen::Vector3i(index_min_.x(), ijk.y(), ijk.z()).cast<double>() * res;
+  RowProjector proj;
+  int count = 0;
+  for (const Camera& cam : cameras_) {
+    proj.Start(cam, start, res);
+    int pix;
+    float depth;
+    if (proj.Pixel(ijk.x() - index_min_.x(), &pix, &depth)) ++count;
+  }
+  return count;
 }
 
 OccluderIntegrator::~OccluderIntegrator() = default;
@@ -145,11 +273,13 @@ Eigen::Vector3i OccluderIntegrator::IjkOf(long index) const {
 }
 
 size_t OccluderIntegrator::ScratchBytes() const {
-  size_t bytes = views_seen_.capacity() + scratch_->cell_terms.capacity() * sizeof(float) +
+  size_t bytes = block_boxes_.capacity() * sizeof(PixelBox) +
+                 scratch_->block_views.capacity() * sizeof(uint32_t) +
+                 scratch_->block_dynamic.capacity() + scratch_->chunks[0].Bytes() +
+                 scratch_->chunks[1].Bytes() +
+                 scratch_->cell_terms.capacity() * sizeof(float) +
                  scratch_->sparse_index.capacity() * sizeof(long) +
                  scratch_->sparse_p.capacity() * sizeof(float) +
-                 scratch_->evidence_q.capacity() * sizeof(int64_t) +
-                 scratch_->has_evidence.capacity() + scratch_->reliability_q.capacity() +
                  scratch_->cells.p.capacity() * (sizeof(float) + sizeof(Eigen::Vector3f));
   for (const auto& b : scratch_->buffers) bytes += b.memory_bytes();
   for (const auto& c : scratch_->view_cells)
@@ -341,37 +471,111 @@ OccluderUpdateSummary OccluderIntegrator::IntegrateSparse(const std::vector<cv::
   const long nx = dims_.x();
   const bool any_dynamic = !s.cells.p.empty();
   const long rows_per_chunk = std::max(1L, options_.chunk_voxels / nx);
+  const bool cull = options_.cull_frusta;
+  const int B = kCullBlockVoxels;
+  const uint32_t all_views = n >= 32 ? ~0u : ((1u << n) - 1u);
+  // Frustum culling: per block, the views whose pixel box touches a covered tile of their buffer,
+  // and whether the block holds a dynamic cell (P_G > 0 at X). A voxel outside every such block
+  // has no dynamic cell on any viewing line and none at X: no evidence, exactly as if visited.
+  if (cull && any_dynamic) {
+    const long num_blocks = static_cast<long>(blocks_.prod());
+    s.block_views.resize(static_cast<size_t>(num_blocks));
+    ForRange(num_blocks, options_.threaded, [&](long b0, long b1) {
+      for (long b = b0; b < b1; ++b) {
+        uint32_t mask = 0;
+        const PixelBox* box = block_boxes_.data() + static_cast<size_t>(b) * n;
+        for (int v = 0; v < n; ++v)
+          if (!box[v].Empty() && s.buffers[v].AnyCoveredIn(box[v].u0, box[v].u1, box[v].v0, box[v].v1))
+            mask |= 1u << v;
+        s.block_views[b] = mask;
+      }
+    });
+    s.block_dynamic.assign(static_cast<size_t>(num_blocks), 0);
+    for (long idx : s.sparse_index) s.block_dynamic[BlockOf(idx)] = 1;
+  }
+  summary.inferable_voxels = inferable_voxels_;
+  std::atomic<long> visited{0};
   map->BeginFrame(frame);
-  double tree_s = 0;
+  double tree_s = 0, evidence_s = 0;
+  long voxels_updated = 0;
+  // Serial accumulation of one chunk in lattice order (one at a time, in chunk order).
+  auto add_chunk_to_tree = [&, map](const Scratch::Chunk* ch, long first_idx, long chunk_rows) {
+    const auto t_tree = Clock::now();
+    for (long local_row = 0; local_row < chunk_rows; ++local_row) {
+      if (!ch->row_any[local_row]) continue;
+      for (long local = local_row * nx; local < (local_row + 1) * nx; ++local) {
+        if (!ch->has_evidence[local]) continue;
+        map->AddEvidence(IjkOf(first_idx + local), ch->evidence_q[local], ch->views_seen[local],
+                         ch->reliability_q.data() + static_cast<size_t>(local) * n);
+        ++voxels_updated;
+      }
+    }
+    tree_s += Since(t_tree);
+  };
+  tbb::task_group tree_task;  // the tree update of the previous chunk, overlapping this one's evidence
+  bool tree_pending = false;
   // Chunks of whole lattice rows: evidence in parallel into the chunk's buffers, then added to the
   // tree serially in lattice order (the same order for any chunk size: identical maps).
-  for (long chunk_r0 = 0; chunk_r0 < rows; chunk_r0 += rows_per_chunk) {
+  long chunk_number = 0;
+  for (long chunk_r0 = 0; chunk_r0 < rows && any_dynamic; chunk_r0 += rows_per_chunk, ++chunk_number) {
+    const auto t_chunk = Clock::now();
     const long chunk_r1 = std::min(rows, chunk_r0 + rows_per_chunk);
     const long first_idx = chunk_r0 * nx;
     const long chunk_n = (chunk_r1 - chunk_r0) * nx;
-    s.evidence_q.resize(chunk_n);
-    s.has_evidence.assign(chunk_n, 0);
-    s.reliability_q.resize(static_cast<size_t>(chunk_n) * n);
-    if (any_dynamic) {
-      ForRange(chunk_r1 - chunk_r0, options_.threaded, [&](long q0, long q1) {
-        std::vector<RowProjector> proj(n);
-        std::vector<ViewObservation> obs(n);
-        std::vector<int> obs_view(n);
-        // P_G at X from the sorted sparse list (indices ascend within this task).
-        size_t next = static_cast<size_t>(
-            std::lower_bound(s.sparse_index.begin(), s.sparse_index.end(), (chunk_r0 + q0) * nx) -
-            s.sparse_index.begin());
-        for (long r = chunk_r0 + q0; r < chunk_r0 + q1; ++r) {
-          const int j = index_min_.y() + static_cast<int>(r % dims_.y());
-          const int k = index_min_.z() + static_cast<int>(r / dims_.y());
-          const Eigen::Vector3d start = Eigen::Vector3i(index_min_.x(), j, k).cast<double>() * res;
-          for (int v = 0; v < n; ++v) proj[v].Start(cameras_[v], start, res);
-          for (int di = 0; di < nx; ++di) {
+    Scratch::Chunk& ch = s.chunks[chunk_number % 2];
+    ch.evidence_q.resize(chunk_n);
+    ch.has_evidence.resize(chunk_n);
+    ch.views_seen.resize(chunk_n);
+    ch.reliability_q.resize(static_cast<size_t>(chunk_n) * n);
+    ch.row_any.assign(static_cast<size_t>(chunk_r1 - chunk_r0), 0);
+    ForRange(chunk_r1 - chunk_r0, options_.threaded, [&](long q0, long q1) {
+      std::vector<RowProjector> proj(n);
+      std::vector<ViewObservation> obs(n);
+      std::vector<int> obs_view(n);
+      long task_visited = 0;
+      // P_G at X from the sorted sparse list (indices ascend within this task).
+      size_t next = static_cast<size_t>(
+          std::lower_bound(s.sparse_index.begin(), s.sparse_index.end(), (chunk_r0 + q0) * nx) -
+          s.sparse_index.begin());
+      for (long r = chunk_r0 + q0; r < chunk_r0 + q1; ++r) {
+        const long j_off = r % dims_.y(), k_off = r / dims_.y();
+        // Culling blocks of this row: block (ib, j_off / B, k_off / B) holds voxels ib*B ... .
+        const long block_row = ((k_off / B) * blocks_.y() + j_off / B) * blocks_.x();
+        if (cull) {
+          bool any_block = false;
+          for (long ib = 0; ib < blocks_.x() && !any_block; ++ib)
+            any_block = s.block_views[block_row + ib] != 0 || s.block_dynamic[block_row + ib] != 0;
+          if (!any_block) continue;
+        }
+        const long local_row = r - chunk_r0;
+        uint8_t* row_flags = ch.has_evidence.data() + local_row * nx;
+        std::fill(row_flags, row_flags + nx, uint8_t{0});
+        const Eigen::Vector3d start =
+            Eigen::Vector3i(index_min_.x(), index_min_.y() + static_cast<int>(j_off),
+                            index_min_.z() + static_cast<int>(k_off)).cast<double>() * res;
+        for (int v = 0; v < n; ++v) proj[v].Start(cameras_[v], start, res);
+        bool row_has_evidence = false;
+        for (long ib = 0; ib < blocks_.x(); ++ib) {
+          const uint32_t views = cull ? s.block_views[block_row + ib] : all_views;
+          if (cull && views == 0 && s.block_dynamic[block_row + ib] == 0) continue;
+          const int di_end = static_cast<int>(std::min<long>(nx, (ib + 1) * B));
+          for (int di = static_cast<int>(ib * B); di < di_end; ++di) {
             const long idx = r * nx + di;
             while (next < s.sparse_index.size() && s.sparse_index[next] < idx) ++next;
-            if (views_seen_[idx] < options_.min_views) continue;
             const float p_here =
                 next < s.sparse_index.size() && s.sparse_index[next] == idx ? s.sparse_p[next] : 0.0f;
+            if (cull && !(p_here > 0.0f)) {
+              // Cheap exact pre-test: a covered pixel in one of the block's candidate views.
+              bool covered = false;
+              for (uint32_t m = views; m != 0 && !covered; m &= m - 1) {
+                const int v = __builtin_ctz(m);
+                int pix;
+                float depth;
+                covered = proj[v].Pixel(di, &pix, &depth) && !s.buffers[v].Empty(pix);
+              }
+              if (!covered) continue;
+            }
+            ++task_visited;
             bool dynamic_on_line = p_here > 0.0f;
             int count = 0;
             for (int v = 0; v < n; ++v) {
@@ -390,38 +594,48 @@ OccluderUpdateSummary OccluderIntegrator::IntegrateSparse(const std::vector<cv::
               }
               o.foreground_share = static_cast<double>(shares[v].ptr<float>()[pix]);
             }
-            if (!dynamic_on_line) continue;  // eq. (10) says nothing about O here: no update
+            // Not inferable (count = the cameras that see X), or eq. (10) says nothing about O.
+            if (count < options_.min_views || !dynamic_on_line) continue;
             // Eq. (10): log F_t(1) - log F_t(0), views that do not see X omitted.
             const double e = FrameEvidence(model, p_here, obs.data(), count);
             const long local = idx - first_idx;
-            s.evidence_q[local] = OccluderMap::QuantizeLogOdds(e);
-            s.has_evidence[local] = 1;
-            uint8_t* rel = s.reliability_q.data() + static_cast<size_t>(local) * n;
+            ch.evidence_q[local] = OccluderMap::QuantizeLogOdds(e);
+            ch.has_evidence[local] = 1;
+            ch.views_seen[local] = static_cast<uint8_t>(count);
+            row_has_evidence = true;
+            uint8_t* rel = ch.reliability_q.data() + static_cast<size_t>(local) * n;
             std::fill(rel, rel + n, uint8_t{0});
             for (int c = 0; c < count; ++c)  // eq. (12): per-view (1 - P_Ĝ) P_Ǧ
               rel[obs_view[c]] = static_cast<uint8_t>(255.0 * ReliabilityTerm(obs[c]) + 0.5);
           }
         }
+        if (row_has_evidence) ch.row_any[local_row] = 1;
+      }
+      visited += task_visited;
+    });
+    evidence_s += Since(t_chunk);
+    // The previous chunk's tree update (other buffer) must finish before this one starts.
+    if (tree_pending) tree_task.wait();
+    if (options_.threaded) {
+      tree_task.run([&add_chunk_to_tree, c = &ch, first_idx, chunk_r0, chunk_r1] {
+        add_chunk_to_tree(c, first_idx, chunk_r1 - chunk_r0);
       });
+      tree_pending = true;
+    } else {
+      add_chunk_to_tree(&ch, first_idx, chunk_r1 - chunk_r0);
     }
-    // Serial accumulation of this chunk in lattice order.
-    const auto t_tree = Clock::now();
-    for (long local = 0; local < chunk_n; ++local) {
-      const long idx = first_idx + local;
-      if (views_seen_[idx] >= options_.min_views) ++summary.inferable_voxels;
-      if (!s.has_evidence[local]) continue;
-      map->AddEvidence(IjkOf(idx), s.evidence_q[local], views_seen_[idx],
-                       s.reliability_q.data() + static_cast<size_t>(local) * n);
-      ++summary.voxels_updated;
-    }
-    tree_s += Since(t_tree);
   }
+  if (tree_pending) tree_task.wait();
+  summary.voxels_updated = voxels_updated;
+  summary.voxels_visited = visited.load();
+  // The tree updates overlap the evidence of the next chunk: the two may sum to more than the wall.
   summary.seconds_tree = tree_s;
-  summary.seconds_evidence = Since(t1) - tree_s;
+  summary.seconds_evidence = evidence_s;
   summary.seconds_total = Since(t0);
   std::ostringstream msg;
   msg << "frame " << frame << ": " << summary.voxels_updated << " of " << summary.inferable_voxels
-      << " inferable voxels updated from " << summary.dynamic_cells << " dynamic cells";
+      << " inferable voxels updated (" << summary.voxels_visited << " visited) from "
+      << summary.dynamic_cells << " dynamic cells";
   summary.message = msg.str();
   return summary;
 }

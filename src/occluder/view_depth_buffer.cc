@@ -110,6 +110,46 @@ void ViewDepthBuffer::Build(const Camera& camera, const ProbabilityCells& cells)
     back_offsets_[pix + 1] = static_cast<uint32_t>(back_.size());
     begin = end;
   }
+  BuildCoverageTiles();
+}
+
+void ViewDepthBuffer::BuildCoverageTiles() {
+  const int t = kCoverageTilePx;
+  tiles_x_ = (width_ + t - 1) / t;
+  tiles_y_ = (height_ + t - 1) / t;
+  const size_t stride = static_cast<size_t>(tiles_x_) + 1;
+  tile_sat_.assign(stride * (static_cast<size_t>(tiles_y_) + 1), 0);
+  // Mark covered tiles at (ty + 1, tx + 1), then integrate.
+  for (int v = 0; v < height_; ++v) {
+    const size_t row = static_cast<size_t>(v) * width_;
+    uint32_t* sat_row = tile_sat_.data() + (static_cast<size_t>(v / t) + 1) * stride + 1;
+    for (int u = 0; u < width_; ++u)
+      if (front_offsets_[row + u] != front_offsets_[row + u + 1]) sat_row[u / t] = 1;
+  }
+  for (int ty = 1; ty <= tiles_y_; ++ty) {
+    uint32_t* r = tile_sat_.data() + static_cast<size_t>(ty) * stride;
+    const uint32_t* up = r - stride;
+    uint32_t run = 0;
+    for (int tx = 1; tx <= tiles_x_; ++tx) {
+      run += r[tx];
+      r[tx] = up[tx] + run;
+    }
+  }
+}
+
+bool ViewDepthBuffer::AnyCoveredIn(int u0, int u1, int v0, int v1) const {
+  u0 = std::max(u0, 0);
+  v0 = std::max(v0, 0);
+  u1 = std::min(u1, width_ - 1);
+  v1 = std::min(v1, height_ - 1);
+  if (u1 < u0 || v1 < v0 || tile_sat_.empty()) return false;
+  const int t = kCoverageTilePx;
+  const size_t stride = static_cast<size_t>(tiles_x_) + 1;
+  const size_t tx0 = static_cast<size_t>(u0 / t), tx1 = static_cast<size_t>(u1 / t) + 1;
+  const size_t ty0 = static_cast<size_t>(v0 / t), ty1 = static_cast<size_t>(v1 / t) + 1;
+  const uint32_t sum = tile_sat_[ty1 * stride + tx1] + tile_sat_[ty0 * stride + tx0] -
+                       tile_sat_[ty0 * stride + tx1] - tile_sat_[ty1 * stride + tx0];
+  return sum > 0;
 }
 
 float ViewDepthBuffer::MaxInFront(int pixel_index, float depth_m) const {
@@ -132,7 +172,7 @@ size_t ViewDepthBuffer::memory_bytes() const {
   return (front_offsets_.capacity() + back_offsets_.capacity() + counts_.capacity()) *
              sizeof(uint32_t) +
          (front_.capacity() + back_.capacity() + raw_.capacity()) * sizeof(Entry) +
-         rects_.capacity() * sizeof(SplatRect);
+         rects_.capacity() * sizeof(SplatRect) + tile_sat_.capacity() * sizeof(uint32_t);
 }
 
 }  // namespace obscura

@@ -14,3 +14,5 @@ obscura_add_test(occluder/occluder_cli_test SOURCES occluder_cli_test.cc
   DEPS obscura_occluder occluder_test_scene nlohmann_json::nlohmann_json)
 obscura_add_test(occluder/view_occlusion_test SOURCES view_occlusion_test.cc
   DEPS obscura_occluder occluder_test_scene)
+obscura_add_test(occluder/occluder_culling_test SOURCES occluder_culling_test.cc
+  DEPS obscura_occluder occluder_test_scene)

@@ -113,5 +113,44 @@ TEST(ViewDepthBuffer, StaircasesAnswerFrontAndBackMaxima) {
   EXPECT_TRUE(buf.Empty(0));
 }
 
+
+TEST(ViewDepthBuffer, CoverageTilesAnswerRectangleQueriesLikeAPixelScan) {
+  // Random cells splatted into one view; every rectangle query must equal the brute-force scan
+  // of Empty() over the rectangle grown to whole coverage tiles (conservative, never a miss).
+  std::mt19937 rng(3);
+  const std::vector<Camera> cams = SmallRing(1);
+  ProbabilityCells cells;
+  cells.cell_size_m = 0.05;
+  std::uniform_real_distribution<float> pos(-0.6f, 0.6f), height(0.0f, 1.2f);
+  for (int c = 0; c < 12; ++c) {
+    cells.centers_in_world.push_back(Eigen::Vector3f(pos(rng), pos(rng), height(rng)));
+    cells.p.push_back(0.5f);
+  }
+  ViewDepthBuffer buf;
+  buf.Build(cams[0], cells);
+  const int w = buf.width(), h = buf.height(), t = ViewDepthBuffer::kCoverageTilePx;
+  std::uniform_int_distribution<int> u(-5, w + 5), v(-5, h + 5), size(0, 30);
+  int hits = 0, exact_hits = 0;
+  for (int q = 0; q < 3000; ++q) {
+    const int u0 = u(rng), v0 = v(rng), u1 = u0 + size(rng), v1 = v0 + size(rng);
+    bool in_rect = false, in_tiles = false;
+    for (int y = std::max(0, v0 / t * t); y <= std::min(h - 1, (v1 / t + 1) * t - 1); ++y)
+      for (int x = std::max(0, u0 / t * t); x <= std::min(w - 1, (u1 / t + 1) * t - 1); ++x) {
+        const bool covered = !buf.Empty(y * w + x);
+        const bool inside = x >= u0 && x <= u1 && y >= v0 && y <= v1;
+        in_rect = in_rect || (covered && inside);
+        in_tiles = in_tiles || (covered && std::max(u0, 0) <= std::min(u1, w - 1) &&
+                                std::max(v0, 0) <= std::min(v1, h - 1));
+      }
+    const bool answer = buf.AnyCoveredIn(u0, u1, v0, v1);
+    if (in_rect) EXPECT_TRUE(answer) << "missed a covered pixel in " << u0 << " " << u1 << " " << v0 << " " << v1;
+    EXPECT_EQ(answer, in_tiles) << u0 << " " << u1 << " " << v0 << " " << v1;
+    hits += answer;
+    exact_hits += in_rect;
+  }
+  EXPECT_GT(exact_hits, 100);
+  EXPECT_LT(hits, 2900);
+}
+
 }  // namespace
 }  // namespace obscura

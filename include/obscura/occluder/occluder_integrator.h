@@ -12,6 +12,12 @@
 ///     lattice rows) and reads P_Ĝ, P_Ǧ and the foreground share m at its pixel; a voxel gets
 ///     evidence only if something dynamic is on at least one of its viewing lines or at X
 ///     (otherwise eq. 10 carries no information about O and we add exactly nothing);
+///     frustum culling (`cull_frusta`) visits only the voxels that can satisfy this: the lattice
+///     is cut into blocks of kCullBlockVoxels^3 voxels, each block's conservative pixel box per
+///     view is computed once per run, and per frame a block is visited only if it holds a dynamic
+///     cell or its box touches a covered coverage tile of some view's buffer; in a visited block a
+///     voxel is first projected into those views only, and only if one of its pixels is covered
+///     (or P_G > 0 at X) into all views as before. The map is identical (tested);
 ///  4. evidence log F_t(1) - log F_t(0) (eq. 10) and the per-view reliability terms (eq. 12) are
 ///     computed in parallel, one chunk of lattice rows at a time, into reusable chunk buffers,
 ///     then added to the OctoMap tree serially in lattice order (deterministic for any chunk size;
@@ -20,7 +26,8 @@
 /// Scratch memory is sparse or blockwise: P_G is kept as the sorted list of dynamic cells, and the
 /// per-voxel evidence is computed and added chunk by chunk (`chunk_voxels`), so memory grows with
 /// the dynamic content, not with the volume; it is reused across frames, so it stays flat over
-/// time. Dense per-lattice state: only the 1-byte count of cameras that see each voxel.
+/// time. No dense per-lattice state: the count of cameras that see a voxel is computed when the
+/// voxel is projected (the same test), the per-run state is per block (pixel boxes).
 #pragma once
 
 #include <openvdb/openvdb.h>
@@ -59,11 +66,16 @@ struct OccluderIntegratorOptions {
   /// P_d to 0.65 at ε = 0.2, two to 0.28. In (0, 1).
   double p_view_miss = 0.2;
   /// Lattice voxels whose evidence is computed before it is added to the tree (whole lattice rows;
-  /// at least one row). Bounds the scratch memory: (9 + V) bytes per voxel of a chunk instead of
+  /// at least one row). Bounds the scratch memory: (10 + V) bytes per voxel of a chunk instead of
   /// the whole lattice. The result does not depend on it (tested).
   long chunk_voxels = 1L << 20;
   /// Use TBB (false: serial; the result is identical either way).
   bool threaded = true;
+  /// Frustum culling (file comment, step 3): visit only the lattice blocks inside some view's
+  /// dynamic frustum. false: every lattice voxel is projected into every view (the reference
+  /// path; the map is identical either way, tested). The work then scales with the voxels near
+  /// the dynamic cells' viewing lines, not with the volume.
+  bool cull_frusta = true;
   bool Check(std::string* error) const;
 };
 
@@ -74,6 +86,7 @@ struct OccluderUpdateSummary {
   long dynamic_cells = 0;      ///< pooled cells with p >= p_dynamic_min
   long splat_entries = 0;      ///< pixel entries rasterized over all views
   long voxels_updated = 0;     ///< voxels that received evidence
+  long voxels_visited = 0;     ///< voxels projected (culling keeps this near voxels_updated)
   double seconds_pool = 0, seconds_buffers = 0, seconds_evidence = 0, seconds_tree = 0,
          seconds_total = 0;
   std::string message = "OccluderIntegrator::Integrate was not called.";
@@ -116,8 +129,12 @@ class OccluderIntegrator {
     return (static_cast<long>(d.z()) * dims_.y() + d.y()) * dims_.x() + d.x();
   }
   Eigen::Vector3i IjkOf(long index) const;
-  /// Cameras that see the voxel centre (in front, inside the image).
-  int ViewsSeen(long index) const { return views_seen_[index]; }
+  /// Cameras that see the voxel centre (in front, inside the image); computed on demand.
+  int ViewsSeen(long index) const;
+  /// Voxels seen by >= min_views cameras (computed once per run).
+  long InferableVoxels() const { return inferable_voxels_; }
+  /// Edge of the culling blocks, lattice voxels.
+  static constexpr int kCullBlockVoxels = 16;
   const std::vector<Camera>& cameras() const { return cameras_; }
   size_t ScratchBytes() const;
 
@@ -130,7 +147,16 @@ class OccluderIntegrator {
   VolumeSpec lattice_;
   Eigen::Vector3i index_min_, dims_;
   OccluderIntegratorOptions options_;
-  std::vector<uint8_t> views_seen_;
+  /// Conservative pixel box (inclusive, clipped) of a block's voxel centres in one view.
+  struct PixelBox {
+    int16_t u0 = 0, u1 = -1, v0 = 0, v1 = -1;
+    bool Empty() const { return u1 < u0; }
+  };
+  long BlockOf(long index) const;
+  void BuildBlocks();
+  long inferable_voxels_ = 0;
+  Eigen::Vector3i blocks_ = Eigen::Vector3i::Zero();  // block grid dims
+  std::vector<PixelBox> block_boxes_;                 // block * cameras + view
   std::unique_ptr<Scratch> scratch_;
 };
 

@@ -12,7 +12,9 @@
 /// p) and the suffix maximum (ascending depth, non-increasing p). A query "max p in front of depth
 /// d" is the last prefix step with depth < d; "max p behind d" is the first suffix step with
 /// depth > d. Storage is CSR (offsets per pixel); buffers are reused across frames, so memory stays
-/// flat. SplatFootprint() is the single definition of a cell's footprint, shared with the
+/// flat. A coarse coverage table (tiles of kCoverageTilePx^2 pixels, summed-area) answers "is any
+/// pixel of this rectangle covered?" in O(1), so callers can skip whole image regions (and the
+/// lattice voxels that project there) exactly. SplatFootprint() is the single definition of a cell's footprint, shared with the
 /// brute-force reference of viewing_line_modes.h.
 #pragma once
 
@@ -70,6 +72,11 @@ class ViewDepthBuffer {
     *depth_m = front_[front_offsets_[pixel_index]].depth_m;
     return true;
   }
+  /// Conservative and O(1): false only if no pixel of [u0, u1] x [v0, v1] (clipped to the image)
+  /// is covered; true if a coverage tile the rectangle touches holds a covered pixel.
+  bool AnyCoveredIn(int u0, int u1, int v0, int v1) const;
+  /// Side of the coverage tiles, pixels.
+  static constexpr int kCoverageTilePx = 4;
   /// Total splat entries before the staircase reduction (the rasterization work).
   size_t splat_entries() const { return splat_entries_; }
   size_t memory_bytes() const;
@@ -83,6 +90,9 @@ class ViewDepthBuffer {
   size_t splat_entries_ = 0;
   std::vector<uint32_t> front_offsets_, back_offsets_;
   std::vector<Entry> front_, back_;
+  int tiles_x_ = 0, tiles_y_ = 0;
+  std::vector<uint32_t> tile_sat_;  // (tiles_y_ + 1) x (tiles_x_ + 1) summed covered-tile counts
+  void BuildCoverageTiles();
   // Scratch, kept between frames.
   std::vector<SplatRect> rects_;
   std::vector<uint32_t> counts_;
