@@ -19,7 +19,7 @@ occluder:
     threaded: true                  # TBB; results are identical serial or threaded
   thresholds:                       # OccluderThresholds: the conservative occluder
     p_threshold: 0.5                # p(O) > this
-    reliability_min: 0.8            # R > this (eq. 12, Sect. 5.1.1)
+    reliability_min: 0.8            # R > this (eq. 12, Sect. 5.1.1); R = sum_i min(1, rho_i / P_d) / max(views that observed X, 3) (docs/occluder.md, "Reliability R")
   prior:                            # OcclusionPriorOptions, Sect. 3.1.6 (BuildViewOcclusion, FrontOccluderBuffer)
     reliability_min: 0.8            # only reliable voxels act as occluders
     p_occluder_min: 0.5             # reliable voxels below this p(O) are not splatted; p_front = max p(O) of the first layer (one resolution_m deep)

@@ -274,4 +274,25 @@ cv::Mat RobustEvidenceWithViewMiss(const cv::Mat& independent_evidence, const cv
   return out;
 }
 
+cv::Mat IndependentEvidenceWithViewMiss(const cv::Mat& robust_evidence, const cv::Mat& p_view_miss_pixels,
+                                        double p_detect) {
+  CV_Assert(robust_evidence.type() == CV_32FC1 && p_view_miss_pixels.type() == CV_32FC1 &&
+            robust_evidence.size() == p_view_miss_pixels.size());
+  const double c = std::log(p_detect / (1.0 - p_detect));
+  cv::Mat out(robust_evidence.size(), CV_32FC1);
+  cv::parallel_for_(cv::Range(0, out.rows), [&](const cv::Range& rows) {
+    for (int y = rows.start; y < rows.end; ++y) {
+      const float* r = robust_evidence.ptr<float>(y);
+      const float* eps = p_view_miss_pixels.ptr<float>(y);
+      float* dst = out.ptr<float>(y);
+      for (int x = 0; x < out.cols; ++x) {
+        const double e = eps[x];
+        const double v = (std::exp(static_cast<double>(r[x])) - e) / (1.0 - e);  // e^{E - c}
+        dst[x] = static_cast<float>(v > 0 ? std::clamp(std::log(v) + c, -c, c) : -c);
+      }
+    }
+  });
+  return out;
+}
+
 }  // namespace obscura

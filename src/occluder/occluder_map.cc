@@ -32,24 +32,22 @@ Eigen::Vector3i IjkOf(const octomap::OcTreeKey& key) {
   return Eigen::Vector3i(int(key[0]) - kKeyOffset, int(key[1]) - kKeyOffset, int(key[2]) - kKeyOffset);
 }
 
-OccluderVoxelState StateOf(const OccluderVoxelData& d, double prior_logit) {
+OccluderVoxelState StateOf(const OccluderVoxelData& d, double prior_logit, double p_detect) {
   OccluderVoxelState s;
   s.evidence_log_odds = OccluderMap::DequantizeLogOdds(d.log_odds_q);
   s.p_occluder = Sigmoid(prior_logit + s.evidence_log_odds);
   s.views_seen = d.views_seen;
   s.frames_with_evidence = static_cast<int>(d.frames_with_evidence);
-  double sum = 0;
-  for (int i = 0; i < OccluderMap::kMaxViews; ++i) sum += d.view_reliability_max[i];
-  // Eq. (12): mean over the views that see X of max_t (1 - P_Ĝ) P_Ǧ.
-  s.reliability = d.views_seen > 0 ? sum / (255.0 * d.views_seen) : 0.0;
+  // Eq. (12) over the views that observed X with something behind it (ReliabilityFromViewMaxima).
+  s.reliability = ReliabilityFromViewMaxima(d.view_reliability_max, OccluderMap::kMaxViews, p_detect);
   return s;
 }
 
 /// The classes of one voxel for the volume counts (shared by CountVolumes and the tracker).
-void AddClass(const OccluderVoxelData& d, double prior_logit, double p_free,
+void AddClass(const OccluderVoxelData& d, double prior_logit, double p_detect, double p_free,
               const OccluderThresholds& t, long sign, OccluderVolumeCounts* c) {
   if (d.frames_with_evidence == 0) return;
-  const OccluderVoxelState s = StateOf(d, prior_logit);
+  const OccluderVoxelState s = StateOf(d, prior_logit, p_detect);
   c->voxels += sign;
   if (s.p_occluder > t.p_threshold) {
     c->occupied += sign;
@@ -155,13 +153,13 @@ void OccluderMap::AddEvidence(const Eigen::Vector3i& ijk, int64_t evidence_q, in
   OccluderVoxelData& d = tree_->TouchLeaf(KeyOf(ijk))->data();
   const double prior_logit = tracked_thresholds_ ? Logit(options_.model.p_occluder_prior) : 0.0;
   const double p_free = 0.5 * options_.model.p_occluder_prior;
-  if (tracked_thresholds_) AddClass(d, prior_logit, p_free, *tracked_thresholds_, -1, &tracked_);
+  if (tracked_thresholds_) AddClass(d, prior_logit, options_.model.p_detect, p_free, *tracked_thresholds_, -1, &tracked_);
   d.log_odds_q += evidence_q;
   d.frames_with_evidence += 1;
   d.views_seen = static_cast<uint8_t>(std::max<int>(d.views_seen, views_seen));
   for (int i = 0; i < num_views_; ++i)
     d.view_reliability_max[i] = std::max(d.view_reliability_max[i], view_reliability_q[i]);
-  if (tracked_thresholds_) AddClass(d, prior_logit, p_free, *tracked_thresholds_, +1, &tracked_);
+  if (tracked_thresholds_) AddClass(d, prior_logit, options_.model.p_detect, p_free, *tracked_thresholds_, +1, &tracked_);
 }
 
 OccluderVolumeCounts OccluderMap::CountVolumes(const OccluderThresholds& thresholds) const {
@@ -169,7 +167,7 @@ OccluderVolumeCounts OccluderMap::CountVolumes(const OccluderThresholds& thresho
   const double prior_logit = Logit(options_.model.p_occluder_prior);
   const double p_free = 0.5 * options_.model.p_occluder_prior;
   tree_->ForEachLeaf([&](const octomap::OcTreeKey&, const OccluderVoxelData& d) {
-    AddClass(d, prior_logit, p_free, thresholds, +1, &c);
+    AddClass(d, prior_logit, options_.model.p_detect, p_free, thresholds, +1, &c);
   });
   return c;
 }
@@ -188,7 +186,7 @@ std::optional<OccluderVoxelState> OccluderMap::Find(const Eigen::Vector3i& ijk) 
   const OccluderOcTreeNode* node = tree_->search(KeyOf(ijk));
   if (!node || tree_->nodeHasChildren(node) || node->getValue().frames_with_evidence == 0)
     return std::nullopt;
-  return StateOf(node->getValue(), Logit(options_.model.p_occluder_prior));
+  return StateOf(node->getValue(), Logit(options_.model.p_occluder_prior), options_.model.p_detect);
 }
 
 double OccluderMap::Probability(const Eigen::Vector3i& ijk) const {
@@ -206,7 +204,7 @@ void OccluderMap::ForEachVoxel(
   const double prior_logit = Logit(options_.model.p_occluder_prior);
   tree_->ForEachLeaf([&](const octomap::OcTreeKey& key, const OccluderVoxelData& d) {
     if (d.frames_with_evidence == 0) return;
-    fn(IjkOf(key), StateOf(d, prior_logit));
+    fn(IjkOf(key), StateOf(d, prior_logit, options_.model.p_detect));
   });
 }
 
@@ -259,13 +257,13 @@ void OccluderMap::Merge(const OccluderMap& other) {
     if (src.frames_with_evidence == 0) return;
     OccluderOcTreeNode* node = tree_->TouchLeaf(key);
     OccluderVoxelData d = node->getValue();
-    if (tracked_thresholds_) AddClass(d, prior_logit, p_free, *tracked_thresholds_, -1, &tracked_);
+    if (tracked_thresholds_) AddClass(d, prior_logit, options_.model.p_detect, p_free, *tracked_thresholds_, -1, &tracked_);
     d.log_odds_q += src.log_odds_q;
     d.frames_with_evidence += src.frames_with_evidence;
     d.views_seen = std::max(d.views_seen, src.views_seen);
     for (int i = 0; i < kMaxViews; ++i)
       d.view_reliability_max[i] = std::max(d.view_reliability_max[i], src.view_reliability_max[i]);
-    if (tracked_thresholds_) AddClass(d, prior_logit, p_free, *tracked_thresholds_, +1, &tracked_);
+    if (tracked_thresholds_) AddClass(d, prior_logit, options_.model.p_detect, p_free, *tracked_thresholds_, +1, &tracked_);
     node->setValue(d);
   });
   std::vector<int> all;

@@ -179,6 +179,28 @@ TEST(ViewMissEstimation, ConstantMapEqualsRobustFusionEvidence) {
   EXPECT_LT(cv::norm(got, expected, cv::NORM_INF), 1e-5);
 }
 
+TEST(ViewMissEstimation, IndependentFormIsRecoveredWithThePerPixelMissRateThatFusedIt) {
+  // Evidence from background (E = -c) to certain foreground (E = c), fused with a per-pixel ε from
+  // 0.02 to 0.9; the inverse with the same map gives E back. Inverting with one constant ε (the
+  // old occluder path) turns the background of a high-ε view into foreground evidence.
+  const double pd = 0.9, c = std::log(pd / (1 - pd));
+  cv::Mat independent(8, 40, CV_32FC1), eps(8, 40, CV_32FC1);
+  for (int y = 0; y < 8; ++y)
+    for (int x = 0; x < 40; ++x) {
+      independent.at<float>(y, x) = static_cast<float>(-c + 2 * c * x / 39.0);
+      eps.at<float>(y, x) = static_cast<float>(0.02 + 0.88 * y / 7.0);
+    }
+  const cv::Mat robust = RobustEvidenceWithViewMiss(independent, eps, pd);
+  const cv::Mat back = IndependentEvidenceWithViewMiss(robust, eps, pd);
+  EXPECT_LT(cv::norm(back, independent, cv::NORM_INF), 2e-4);
+  SilhouetteSensorOptions constant;
+  constant.fusion = ViewFusion::kRobust;
+  constant.p_view_miss = 0.4;
+  const double background_high_eps = constant.IndependentEvidence(robust.at<float>(7, 0));
+  EXPECT_GT(background_high_eps, 0.0);                        // reads as foreground: the bug
+  EXPECT_NEAR(back.at<float>(7, 0), -c, 1e-4);               // the per-pixel inverse: background
+}
+
 TEST(ViewMissEstimation, LargeVolumesSampleOnACoarserLatticeWithBoundedPoints) {
   ViewMissEstimationOptions o;
   VolumeSpec plaza;

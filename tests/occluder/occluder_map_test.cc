@@ -16,6 +16,7 @@
 #include "obscura/occluder/occluder_export.h"
 #include "obscura/occluder/occluder_integrator.h"
 #include "obscura/occluder/occluder_map.h"
+#include "obscura/occluder/occluder_model.h"
 #include "occluder/pillar_scene.h"
 
 namespace obscura {
@@ -136,6 +137,85 @@ TEST(OccluderMap, TrackedVolumesEqualAFullCountAfterEveryUpdateAndMerge) {
     EXPECT_EQ(c.voxels, map.NumVoxels());
   }
   EXPECT_FALSE(NewMap().TrackedVolumes().has_value());
+}
+
+/// R (eq. 12, ReliabilityFromViewMaxima) straight from its definition, over per-frame lists of
+/// (P_Ĝ, P_Ǧ) per view: each view's best (1 - P_Ĝ) P_Ǧ (at the map's 1/255 quantum) scaled by P_d
+/// and capped at 1, averaged over the views that ever observed X with something behind it, with
+/// at least kReliabilityMinViews in the denominator.
+double BruteForceReliability(const std::vector<std::vector<ViewObservation>>& frames, int views,
+                             double p_detect) {
+  double sum = 0;
+  int observing = 0;
+  for (int i = 0; i < views; ++i) {
+    double best = 0;
+    for (const auto& f : frames) best = std::max(best, std::round(255.0 * ReliabilityTerm(f[i])) / 255.0);
+    if (best == 0) continue;
+    ++observing;
+    sum += std::min(1.0, best / p_detect);
+  }
+  return sum / std::max(observing, kReliabilityMinViews);
+}
+
+TEST(OccluderMap, ReliabilityEqualsABruteForceOverRandomObservationsAcrossMergeAndReload) {
+  // Random viewing lines for 40 voxels over 12 frames of a 9-camera rig; views that never have a
+  // dynamic object behind X (P_Ǧ = 0) are common, as on plaza. The map built in two halves,
+  // saved, reloaded and merged must give the brute-force R for every voxel.
+  const int kViews = 9, kVoxels = 40, kFrames = 12;
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  OccluderMapOptions options;
+  std::vector<std::vector<std::vector<ViewObservation>>> obs(kVoxels);  // [voxel][frame][view]
+  std::vector<double> observe_p(kVoxels);
+  for (int x = 0; x < kVoxels; ++x) observe_p[x] = u01(rng);
+  OccluderMap first(options, kViews), second(options, kViews);
+  for (int f = 0; f < kFrames; ++f) {
+    OccluderMap& map = f < kFrames / 2 ? first : second;
+    map.BeginFrame(f);
+    for (int x = 0; x < kVoxels; ++x) {
+      std::vector<ViewObservation> views(kViews);
+      std::vector<uint8_t> q(kViews);
+      for (int i = 0; i < kViews; ++i) {
+        if (u01(rng) < observe_p[x]) views[i] = {u01(rng) < 0.5 ? 0.0 : u01(rng), options.model.p_detect * u01(rng), 0.5};
+        q[i] = static_cast<uint8_t>(255.0 * ReliabilityTerm(views[i]) + 0.5);
+      }
+      obs[x].push_back(views);
+      map.AddEvidence(Eigen::Vector3i(x, 0, 0), 0, kViews, q.data());
+    }
+  }
+  first.Save(TestDir() / "reliability_first.ot");
+  OccluderMap map = OccluderMap::Load(TestDir() / "reliability_first.ot");
+  map.Merge(second);
+  int reliable = 0, floor_limited = 0;
+  for (int x = 0; x < kVoxels; ++x) {
+    const double expected = BruteForceReliability(obs[x], kViews, options.model.p_detect);
+    EXPECT_NEAR(map.Reliability(Eigen::Vector3i(x, 0, 0)), expected, 1e-12) << "voxel " << x;
+    reliable += expected > 0.8;
+    floor_limited += expected > 0 && expected <= 2.0 / 3.0 + 1e-12;
+  }
+  EXPECT_GT(reliable, 0);        // the random set covers both sides of the 0.8 threshold
+  EXPECT_GT(floor_limited, 0);
+}
+
+TEST(OccluderMap, ReliabilityNeedsThreeFullyCorroboratedViewsAndIgnoresViewsThatNeverObserved) {
+  // A corroborated line carries at most P_Ǧ = P_d: three such views, unobstructed, give R = 1
+  // whatever the other six cameras (which never had anyone behind X) did; two give 2/3 < 0.8.
+  OccluderMapOptions options;
+  const double pd = options.model.p_detect;
+  const uint8_t full = static_cast<uint8_t>(255.0 * pd + 0.5);
+  OccluderMap map(options, 9);
+  map.BeginFrame(0);
+  const uint8_t three[9] = {full, full, full, 0, 0, 0, 0, 0, 0};
+  const uint8_t two[9] = {full, 0, full, 0, 0, 0, 0, 0, 0};
+  const uint8_t half[9] = {full, full, full, static_cast<uint8_t>(full / 2), 0, 0, 0, 0, 0};
+  map.AddEvidence({0, 0, 0}, 0, 9, three);
+  map.AddEvidence({1, 0, 0}, 0, 9, two);
+  map.AddEvidence({2, 0, 0}, 0, 9, half);
+  EXPECT_DOUBLE_EQ(map.Reliability({0, 0, 0}), 1.0);
+  EXPECT_NEAR(map.Reliability({1, 0, 0}), 2.0 / 3.0, 1e-12);
+  EXPECT_NEAR(map.Reliability({2, 0, 0}), (3.0 + (full / 2) / (255.0 * pd)) / 4.0, 1e-12);
+  EXPECT_GT(map.Reliability({2, 0, 0}), 0.8);
+  EXPECT_EQ(map.Reliability({3, 0, 0}), 0.0);  // no evidence at all
 }
 
 TEST(OccluderMap, RejectsDoubleCountedFrames) {

@@ -92,4 +92,13 @@ cv::Mat ViewMissPixelMap(const cv::Mat& cells, int cell_size_px, cv::Size image_
 cv::Mat RobustEvidenceWithViewMiss(const cv::Mat& independent_evidence, const cv::Mat& p_view_miss_pixels,
                                    double p_detect);
 
+/// The inverse of RobustEvidenceWithViewMiss with the same per-pixel ε: E = c + log((e^R − ε)/(1 − ε)),
+/// clamped to [−c, c] (−c where e^R <= ε), as SilhouetteSensorOptions::IndependentEvidence does with
+/// a constant ε. Consumers that need the independent form of an `adaptive` evidence map (the
+/// occluder's foreground share, foreground_share.h) must invert with the ε that fused it: with a
+/// constant 0.4 instead, a background pixel of a view whose estimated ε is 0.8 reads back as
+/// foreground share ~0.8.
+cv::Mat IndependentEvidenceWithViewMiss(const cv::Mat& robust_evidence, const cv::Mat& p_view_miss_pixels,
+                                        double p_detect);
+
 }  // namespace obscura

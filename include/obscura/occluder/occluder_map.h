@@ -10,7 +10,7 @@
 /// summed in 64-bit integers: integer addition is associative, float addition is not. There is no
 /// clamping at all (OctoMap's default -2 ... 3.5 would make the sum order-dependent). Per view the
 /// node keeps max_t (1 - P_Ĝ) P_Ǧ quantized to 1/255 (a max of monotone-quantized values equals
-/// the quantized max, so this is exact too); R is their mean over the views that see the voxel.
+/// the quantized max, so this is exact too); R follows from them (ReliabilityFromViewMaxima).
 /// A voxel exists in the tree only once it received evidence; unknown space has the prior P_o.
 /// Voxels seen by fewer than `min_views` cameras never receive evidence (not inferable).
 ///
@@ -46,7 +46,7 @@ struct OccluderMapOptions {
 struct OccluderVoxelState {
   double evidence_log_odds = 0;  ///< Σ_t [log F_t(1) - log F_t(0)]
   double p_occluder = 0;         ///< sigmoid(logit P_o + evidence_log_odds)
-  double reliability = 0;        ///< R of eq. (12), in [0, 1]
+  double reliability = 0;        ///< R of eq. (12), in [0, 1] (ReliabilityFromViewMaxima)
   int views_seen = 0;            ///< cameras that see the voxel
   int frames_with_evidence = 0;
 };

@@ -17,7 +17,9 @@
 /// min(P_fa, 1 - P_d, 1/2), so products over up to 32 views cannot underflow.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -132,6 +134,35 @@ inline double FrameEvidence(const OccluderModelOptions& model, double p_dynamic,
 /// front of a dynamic object". (The printed eq. 12 repeats a hat; the text means front and back.)
 inline double ReliabilityTerm(const ViewObservation& view) {
   return (1.0 - view.p_front) * view.p_back;
+}
+
+/// Views below which a voxel's occlusion cue is never trusted: the reliability R divides by at
+/// least this many views (the same 3 below which a voxel is not inferable at all).
+constexpr int kReliabilityMinViews = 3;
+
+/// Reliability R (eq. 12, Sect. 3.1.5) from the per-view maxima ρ_i = max_t (1 - P_Ĝ) P_Ǧ:
+///
+///     R = Σ_i min(1, ρ_i / P_d) / max(n_obs, kReliabilityMinViews),   n_obs = #{i : ρ_i > 0}.
+///
+/// Two departures from the printed 1/n Σ_i ρ_i, both about what "a view was able to contribute"
+/// means (docs/occluder.md, "Reliability"): (1) a view's best observation is scaled by P_d, the
+/// largest P_Ǧ a corroborated line can carry (q_-i <= P_d), so a fully corroborated, unobstructed
+/// observation counts as 1 instead of capping every view at P_d; (2) the mean is over the views
+/// that ever observed X unobstructed with something dynamic behind it, not over every camera that
+/// sees X: a view whose line behind X never crosses the part of the volume where people walk
+/// could never contribute, and should not count against X. The floor keeps the paper's intent
+/// that a cue from an abnormally low number of views is not trusted: with fewer than 3 observing
+/// views R <= 2/3. Each ρ_i is a per-view maximum, so R is exactly continuable and mergeable.
+/// `view_max_q` holds round(255 ρ_i) for `num_views` views.
+inline double ReliabilityFromViewMaxima(const uint8_t* view_max_q, int num_views, double p_detect) {
+  double sum = 0;
+  int observing = 0;
+  for (int i = 0; i < num_views; ++i) {
+    if (view_max_q[i] == 0) continue;
+    ++observing;
+    sum += std::min(1.0, view_max_q[i] / (255.0 * p_detect));
+  }
+  return sum / std::max(observing, kReliabilityMinViews);
 }
 
 double Logit(double p);
