@@ -2,10 +2,12 @@
 /// @file appearance_benchmark.cc
 /// @brief Per-frame cost of the appearance maps on a 720x480 view: background log-likelihood
 ///        (radius 0 and 1), gain estimation, GMM table lookup vs direct, and the full evidence
-///        (default = with shadows, without shadows, with one object GMM). OBSCURA_BENCH_THREADS=1: per-core cost.
+///        (default = with shadows, without shadows, with one object GMM), the 3x3 window on every
+///        pixel, the three-object mixture, and adaptive fusion in two passes vs one. OBSCURA_BENCH_THREADS=1: per-core cost.
 #include <benchmark/benchmark.h>
 
 #include <cstdlib>
+#include <limits>
 #include <opencv2/core/utility.hpp>
 
 #include "obscura/appearance/foreground_evidence.h"
@@ -90,6 +92,47 @@ void BM_ComputeForegroundEvidenceWithGmm(benchmark::State& state) {
     benchmark::DoNotOptimize(ComputeForegroundEvidence(F().frame, F().model, options, {&F().gmm}));
 }
 BENCHMARK(BM_ComputeForegroundEvidenceWithGmm)->Unit(benchmark::kMillisecond);
+
+// The 3x3 misregistration window on every pixel (accept = +inf: no pixel skips it).
+void BM_BackgroundWindowEveryPixel(benchmark::State& state) {
+  for (auto _ : state)
+    benchmark::DoNotOptimize(F().model.LogLikelihood(F().frame, {1, 1, 1}, 1, std::numeric_limits<float>::infinity()));
+}
+BENCHMARK(BM_BackgroundWindowEveryPixel)->Unit(benchmark::kMillisecond);
+
+// The U / object mixture of three object models (plaza's case) and its evidence.
+void BM_ObjectMixtureEvidence3(benchmark::State& state) {
+  const PixelLikelihoods l = ComputePixelLikelihoods(F().frame, F().model, {&F().gmm, &F().gmm, &F().gmm}, {});
+  for (auto _ : state) benchmark::DoNotOptimize(ForegroundEvidence(l, SilhouetteSensorOptions{}, 0.5));
+}
+BENCHMARK(BM_ObjectMixtureEvidence3)->Unit(benchmark::kMillisecond);
+
+// Adaptive fusion with a per-pixel ε map: independent evidence + RobustEvidenceWithViewMiss (two
+// passes) against the one-pass RobustEvidenceFromLogLikelihoods.
+struct ViewMissInputs {
+  cv::Mat lb, lu, eps;
+  ViewMissInputs() {
+    lb = F().model.LogLikelihood(F().frame);
+    lu = cv::Mat(lb.size(), CV_32FC1, cv::Scalar(kLogUniformColorDensity));
+    eps = cv::Mat(lb.size(), CV_32FC1);
+    cv::RNG(5).fill(eps, cv::RNG::UNIFORM, 0.02, 0.8);
+  }
+};
+void BM_ViewMissEvidenceTwoPass(benchmark::State& state) {
+  static const ViewMissInputs in;
+  SilhouetteSensorOptions independent;
+  independent.fusion = ViewFusion::kIndependent;
+  for (auto _ : state)
+    benchmark::DoNotOptimize(
+        RobustEvidenceWithViewMiss(EvidenceFromLogLikelihoods(in.lb, in.lu, independent), in.eps, independent.p_detect));
+}
+BENCHMARK(BM_ViewMissEvidenceTwoPass)->Unit(benchmark::kMillisecond);
+void BM_ViewMissEvidenceOnePass(benchmark::State& state) {
+  static const ViewMissInputs in;
+  for (auto _ : state)
+    benchmark::DoNotOptimize(RobustEvidenceFromLogLikelihoods(in.lb, in.lu, in.eps, SilhouetteSensorOptions{}.p_detect));
+}
+BENCHMARK(BM_ViewMissEvidenceOnePass)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

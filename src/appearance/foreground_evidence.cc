@@ -7,6 +7,9 @@
 #include <cmath>
 #include <opencv2/core/utility.hpp>
 #include <stdexcept>
+#include <vector>
+
+#include "appearance/evidence_kernels.h"
 
 namespace obscura {
 
@@ -37,13 +40,13 @@ cv::Mat ForegroundEvidence(const cv::Mat& bgr, const BackgroundModel& background
   return EvidenceFromLogLikelihoods(log_background, log_uniform, sensor);
 }
 
-cv::Mat ForegroundEvidence(const PixelLikelihoods& likelihoods, const SilhouetteSensorOptions& sensor,
-                           double uniform_weight) {
+namespace {
+
+// log L_1 = log(w_U L_U + (1 - w_U)/m Σ_k L_k) per pixel (empty: no object models, L_1 = L_U).
+cv::Mat LogForeground(const PixelLikelihoods& likelihoods, double uniform_weight) {
   if (!(uniform_weight > 0 && uniform_weight <= 1))
     throw std::invalid_argument("uniform_weight must be in (0, 1], got " + std::to_string(uniform_weight));
-  if (likelihoods.log_objects.empty() || uniform_weight >= 1.0)
-    return EvidenceFromLogLikelihoods(likelihoods.log_background, likelihoods.LogUniformMap(), sensor);
-  // log L_1 = log(w_U L_U + (1 - w_U)/m Σ_k L_k), by log-sum-exp per pixel.
+  if (likelihoods.log_objects.empty() || uniform_weight >= 1.0) return likelihoods.LogUniformMap();
   const cv::Size size = likelihoods.log_background.size();
   const int m = static_cast<int>(likelihoods.log_objects.size());
   for (const cv::Mat& lk : likelihoods.log_objects) CV_Assert(lk.type() == CV_32FC1 && lk.size() == size);
@@ -56,24 +59,28 @@ cv::Mat ForegroundEvidence(const PixelLikelihoods& likelihoods, const Silhouette
   const float skip_margin = kEvidenceSaturationMargin + std::log(static_cast<float>(m + 1));
   cv::parallel_for_(cv::Range(0, size.height), [&](const cv::Range& rows) {
     std::vector<const float*> src(m);
+    std::vector<float> scratch(2 * static_cast<size_t>(size.width));
     for (int y = rows.start; y < rows.end; ++y) {
       for (int k = 0; k < m; ++k) src[k] = likelihoods.log_objects[k].ptr<float>(y);
-      const float* lb = likelihoods.log_background.ptr<float>(y);
-      float* dst = log_foreground.ptr<float>(y);
-      for (int x = 0; x < size.width; ++x) {
-        float best = log_wu;  // the U term is finite, so best is too
-        for (int k = 0; k < m; ++k) best = std::max(best, log_wk + src[k][x]);
-        if (lb[x] - best > skip_margin) {
-          dst[x] = best;
-          continue;
-        }
-        float sum = std::exp(log_wu - best);
-        for (int k = 0; k < m; ++k) sum += std::exp(log_wk + src[k][x] - best);  // exp(-inf) = 0
-        dst[x] = best + std::log(sum);
-      }
+      appearance_internal::MixtureLogForegroundRow(src.data(), m, likelihoods.log_background.ptr<float>(y), log_wu,
+                                                   log_wk, skip_margin, scratch.data(),
+                                                   log_foreground.ptr<float>(y), size.width);
     }
   });
-  return EvidenceFromLogLikelihoods(likelihoods.log_background, log_foreground, sensor);
+  return log_foreground;
+}
+
+}  // namespace
+
+cv::Mat ForegroundEvidence(const PixelLikelihoods& likelihoods, const SilhouetteSensorOptions& sensor,
+                           double uniform_weight) {
+  return EvidenceFromLogLikelihoods(likelihoods.log_background, LogForeground(likelihoods, uniform_weight), sensor);
+}
+
+cv::Mat ForegroundEvidence(const PixelLikelihoods& likelihoods, double p_detect, double uniform_weight,
+                           const cv::Mat& p_view_miss_pixels) {
+  return RobustEvidenceFromLogLikelihoods(likelihoods.log_background, LogForeground(likelihoods, uniform_weight),
+                                          p_view_miss_pixels, p_detect);
 }
 
 ForegroundEvidenceResult ComputeForegroundEvidence(const cv::Mat& bgr, const BackgroundModel& background,
@@ -84,6 +91,18 @@ ForegroundEvidenceResult ComputeForegroundEvidence(const cv::Mat& bgr, const Bac
   const PixelLikelihoods likelihoods =
       ComputePixelLikelihoods(bgr, background, objects, options.Likelihood());
   return {ForegroundEvidence(likelihoods, options.sensor, options.uniform_weight),
+          likelihoods.compensation};
+}
+
+ForegroundEvidenceResult ComputeForegroundEvidence(const cv::Mat& bgr, const BackgroundModel& background,
+                                                   const ForegroundEvidenceOptions& options,
+                                                   const std::vector<const ColorGmm*>& objects,
+                                                   const cv::Mat& p_view_miss_pixels) {
+  std::string error;
+  if (!options.Check(&error)) throw std::invalid_argument(error);
+  const PixelLikelihoods likelihoods =
+      ComputePixelLikelihoods(bgr, background, objects, options.Likelihood());
+  return {ForegroundEvidence(likelihoods, options.sensor.p_detect, options.uniform_weight, p_view_miss_pixels),
           likelihoods.compensation};
 }
 

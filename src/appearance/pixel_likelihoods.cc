@@ -8,6 +8,8 @@
 #include <opencv2/core/utility.hpp>
 #include <stdexcept>
 
+#include "appearance/evidence_kernels.h"
+
 namespace obscura {
 
 bool PixelLikelihoodOptions::Check(std::string* error) const {
@@ -47,19 +49,9 @@ cv::Mat BackgroundLogLikelihood(const cv::Mat& bgr, const BackgroundModel& backg
   const float log_keep = static_cast<float>(std::log1p(-options.shadow.prior));
   const float log_ps = static_cast<float>(std::log(options.shadow.prior));
   cv::parallel_for_(cv::Range(0, bgr.rows), [&](const cv::Range& rows) {
-    for (int y = rows.start; y < rows.end; ++y) {
-      float* g = log_gauss.ptr<float>(y);
-      const float* sh = log_shadow.ptr<float>(y);
-      for (int x = 0; x < bgr.cols; ++x) {
-        const float a = log_keep + g[x];
-        if (sh[x] == -INFINITY) {  // skipped: log1p(exp(-inf)) = 0, the same value without exp/log
-          g[x] = a;
-          continue;
-        }
-        const float b = log_ps + sh[x];
-        g[x] = a >= b ? a + std::log1p(std::exp(b - a)) : b + std::log1p(std::exp(a - b));
-      }
-    }
+    for (int y = rows.start; y < rows.end; ++y)  // skipped pixels (sh = -inf): log_keep + g exactly
+      appearance_internal::AddShadowRow(log_shadow.ptr<float>(y), log_keep, log_ps, log_gauss.ptr<float>(y),
+                                        bgr.cols);
   });
   return log_gauss;
 }

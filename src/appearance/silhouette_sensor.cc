@@ -7,6 +7,9 @@
 #include <cmath>
 #include <limits>
 #include <opencv2/core/utility.hpp>
+#include <vector>
+
+#include "appearance/evidence_kernels.h"
 
 namespace obscura {
 
@@ -89,68 +92,40 @@ cv::Mat EvidenceFromLogLikelihoods(const cv::Mat& log_l_background, const cv::Ma
   // Dividing both by L_1, the log ratio depends on t = log L_∅ - log L_1 only:
   //   log 𝒫_1 - log 𝒫_∅ = log(P_d + (1-P_d) e^t) - log((1-P_d) + P_d e^t),
   // which tends to ±log(P_d / (1-P_d)) for t -> ∓∞ (reached within 1e-6 beyond |t| = 20).
-  const float pd = static_cast<float>(options.p_detect), pm = static_cast<float>(1.0 - options.p_detect);
-  const float saturation = static_cast<float>(std::log(options.p_detect / (1.0 - options.p_detect)));
+  // Row kernels: appearance/evidence_kernels.h (vectorized, < 2e-6 nats from the std:: formulas).
+  const float pd = static_cast<float>(options.p_detect);
   const float offset = static_cast<float>(options.ViewEvidenceOffset());  // ViewFusion::kConsistent
-  constexpr float kTMax = kEvidenceSaturationMargin;
-  if (options.fusion == ViewFusion::kRobust) {
-    // E' = log(ε + (1-ε) exp(E - c)) with exp(E - c) = (𝒫_1/𝒫_∅) (1-P_d)/P_d: one exp, one log.
-    const float eps = static_cast<float>(options.p_view_miss);
-    const float lo = static_cast<float>(RobustViewTerm(-2.0 * saturation, eps));
-    const float scale = (1.0f - eps) * pm / pd;
-    cv::Mat out(log_l_background.size(), CV_32FC1);
-    cv::parallel_for_(cv::Range(0, out.rows), [&](const cv::Range& rows) {
-      for (int y = rows.start; y < rows.end; ++y) {
-        const float* lb = log_l_background.ptr<float>(y);
-        const float* lo_obj = log_l_object.ptr<float>(y);
-        float* dst = out.ptr<float>(y);
-        for (int x = 0; x < out.cols; ++x) {
-          const bool b_finite = lb[x] > -std::numeric_limits<float>::max();
-          const bool o_finite = lo_obj[x] > -std::numeric_limits<float>::max();
-          if (!b_finite || !o_finite) {
-            const float e = (b_finite == o_finite ? 0.0f : (o_finite ? saturation : -saturation)) - offset;
-            dst[x] = static_cast<float>(RobustViewTerm(e, eps));
-            continue;
-          }
-          const float t = lb[x] - lo_obj[x];
-          if (t > kTMax) {
-            dst[x] = lo;
-          } else if (t < -kTMax) {
-            dst[x] = 0.0f;  // log(ε + (1-ε) · 1)
-          } else {
-            const float et = std::exp(t);
-            dst[x] = std::log(eps + scale * (pd + pm * et) / (pm + pd * et));
-          }
-        }
-      }
-    });
-    return out;
-  }
   cv::Mat out(log_l_background.size(), CV_32FC1);
+  const bool robust = options.fusion == ViewFusion::kRobust;
+  const float eps = static_cast<float>(options.p_view_miss);
   cv::parallel_for_(cv::Range(0, out.rows), [&](const cv::Range& rows) {
+    // E' = log(ε + (1-ε) exp(E - c)) (robust) with one exp and one log per pixel; constant ε here.
+    std::vector<float> eps_row(robust ? out.cols : 0, eps);
     for (int y = rows.start; y < rows.end; ++y) {
-      const float* lb = log_l_background.ptr<float>(y);
-      const float* lo = log_l_object.ptr<float>(y);
-      float* dst = out.ptr<float>(y);
-      for (int x = 0; x < out.cols; ++x) {
-        const bool b_finite = lb[x] > -std::numeric_limits<float>::max();  // false for -inf, NaN
-        const bool o_finite = lo[x] > -std::numeric_limits<float>::max();
-        if (!b_finite || !o_finite) {  // both impossible: no evidence; one impossible: saturated
-          dst[x] = (b_finite == o_finite ? 0.0f : (o_finite ? saturation : -saturation)) - offset;
-          continue;
-        }
-        const float t = lb[x] - lo[x];
-        if (t > kTMax) {
-          dst[x] = -saturation;
-        } else if (t < -kTMax) {
-          dst[x] = saturation;
-        } else {
-          const float et = std::exp(t);
-          dst[x] = std::log((pd + pm * et) / (pm + pd * et));
-        }
-        dst[x] -= offset;
-      }
+      if (robust)
+        appearance_internal::RobustEvidenceRow(log_l_background.ptr<float>(y), log_l_object.ptr<float>(y),
+                                               eps_row.data(), pd, kEvidenceSaturationMargin, out.ptr<float>(y),
+                                               out.cols);
+      else
+        appearance_internal::EvidenceRow(log_l_background.ptr<float>(y), log_l_object.ptr<float>(y), pd,
+                                         kEvidenceSaturationMargin, offset, out.ptr<float>(y), out.cols);
     }
+  });
+  return out;
+}
+
+cv::Mat RobustEvidenceFromLogLikelihoods(const cv::Mat& log_l_background, const cv::Mat& log_l_object,
+                                         const cv::Mat& p_view_miss_pixels, double p_detect) {
+  CV_Assert(log_l_background.type() == CV_32FC1 && log_l_object.type() == CV_32FC1 &&
+            p_view_miss_pixels.type() == CV_32FC1 && log_l_background.size() == log_l_object.size() &&
+            p_view_miss_pixels.size() == log_l_background.size());
+  cv::Mat out(log_l_background.size(), CV_32FC1);
+  const float pd = static_cast<float>(p_detect);
+  cv::parallel_for_(cv::Range(0, out.rows), [&](const cv::Range& rows) {
+    for (int y = rows.start; y < rows.end; ++y)
+      appearance_internal::RobustEvidenceRow(log_l_background.ptr<float>(y), log_l_object.ptr<float>(y),
+                                             p_view_miss_pixels.ptr<float>(y), pd, kEvidenceSaturationMargin,
+                                             out.ptr<float>(y), out.cols);
   });
   return out;
 }

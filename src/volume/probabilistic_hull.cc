@@ -58,7 +58,16 @@ class HullEvaluator {
       : views_(views),
         options_(options),
         logit_prior_(Logit(options.p_object_prior) + options.logit_offset),
-        logit_min_stored_(Logit(options.p_min_stored)) {}
+        logit_min_stored_(Logit(options.p_min_stored)),
+        suffix_global_lo_(views.size() + 1, 0.0),
+        suffix_global_hi_(views.size() + 1, 0.0) {
+    // Σ over views v.. of each view's global bounds (0 included: unseen voxels), for the early
+    // empty decision of Classify.
+    for (size_t v = views.size(); v-- > 0;) {
+      suffix_global_lo_[v] = suffix_global_lo_[v + 1] + std::min(0.0f, views[v].pyramid().global_min());
+      suffix_global_hi_[v] = suffix_global_hi_[v + 1] + std::max(0.0f, views[v].pyramid().global_max());
+    }
+  }
 
   /// Bounds of logit p over the voxels of `box` (eq. 24 with per-view min / max of the evidence
   /// over the box's footprint) and the resulting decision; *tile_value for kTile. view_lo / view_hi
@@ -83,6 +92,18 @@ class HullEvaluator {
       hi += vhi;
       view_lo[v] = vlo;
       view_hi[v] = vhi;
+      // Early empty decision (eq. 24 bounded with the remaining views' global bounds, which
+      // contain every per-cell bound): the cell cannot reach p_min_stored whatever the other views
+      // say, so they are not projected. The decision is the one the full sum gives (its upper
+      // bound is lower still); the posterior interval reported for leaf collapse uses the global
+      // lower bounds of the skipped views, so it is wider, never narrower, than the full one.
+      if (hi + suffix_global_hi_[v + 1] + kBoundMargin < logit_min_stored_) {
+        if (tile_p_lo) {
+          *tile_p_lo = Sigmoid(lo + suffix_global_lo_[v + 1] - kBoundMargin);
+          *tile_p_hi = Sigmoid(hi + suffix_global_hi_[v + 1] + kBoundMargin);
+        }
+        return Decision::kEmpty;
+      }
     }
     lo -= kBoundMargin;
     hi += kBoundMargin;
@@ -165,6 +186,7 @@ class HullEvaluator {
   const std::vector<ProjectedView>& views_;
   const HullOptions& options_;
   double logit_prior_, logit_min_stored_;
+  std::vector<double> suffix_global_lo_, suffix_global_hi_;  // Σ_{u >= v} global bounds of view u
 };
 
 /// Stats of one task, summed at the end.

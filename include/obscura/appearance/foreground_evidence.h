@@ -65,6 +65,12 @@ cv::Mat ForegroundEvidence(const cv::Mat& bgr, const BackgroundModel& background
 cv::Mat ForegroundEvidence(const PixelLikelihoods& likelihoods, const SilhouetteSensorOptions& sensor,
                            double uniform_weight = 0.5);
 
+/// Robust evidence with a per-pixel miss probability map ε (CV_32FC1, the image size) from the same
+/// likelihoods: RobustEvidenceFromLogLikelihoods of log L_∅ and the mixture above, i.e. the
+/// independent-form ForegroundEvidence followed by RobustEvidenceWithViewMiss, in one pass.
+cv::Mat ForegroundEvidence(const PixelLikelihoods& likelihoods, double p_detect, double uniform_weight,
+                           const cv::Mat& p_view_miss_pixels);
+
 struct ForegroundEvidenceResult {
   cv::Mat evidence;                // CV_32FC1, log 𝒫_1 - log 𝒫_∅
   ColorCompensation compensation;  // what was estimated and applied
@@ -75,5 +81,14 @@ struct ForegroundEvidenceResult {
 ForegroundEvidenceResult ComputeForegroundEvidence(const cv::Mat& bgr, const BackgroundModel& background,
                                                    const ForegroundEvidenceOptions& options,
                                                    const std::vector<const ColorGmm*>& objects = {});
+
+/// The same step with robust fusion under a per-pixel miss probability map ε (adaptive fusion):
+/// equal (within 2e-6 nats) to the kIndependent evidence of this step followed by
+/// RobustEvidenceWithViewMiss(evidence, p_view_miss_pixels, sensor.p_detect), one pass cheaper.
+/// options.sensor.fusion is not used.
+ForegroundEvidenceResult ComputeForegroundEvidence(const cv::Mat& bgr, const BackgroundModel& background,
+                                                   const ForegroundEvidenceOptions& options,
+                                                   const std::vector<const ColorGmm*>& objects,
+                                                   const cv::Mat& p_view_miss_pixels);
 
 }  // namespace obscura

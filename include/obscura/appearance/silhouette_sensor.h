@@ -83,6 +83,14 @@ cv::Mat EvidenceFromMask(const cv::Mat& mask8u, const SilhouetteSensorOptions& o
 cv::Mat EvidenceFromLogLikelihoods(const cv::Mat& log_l_background, const cv::Mat& log_l_object,
                                    const SilhouetteSensorOptions& options);
 
+/// Robust evidence with a per-pixel miss probability ε (CV_32FC1 map of the image size):
+/// log(ε + (1 - ε) e^{E - c}), E the independent evidence of (log L_∅, log L_1), c = log(P_d/(1-P_d)).
+/// The same as EvidenceFromLogLikelihoods with fusion kIndependent followed by
+/// RobustEvidenceWithViewMiss (view_miss_estimation.h), in one pass with one exp and one log per
+/// pixel instead of two of each (within 2e-6 nats; tested).
+cv::Mat RobustEvidenceFromLogLikelihoods(const cv::Mat& log_l_background, const cv::Mat& log_l_object,
+                                         const cv::Mat& p_view_miss_pixels, double p_detect);
+
 /// The kRobust outlier mixture applied to one consistent-form term e (<= ~0): log(ε + (1 - ε) e^e).
 inline double RobustViewTerm(double e, double p_view_miss) {
   return std::log(p_view_miss + (1.0 - p_view_miss) * std::exp(e));
