@@ -9,7 +9,11 @@
 /// active voxel count. Run: build-*/bench/bench_multiobject --benchmark_min_time=3
 /// MO_DECIDED_EMPTY_P=1 (environment) runs the full evaluation (MultiObjectOptions::decided_empty_p)
 /// for a same-run comparison; labelled_voxels counts the refined argmax != ∅.
+/// The allocator is set as `obscura reconstruct` sets it (apps/obscura/cmd_reconstruct.cc: freed
+/// per-frame buffers stay in the heap), so the benchmark measures the stage as the CLI runs it and
+/// not the kernel's page faults on fresh mmap'd blocks (about a quarter of the time without it).
 #include <benchmark/benchmark.h>
+#include <malloc.h>
 #include <openvdb/openvdb.h>
 
 #include <algorithm>
@@ -38,6 +42,8 @@ std::vector<AnalyticPerson> Cluster() {
 }
 
 void BM_AlgorithmOnePerFrame_Cluster(benchmark::State& state) {
+  mallopt(M_MMAP_THRESHOLD, 64 << 20);  // as cmd_reconstruct.cc
+  mallopt(M_TRIM_THRESHOLD, 256 << 20);
   openvdb::initialize();
   const auto cameras = MakeRingCameras(8, 6.0, 2.8, Eigen::Vector3d(0, 0, 0.9), 640, 480, 520);
   const auto persons = Cluster();

@@ -5,6 +5,7 @@ multiobject:
   decided_empty_p: 0.99   # voxels with p(∅) >= this after coarse / a refinement pass are final ∅ and dropped; 1 = off
   p_min_stored: 0.01      # output grids: smaller posteriors are background (0)
   discover: true          # create labels from U (Sect. 4.3)
+  absent_labels_to_unknown: true   # a label localized as absent ("lost") gives its posterior to U in the outputs
   sensor:
     p_detect: 0.9         # P_d of d_l(S)
   prior:                  # p(G), Sect. 4.2 cylindrical soft prior
@@ -30,7 +31,7 @@ multiobject:
     min_volume_m3: 0.01   # a label is present ("tracked") from this volume
     column_sum: true      # ground map = column sums of p_k (expected volume); false = the paper's column maxima
   discovery:
-    min_volume_m3: 0.05
+    min_volume_m3: 0.02   # largest U volume on the candidate's track (a 20 kg child; docs/multiobject.md)
     track_min_volume_m3: 0.005
     boundary_margin_m: 0.3
     inside_margin_m: 0.1

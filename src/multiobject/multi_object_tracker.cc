@@ -282,6 +282,27 @@ MultiObjectFrameResult MultiObjectTracker::ProcessFrame(const MultiObjectFrameIn
     t.state = is_new ? "new" : (loc.present ? "tracked" : "lost");
     r.tracks.push_back(t);
   }
+  // A label that localization finds absent this frame (volume < localization.min_volume_m3,
+  // tracks.csv "lost") has no object here: its stray posterior mass (an unlocalized label may take
+  // a few voxels anywhere) is unidentified-object mass and goes to U, so that the output grids
+  // agree with tracks.csv. Done after the occluder hook and discovery, which saw the inference as it is.
+  if (options_.absent_labels_to_unknown) {
+    std::vector<int> absent;
+    for (size_t k = 0; k < objects_.size(); ++k)
+      if (!objects_[k].present) absent.push_back(static_cast<int>(k) + 1);
+    const int L = r.refined.num_labels, u = L - 1;
+    if (!absent.empty() && L == static_cast<int>(objects_.size()) + 2) {
+      for (size_t v = 0; v < r.refined.voxels(); ++v) {
+        float* p = r.refined.Row(v);
+        const int argmax = static_cast<int>(std::max_element(p, p + L) - p);
+        for (int k : absent) {
+          r.absent_label_voxels += argmax == k;
+          p[u] += p[k];
+          p[k] = 0.f;
+        }
+      }
+    }
+  }
   r.timing.localization_s = Since(t0);
   r.timing.total_s = Since(t_total);
   return r;

@@ -9,6 +9,8 @@
 #include <numeric>
 #include <unordered_map>
 
+#include <spdlog/spdlog.h>
+
 namespace obscura::multiobject {
 
 bool DiscoveryOptions::Check(std::string* error) const {
@@ -135,7 +137,8 @@ std::vector<int> DiscoveryTracker::Update(int frame, const std::vector<LabelComp
     cand.last_frame = frame;
     ++cand.frames;
     const LabelComponent& comp = components[c];
-    const bool big = comp.volume_m3 >= options_.min_volume_m3;                          // 1
+    cand.max_volume_m3 = std::max(cand.max_volume_m3, comp.volume_m3);
+    const bool big = cand.max_volume_m3 >= options_.min_volume_m3;  // 1 (largest volume on the track)
     const bool inside =
         DistanceToSideFaces(volume_, comp.min_xy_m, comp.max_xy_m) >= options_.inside_margin_m;  // 3
     if (big && cand.entered_at_boundary && inside && cand.frames >= options_.min_track_frames)
@@ -149,6 +152,7 @@ std::vector<int> DiscoveryTracker::Update(int frame, const std::vector<LabelComp
     cand.xy_m = components[c].centroid_xy_m;
     cand.first_frame = cand.last_frame = frame;
     cand.frames = 1;
+    cand.max_volume_m3 = components[c].volume_m3;
     cand.entered_at_boundary =  // criterion 2
         DistanceToSideFaces(volume_, components[c].min_xy_m, components[c].max_xy_m) <=
         options_.boundary_margin_m;
@@ -156,6 +160,17 @@ std::vector<int> DiscoveryTracker::Update(int frame, const std::vector<LabelComp
   }
   candidates_ = std::move(next);
   std::sort(ready.begin(), ready.end());
+  if (spdlog::should_log(spdlog::level::debug)) {  // -vv: why a candidate does (not) become a label
+    for (const LabelComponent& c : components)
+      if (c.volume_m3 >= options_.track_min_volume_m3)
+        spdlog::debug("discovery frame {}: U component {:.3f} m3 at ({:.2f}, {:.2f}), {:.2f} m from a side face",
+                      frame, c.volume_m3, c.centroid_xy_m.x(), c.centroid_xy_m.y(),
+                      DistanceToSideFaces(volume_, c.min_xy_m, c.max_xy_m));
+    for (const Candidate& c : candidates_)
+      spdlog::debug("discovery frame {}: candidate at ({:.2f}, {:.2f}), first frame {}, {} frames, "
+                    "largest {:.3f} m3, {}", frame, c.xy_m.x(), c.xy_m.y(), c.first_frame, c.frames, c.max_volume_m3,
+                    c.entered_at_boundary ? "entered at the boundary" : "not from the boundary");
+  }
   return ready;
 }
 

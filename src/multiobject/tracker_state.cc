@@ -45,7 +45,7 @@ void MultiObjectTracker::SaveState(const std::filesystem::path& dir) const {
   for (const DiscoveryTracker::Candidate& c : discovery_.candidates())
     fs << "{" << "x_m" << c.xy_m.x() << "y_m" << c.xy_m.y() << "first_frame" << c.first_frame << "last_frame"
        << c.last_frame << "frames" << c.frames << "entered_at_boundary" << static_cast<int>(c.entered_at_boundary)
-       << "}";
+       << "max_volume_m3" << c.max_volume_m3 << "}";
   fs << "]";
   WriteTextFileAtomically(dir / "state.yml", fs.releaseAndGetString());
 }
@@ -112,6 +112,10 @@ void MultiObjectTracker::LoadState(const std::filesystem::path& dir) {
     c.last_frame = static_cast<int>(need(node["last_frame"], "candidates.last_frame"));
     c.frames = static_cast<int>(need(node["frames"], "candidates.frames"));
     c.entered_at_boundary = static_cast<int>(need(node["entered_at_boundary"], "candidates.entered_at_boundary")) != 0;
+    // Added in session 5 (criterion 1 uses the track's largest volume); a state written before has
+    // none: the candidate's volume history starts again from its next frame.
+    const cv::FileNode max_volume = node["max_volume_m3"];
+    c.max_volume_m3 = max_volume.empty() ? 0.0 : static_cast<double>(max_volume);
     candidates.push_back(c);
   }
   objects_ = std::move(objects);

@@ -120,6 +120,50 @@ TEST(MultiObjectTracker, KnownObjectsAreTrackedAndWrittenAsGrids) {
   }
 }
 
+// Issue 6 (plaza-s1: labels of people not yet in the scene kept a few stray voxels for 20-40
+// frames): a known label that localization finds absent is "lost" in tracks.csv and has no voxel
+// in the output grids; its posterior mass went to U. Here the absent label's colour model matches
+// a small unmodelled object (a bag: 0.12 m radius, 0.8 m high) whose volume is below the
+// localization's presence volume (raised to 0.1 m3 for this scene), so the inference gives the
+// absent label voxels (counted, so the check is not vacuous).
+TEST(MultiObjectTracker, AbsentKnownLabelHasNoVoxelsInTheOutputGrids) {
+  const Rig rig = SmallRig();
+  MultiObjectOptions opt = FastOptions();
+  opt.discover = false;
+  opt.localization.min_volume_m3 = 0.1;
+  MultiObjectTracker tracker(rig.cameras, rig.volume, opt);
+  AnalyticPerson a = Walker(-0.4, 0.0), bag = Walker(0.5, 0.2);
+  a.bgr = cv::Vec3b(40, 40, 200);
+  bag.label = 3;
+  bag.radius_m = 0.12;
+  bag.height_m = 0.8;
+  bag.bgr = cv::Vec3b(200, 60, 30);
+  for (const cv::Vec3b& bgr : {a.bgr, bag.bgr}) {
+    std::vector<ColorGmm> models;
+    for (const Camera& c : rig.cameras) models.push_back(UniformColorModel(bgr, 8.0, tracker.NumObjects() + 1, c.name));
+    tracker.AddObject(tracker.NumObjects() + 1, models);
+  }
+  size_t moved = 0;
+  MultiObjectFrameResult r;
+  openvdb::initialize();
+  for (int f = 0; f < 3; ++f) {
+    r = tracker.ProcessFrame(Frame(rig, {a, bag}, f));
+    moved += r.absent_label_voxels;
+    ASSERT_EQ(r.tracks.size(), 2u);
+    EXPECT_EQ(r.tracks[0].state, "tracked");
+    EXPECT_EQ(r.tracks[1].state, "lost");
+    for (size_t v = 0; v < r.refined.voxels(); ++v) {
+      const float* p = r.refined.Row(v);
+      ASSERT_EQ(p[2], 0.f) << "the absent label keeps no posterior";
+      ASSERT_NEAR(p[0] + p[1] + p[3], 1.f, 1e-5f);
+    }
+    const DynamicFrameGrids g = BuildMultiObjectGrids(r, 0.01);
+    EXPECT_EQ(g.p_object[1]->activeVoxelCount(), 0u);
+    for (auto it = g.label->cbeginValueOn(); it; ++it) ASSERT_NE(*it, 2.f);
+  }
+  EXPECT_GT(moved, 0u) << "the scene must give the absent label stray voxels, else this checks nothing";
+}
+
 /// Three known people in a row (the middle one occluded by the others in some views), two frames.
 std::vector<MultiObjectFrameResult> RunThreeKnownPeople(const MultiObjectOptions& options) {
   const Rig rig = SmallRig();

@@ -45,6 +45,36 @@ TEST(DiscoveryTracker, PersonEnteringFromTheBoundaryGetsExactlyOneLabel) {
   EXPECT_LE(created_frame, 5);
 }
 
+// Issue 6, plaza-s1: a person walking in behind static occluders keeps only part of its U volume
+// in each frame (measured 0.02-0.05 m3 for an adult). Its largest volume on the track decides
+// criterion 1, so it gets its label as soon as it is inside and has been tracked long enough,
+// even in a frame where it is mostly hidden; a blob that never reaches the volume gets none.
+TEST(DiscoveryTracker, PartlyOccludedPersonGetsItsLabelWithinTwoFramesOfBeingInside) {
+  DiscoveryTracker tracker(Volume(), DiscoveryOptions{});
+  // U volume per frame: entering (partly outside), then hidden to a third or less of a person.
+  const double volume_m3[] = {0.010, 0.024, 0.015, 0.012, 0.014, 0.012, 0.016, 0.030};
+  int created = 0, created_frame = -1, inside_frame = -1;
+  for (int f = 0; f < 8; ++f) {
+    const double x = -2.02 + 0.15 * f;  // half width 0.15: 0.1 m inside from frame 2
+    if (inside_frame < 0 && x - 0.15 >= -2.0 + 0.1) inside_frame = f;
+    const auto ready = tracker.Update(f, {Blob(x, 0.3, 0.15, volume_m3[f])});
+    if (!ready.empty() && created_frame < 0) created_frame = f;
+    created += static_cast<int>(ready.size());
+    if (created) break;
+  }
+  EXPECT_EQ(created, 1);
+  ASSERT_GE(inside_frame, 0);
+  EXPECT_GE(created_frame, inside_frame);
+  EXPECT_LE(created_frame, inside_frame + 2);
+  // In the frame it is inside, its current volume (0.015 m3) is below min_volume_m3: the track's
+  // largest volume decides. The same track with 0.015 m3 in every frame gets no label.
+  DiscoveryTracker small(Volume(), DiscoveryOptions{});
+  int small_created = 0;
+  for (int f = 0; f < 8; ++f)
+    small_created += static_cast<int>(small.Update(f, {Blob(-2.02 + 0.15 * f, 0.3, 0.15, 0.015)}).size());
+  EXPECT_EQ(small_created, 0);
+}
+
 TEST(DiscoveryTracker, ShortNoiseBlobAndInteriorGhostGetNoLabel) {
   DiscoveryTracker tracker(Volume(), DiscoveryOptions{});
   int created = 0;

@@ -77,6 +77,12 @@ struct MultiObjectOptions {
   double p_min_stored = 0.01;
   /// Create labels from U (Sect. 4.3). false: only the known objects.
   bool discover = true;
+  /// After localization, the posterior of every label found absent in this frame (tracks.csv
+  /// "lost": volume < localization.min_volume_m3) is moved to U, so that the output grids carry no
+  /// voxels of a label the tracker calls absent (stray argmax voxels of an unlocalized label,
+  /// 0.001–0.009 m³ per frame on plaza-s1, read as a living spurious label). false: the
+  /// inference's posteriors as they are.
+  bool absent_labels_to_unknown = true;
   bool Check(std::string* error) const;
 };
 
@@ -120,6 +126,8 @@ struct MultiObjectFrameResult {
   size_t refined_evaluations = 0;
   /// Active voxels dropped as decided empty by the coarse inference (decided_empty_p), all passes.
   size_t decided_empty_voxels = 0;
+  /// Voxels whose refined argmax was a label found absent, moved to U (absent_labels_to_unknown).
+  size_t absent_label_voxels = 0;
   MultiObjectTiming timing;
 };
 

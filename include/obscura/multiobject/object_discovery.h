@@ -5,7 +5,13 @@
 /// Each frame the voxels labelled U (argmax U, p >= p_label) are split into 26-connected
 /// components. Components of at least `track_min_volume_m3` are tracked over frames like objects
 /// (nearest centroid within `max_step_m`). A candidate becomes a new label when all criteria hold:
-///  1. volume: its component's volume is >= min_volume_m3 (default 0.05 m³, about half a person);
+///  1. volume: the largest volume its component had on the track so far is >= min_volume_m3
+///     (default 0.02 m³: the body volume of a 20 kg child at ~1000 kg/m³, a third of an adult's).
+///     The largest and not the current volume, and a third and not half a person, because a
+///     person walking behind static occluders or beside other people keeps only part of its U
+///     volume in a frame: on plaza-s1 (9 views, pillars, an arch) the U component of an adult
+///     measured 0.02–0.05 m³ over the 12 frames after entering, and the former 0.05 (current
+///     volume) created the first label 9 frames after the person was fully inside;
 ///  2. entered at the scene boundary: when first seen, its xy bounding box was within
 ///     `boundary_margin_m` of a side face of the volume;
 ///  3. not too close to the boundary: its xy bounding box is now at least `inside_margin_m` inside;
@@ -26,7 +32,7 @@
 namespace obscura::multiobject {
 
 struct DiscoveryOptions {
-  double min_volume_m3 = 0.05;
+  double min_volume_m3 = 0.02;
   double track_min_volume_m3 = 0.005;
   double boundary_margin_m = 0.3;
   double inside_margin_m = 0.1;
@@ -64,6 +70,7 @@ class DiscoveryTracker {
     Eigen::Vector2d xy_m = Eigen::Vector2d::Zero();
     int first_frame = 0, last_frame = 0, frames = 0;
     bool entered_at_boundary = false;
+    double max_volume_m3 = 0;  ///< largest component volume on the track (criterion 1)
   };
   const std::vector<Candidate>& candidates() const { return candidates_; }
   /// Restores saved candidates (MultiObjectTracker::LoadState).

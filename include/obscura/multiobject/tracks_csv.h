@@ -24,5 +24,9 @@ struct TrackRecord {
 /// The file's text: header line, then the rows in the given order.
 std::string FormatTracksCsv(const std::vector<TrackRecord>& rows);
 void WriteTracksCsv(const std::filesystem::path& path, const std::vector<TrackRecord>& rows);
+/// Reads a file written by WriteTracksCsv (a resumed run keeps the rows of the frames before its
+/// checkpoint); FormatTracksCsv(ReadTracksCsv(f)) reproduces f's text. Throws InputError naming
+/// the file and line if it is missing or not in this format.
+std::vector<TrackRecord> ReadTracksCsv(const std::filesystem::path& path);
 
 }  // namespace obscura::multiobject
