@@ -70,6 +70,12 @@ std::string CheckpointMapName(int frame) {
   return buf;
 }
 
+std::string CheckpointMultiObjectStateName(int frame) {
+  char buf[32];
+  std::snprintf(buf, sizeof(buf), "multiobject_%06d", frame);
+  return buf;
+}
+
 void WriteCheckpoint(const fs::path& dir, const Checkpoint& c) {
   nlohmann::json series = nlohmann::json::array();
   for (const auto& s : c.occluder_volume)
@@ -79,13 +85,16 @@ void WriteCheckpoint(const fs::path& dir, const Checkpoint& c) {
                             {"options_hash", c.options_hash},
                             {"parameters", c.parameters},
                             {"occluder_map", c.occluder_map},
-                            {"occluder_volume", series}};
+                            {"occluder_volume", series},
+                            {"multi_object_state", c.multi_object_state}};
   WriteTextFileAtomically(dir / "checkpoint.json", j.dump(2) + "\n");
   std::error_code ec;
   for (const auto& entry : fs::directory_iterator(dir, ec)) {
     const std::string name = entry.path().filename().string();
     if (name.rfind("occluder_", 0) == 0 && entry.path().extension() == ".ot" && name != c.occluder_map)
       fs::remove(entry.path(), ec);
+    if (name.rfind("multiobject_", 0) == 0 && entry.is_directory(ec) && name != c.multi_object_state)
+      fs::remove_all(entry.path(), ec);
   }
 }
 
@@ -105,6 +114,7 @@ std::optional<Checkpoint> ReadCheckpoint(const fs::path& dir) {
     c.options_hash = j.at("options_hash").get<std::string>();
     c.parameters = j.at("parameters");
     c.occluder_map = j.at("occluder_map").get<std::string>();
+    c.multi_object_state = j.value("multi_object_state", std::string());
     for (const auto& s : j.at("occluder_volume"))
       c.occluder_volume.push_back({s.at("frame").get<int>(), s.at("volume_m3").get<double>(),
                                    s.at("reliable_volume_m3").get<double>()});
@@ -113,6 +123,8 @@ std::optional<Checkpoint> ReadCheckpoint(const fs::path& dir) {
   }
   if (!c.occluder_map.empty() && !fs::exists(dir / c.occluder_map))
     throw InputError(file.string() + ": its occluder map '" + c.occluder_map + "' is missing");
+  if (!c.multi_object_state.empty() && !fs::is_directory(dir / c.multi_object_state))
+    throw InputError(file.string() + ": its multi-object state folder '" + c.multi_object_state + "' is missing");
   return c;
 }
 

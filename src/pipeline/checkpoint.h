@@ -6,9 +6,11 @@
 /// checkpoint/checkpoint.json: {"version", "last_frame" (every frame <= it is written),
 /// "options_hash" (FNV-1a 64 of the result-relevant parameters), "parameters" (those parameters,
 /// to name what differs), "occluder_map" (file name in checkpoint/ of the map after last_frame, or
-/// empty), "occluder_volume" (the volume series so far)}. The map file is written first under a
-/// frame-stamped name, then checkpoint.json (atomically), then older map files are removed: a
-/// crash at any point leaves a consistent checkpoint behind.
+/// empty), "occluder_volume" (the volume series so far), "multi_object_state" (folder name in
+/// checkpoint/ of the tracker state after last_frame, MultiObjectStage::SaveState, or empty)}. The
+/// map file and the state folder are written first under frame-stamped names, then checkpoint.json
+/// (atomically), then older map files and state folders are removed: a crash at any point leaves a
+/// consistent checkpoint behind.
 #pragma once
 
 #include <filesystem>
@@ -29,6 +31,7 @@ struct Checkpoint {
   nlohmann::json parameters;
   std::string occluder_map;  ///< file name inside the checkpoint folder; empty without occluder
   std::vector<OccluderVolumeSample> occluder_volume;
+  std::string multi_object_state;  ///< folder name inside the checkpoint folder; empty without --multi-object
 };
 
 /// The parameters a resumed run must share with the checkpointed one: every option that can change
@@ -43,7 +46,10 @@ std::string DifferingKeys(const nlohmann::json& a, const nlohmann::json& b);
 
 /// Map file name of the checkpoint after `frame`.
 std::string CheckpointMapName(int frame);
-/// Writes dir/checkpoint.json atomically and removes dir/occluder_*.ot other than c.occluder_map.
+/// Multi-object state folder name of the checkpoint after `frame`.
+std::string CheckpointMultiObjectStateName(int frame);
+/// Writes dir/checkpoint.json atomically and removes dir/occluder_*.ot other than c.occluder_map
+/// and dir/multiobject_* folders other than c.multi_object_state.
 void WriteCheckpoint(const std::filesystem::path& dir, const Checkpoint& c);
 /// Reads dir/checkpoint.json; nullopt if it does not exist; InputError naming the file if corrupt.
 std::optional<Checkpoint> ReadCheckpoint(const std::filesystem::path& dir);

@@ -7,11 +7,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <fstream>
 #include <limits>
 #include <stdexcept>
 #include <string>
 #include <utility>
 
+#include "obscura/core/atomic_file.h"
 #include "obscura/core/error.h"
 
 namespace obscura {
@@ -186,6 +188,43 @@ MultiObjectStageFrame MultiObjectStage::Process(int frame, double time_s, const 
 
 void MultiObjectStage::SetOccluderUpdateHook(std::function<void(const multiobject::OccluderUpdateContext&)> hook) {
   impl_->tracker->SetOccluderUpdateHook(std::move(hook));
+}
+
+void MultiObjectStage::SaveState(const std::filesystem::path& dir) const {
+  const Impl& s = *impl_;
+  impl_->tracker->SaveState(dir / "tracker");
+  nlohmann::json pairs_d = nlohmann::json::array(), pairs_r = nlohmann::json::array();
+  for (const auto& [label, frame] : s.discoveries) pairs_d.push_back({label, frame});
+  for (const auto& [label, frame] : s.reidentifications) pairs_r.push_back({label, frame});
+  const nlohmann::json j = {{"format", "obscura-multi-object-stage"}, {"version", 1},
+                            {"last_frame", s.last_frame},          {"frames", s.frames},
+                            {"inference_passes", s.inference_passes}, {"labels", s.labels},
+                            {"discoveries", pairs_d},              {"reidentifications", pairs_r}};
+  WriteTextFileAtomically(dir / "stage.json", j.dump(2) + "\n");
+}
+
+void MultiObjectStage::LoadState(const std::filesystem::path& dir) {
+  const std::filesystem::path file = dir / "stage.json";
+  std::ifstream in(file);
+  if (!in) throw InputError(file.string() + ": cannot open (no multi-object state)");
+  Impl& s = *impl_;
+  try {
+    const nlohmann::json j = nlohmann::json::parse(in);
+    if (j.at("format") != "obscura-multi-object-stage" || j.at("version") != 1)
+      throw InputError(file.string() + ": not a multi-object stage state of version 1");
+    impl_->tracker->LoadState(dir / "tracker");
+    s.last_frame = j.at("last_frame").get<int>();
+    s.frames = j.at("frames").get<int>();
+    s.inference_passes = j.at("inference_passes").get<long>();
+    s.labels = j.at("labels").get<std::vector<int>>();
+    s.discoveries.clear();
+    s.reidentifications.clear();
+    for (const auto& p : j.at("discoveries")) s.discoveries.emplace_back(p.at(0).get<int>(), p.at(1).get<int>());
+    for (const auto& p : j.at("reidentifications"))
+      s.reidentifications.emplace_back(p.at(0).get<int>(), p.at(1).get<int>());
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(file.string() + ": malformed multi-object stage state (" + e.what() + ")");
+  }
 }
 
 std::vector<int> MultiObjectStage::Labels() const { return impl_->labels; }

@@ -36,6 +36,7 @@ namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 using pipeline_internal::Checkpoint;
 using pipeline_internal::CheckpointMapName;
+using pipeline_internal::CheckpointMultiObjectStateName;
 using pipeline_internal::DifferingKeys;
 using pipeline_internal::GainStats;
 using pipeline_internal::OccluderFrameUpdate;
@@ -47,20 +48,6 @@ using pipeline_internal::ViewEvidence;
 using pipeline_internal::WriteCheckpoint;
 
 namespace {
-
-/// The evidence map in the independent form log 𝒫_1 - log 𝒫_∅ that the occluder's foreground share
-/// inverts, whatever fusion rule shaped it (SilhouetteSensorOptions::IndependentEvidence).
-cv::Mat IndependentEvidenceMap(const cv::Mat& evidence, const SilhouetteSensorOptions& sensor) {
-  if (sensor.fusion == ViewFusion::kIndependent) return evidence;
-  cv::Mat out(evidence.size(), CV_32FC1);
-  for (int r = 0; r < evidence.rows; ++r) {
-    const float* in = evidence.ptr<float>(r);
-    float* o = out.ptr<float>(r);
-    for (int c = 0; c < evidence.cols; ++c) o[c] = static_cast<float>(sensor.IndependentEvidence(in[c]));
-  }
-  return out;
-}
-
 
 double Since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
@@ -108,6 +95,7 @@ struct FrameWork {
   OccluderUpdateSummary occluder_update;
   std::optional<OccluderVolumeSample> occluder_volume;
   std::string checkpoint_map;  // map file saved after this frame (checkpoint frames)
+  std::string checkpoint_multi_object;  // multi-object state folder saved after this frame
   double checkpoint_s = 0;
   FrameRecord record;
 };
@@ -270,6 +258,12 @@ ReconstructSummary RunReconstruction(const Scene& scene, const ReconstructOption
     stage_options.store = options.appearance;
     mo_stage = std::make_unique<MultiObjectStage>(scene, scene.cameras, scene.volume, stage_options,
                                                   options.models_dir);
+    if (resumed) {  // the tracker after the checkpointed frame (labels, colour models, priors)
+      if (resumed->multi_object_state.empty())
+        throw InputError((checkpoint_dir / "checkpoint.json").string() +
+                         ": the checkpointed run has no multi-object state");
+      mo_stage->LoadState(checkpoint_dir / resumed->multi_object_state);
+    }
   }
   summary.stages.models = Since(t_models);
 
@@ -282,6 +276,9 @@ ReconstructSummary RunReconstruction(const Scene& scene, const ReconstructOption
   std::vector<std::shared_ptr<FrameWork>> kept;  // report frames
   std::vector<FrameRecord> records;
   std::vector<multiobject::TrackRecord> tracks;
+  if (resumed && mo_stage && fs::exists(options.out_dir / "tracks.csv"))  // the rows up to the checkpoint
+    for (const multiobject::TrackRecord& row : multiobject::ReadTracksCsv(options.out_dir / "tracks.csv"))
+      if (row.frame <= resumed->last_frame) tracks.push_back(row);
   std::vector<OccluderVolumeSample> occluder_volume = resumed ? resumed->occluder_volume : std::vector<OccluderVolumeSample>{};
   std::vector<OccluderUpdateSummary> occluder_updates;
   const bool occlusion_prior = occluder_on && options.occluder.use_prior;
@@ -358,7 +355,7 @@ ReconstructSummary RunReconstruction(const Scene& scene, const ReconstructOption
                   // m = L_1 / (L_0 + L_1) of the occluder model (foreground_share.h).
                   if (w->update_occluder)
                     w->share[v] = use_masks ? ForegroundShareFromMask(w->inputs[v])
-                                            : ForegroundShareFromEvidence(IndependentEvidenceMap(w->evidence[v], options.evidence.sensor),
+                                            : ForegroundShareFromEvidence(evidence.IndependentEvidence(c, w->evidence[v]),
                                                                           options.evidence.sensor.p_detect);
                 });
                 if (!w->keep_for_report) w->inputs.clear();
@@ -414,6 +411,12 @@ ReconstructSummary RunReconstruction(const Scene& scene, const ReconstructOption
                   occluder->map().Save(checkpoint_dir / w->checkpoint_map);
                   w->checkpoint_s = Since(t0);
                 }
+                if (mo_stage && is_checkpoint(w->frame)) {
+                  const auto t0 = Clock::now();
+                  w->checkpoint_multi_object = CheckpointMultiObjectStateName(w->frame);
+                  mo_stage->SaveState(checkpoint_dir / w->checkpoint_multi_object);
+                  w->checkpoint_s += Since(t0);
+                }
                 return w;
               }) &
           // 4. write (serial, in frame order).
@@ -456,6 +459,7 @@ ReconstructSummary RunReconstruction(const Scene& scene, const ReconstructOption
                   c.options_hash = options_hash;
                   c.parameters = resume_parameters;
                   c.occluder_map = w->checkpoint_map;
+                  c.multi_object_state = w->checkpoint_multi_object;
                   c.occluder_volume = occluder_volume;
                   WriteCheckpoint(checkpoint_dir, c);
                   summary.stages.checkpoint += w->checkpoint_s + Since(tc);
@@ -517,7 +521,6 @@ ReconstructSummary RunReconstruction(const Scene& scene, const ReconstructOption
     ReportInput report;
     report.title = scene.name.empty() ? scene.scene_file.string() : scene.name;
     report.reference = use_masks ? "masks" : "evidence";
-    const float decision_level = static_cast<float>(options.evidence.sensor.PixelDecisionLevel());
     for (const auto& c : scene.cameras) report.camera_names.push_back(c.name);
     for (const auto& w : kept) {
       ReportFrame f;
@@ -525,10 +528,11 @@ ReconstructSummary RunReconstruction(const Scene& scene, const ReconstructOption
       f.images = w->images;
       f.reference.resize(n_views);
       for (size_t v = 0; v < n_views; ++v) {
-        // The reference silhouette: the given mask, or the sensor's pixel-wise decision (evidence
-        // above the undecided level of the fusion rule in use: 0 for independent fusion).
+        // The reference silhouette: the given mask, or the sensor's pixel-wise decision: the
+        // independent evidence log 𝒫_1 - log 𝒫_∅ > 0, undoing whatever fusion rule (constant or
+        // per-pixel ε) shaped the map.
         f.reference[v] = use_masks ? cv::Mat(w->inputs[v] >= 128)
-                                   : cv::Mat(w->evidence[v] > decision_level);
+                                   : cv::Mat(evidence.IndependentEvidence(static_cast<int>(v), w->evidence[v]) > 0.0f);
       }
       f.p_object = w->hull.p_object;
       if (mo_stage) f.label = w->grids.label;

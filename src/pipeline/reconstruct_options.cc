@@ -90,11 +90,6 @@ bool ReconstructOptions::Check(std::string* error) const {
     *error = "checkpoint_every must be >= 0 (0: no checkpoints), got " + std::to_string(checkpoint_every);
     return false;
   }
-  if (resume && multi_object.enabled) {
-    *error = "resume is not available with multi_object: the tracker's state (labels, colour models, "
-             "priors) is not checkpointed; rerun the whole range";
-    return false;
-  }
   return true;
 }
 

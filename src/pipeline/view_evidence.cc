@@ -68,19 +68,28 @@ void ViewEvidence::EstimateViewMissFromScene(const Scene& scene) {
                k, view_miss_->sample_voxels, view_miss_->iterations, view_miss_->scale, scores, per_view);
 }
 
-cv::Mat ViewEvidence::Fuse(int camera_index, cv::Mat evidence) const {
-  if (!view_miss_) return evidence;
-  return RobustEvidenceWithViewMiss(evidence, view_miss_pixels_.at(camera_index), options_.sensor.p_detect);
+cv::Mat ViewEvidence::IndependentEvidence(int camera_index, const cv::Mat& evidence) const {
+  if (view_miss_)
+    return IndependentEvidenceWithViewMiss(evidence, view_miss_pixels_.at(camera_index), options_.sensor.p_detect);
+  if (options_.sensor.fusion == ViewFusion::kIndependent) return evidence;
+  cv::Mat out(evidence.size(), CV_32FC1);
+  for (int r = 0; r < evidence.rows; ++r) {
+    const float* in = evidence.ptr<float>(r);
+    float* o = out.ptr<float>(r);
+    for (int c = 0; c < evidence.cols; ++c) o[c] = static_cast<float>(options_.sensor.IndependentEvidence(in[c]));
+  }
+  return out;
 }
 
 cv::Mat ViewEvidence::Compute(int camera_index, const cv::Mat& input) {
   if (use_masks_) return EvidenceFromMask(input, options_.sensor);
-  ForegroundEvidenceOptions options = options_;
-  if (view_miss_) options.sensor.fusion = ViewFusion::kIndependent;  // fused with the estimated ε below
+  // Adaptive fusion: the robust evidence under the estimated per-pixel ε, in one pass.
   ForegroundEvidenceResult r =
-      ComputeForegroundEvidence(input, backgrounds_.at(camera_index), options, per_view_.at(camera_index));
+      view_miss_ ? ComputeForegroundEvidence(input, backgrounds_.at(camera_index), options_, per_view_.at(camera_index),
+                                             view_miss_pixels_.at(camera_index))
+                 : ComputeForegroundEvidence(input, backgrounds_.at(camera_index), options_, per_view_.at(camera_index));
   CountGain(camera_index, r.compensation);
-  return Fuse(camera_index, r.evidence);
+  return r.evidence;
 }
 
 cv::Mat ViewEvidence::ComputeWithBackground(int camera_index, const cv::Mat& input, const cv::Mat& bgr,
@@ -96,9 +105,9 @@ cv::Mat ViewEvidence::ComputeWithBackground(int camera_index, const cv::Mat& inp
   *log_background = l.log_background;
   if (use_masks_) return EvidenceFromMask(input, options_.sensor);
   CountGain(camera_index, l.compensation);
-  SilhouetteSensorOptions sensor = options_.sensor;
-  if (view_miss_) sensor.fusion = ViewFusion::kIndependent;
-  return Fuse(camera_index, ForegroundEvidence(l, sensor, options_.uniform_weight));
+  if (view_miss_)
+    return ForegroundEvidence(l, options_.sensor.p_detect, options_.uniform_weight, view_miss_pixels_.at(camera_index));
+  return ForegroundEvidence(l, options_.sensor, options_.uniform_weight);
 }
 
 void ViewEvidence::CountGain(int camera_index, const ColorCompensation& compensation) {

@@ -56,6 +56,11 @@ class ViewEvidence {
   /// The per-view miss estimate (background path with evidence.estimate_view_miss and kRobust
   /// fusion), else nullptr. Evidence maps then use its per-pixel ε instead of sensor.p_view_miss.
   const ViewMissEstimate* ViewMiss() const { return view_miss_ ? &*view_miss_ : nullptr; }
+  /// The independent form log 𝒫_1 - log 𝒫_∅ of an evidence map returned by Compute for this camera,
+  /// whatever fusion shaped it: inverted with the per-pixel ε of the view-miss estimate when there
+  /// is one (IndependentEvidenceWithViewMiss), else with the sensor's constant p_view_miss
+  /// (SilhouetteSensorOptions::IndependentEvidence). What the occluder's foreground share needs.
+  cv::Mat IndependentEvidence(int camera_index, const cv::Mat& evidence) const;
   int ObjectModelCount() const { return static_cast<int>(objects_.size()); }
 
  private:
@@ -69,8 +74,6 @@ class ViewEvidence {
   std::vector<cv::Mat> view_miss_pixels_;  // [camera] per-pixel ε (CV_32FC1)
   void CountGain(int camera_index, const ColorCompensation& compensation);
   void EstimateViewMissFromScene(const Scene& scene);
-  /// The fused evidence from independent-form evidence (the estimated ε), or `evidence` as is.
-  cv::Mat Fuse(int camera_index, cv::Mat evidence) const;
   std::mutex mutex_;
 };
 

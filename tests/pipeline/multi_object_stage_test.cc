@@ -251,6 +251,54 @@ TEST(MultiObjectStage, UnknownPersonEnteringIsDiscoveredNextToAKnownOne) {
   EXPECT_EQ(summary["discoveries"][0]["frame"], created_at[0]);
 }
 
+TEST(MultiObjectStage, StateSavedMidRunAndLoadedIntoAFreshStageContinuesTheSameRun) {
+  // --resume: one stage over all frames, against one that stops after frame 2 and saves its
+  // state, and a fresh stage that loads it and goes on. The discovered label, the grids and the
+  // tracks of the later frames must be those of the uninterrupted run.
+  const Rig rig = RingRig(6);
+  TempDir dir;
+  const AnalyticPerson known = Person(1, 0.4, 0.5, cv::Vec3b(40, 40, 200));
+  const Scene scene = MakeScene(dir, rig, {WriteAppearance(dir, rig, known)});
+  std::vector<AnalyticViews> frames;
+  for (int f = 0; f < 7; ++f)
+    frames.push_back(RenderAnalyticViews(
+        rig.cameras, {known, Person(2, -1.75 + 0.25 * f, -0.3, cv::Vec3b(30, 160, 60))}, 3.0, 200 + f));
+  MultiObjectStage whole(scene, rig.cameras, rig.volume, FastOptions(), dir / "models");
+  std::vector<MultiObjectStageFrame> expected;
+  for (int f = 0; f < 7; ++f)
+    expected.push_back(whole.Process(f, f * 0.1, frames[f].bgr, frames[f].log_background, nullptr));
+  {
+    MultiObjectStage first(scene, rig.cameras, rig.volume, FastOptions(), dir / "models");
+    for (int f = 0; f <= 2; ++f) first.Process(f, f * 0.1, frames[f].bgr, frames[f].log_background, nullptr);
+    first.SaveState(dir / "state");
+  }
+  MultiObjectStage resumed(scene, rig.cameras, rig.volume, FastOptions(), dir / "models");
+  resumed.LoadState(dir / "state");
+  EXPECT_THROW(resumed.Process(2, 0.2, frames[2].bgr, frames[2].log_background, nullptr), std::logic_error)
+      << "the loaded state knows frame 2 is done";
+  for (int f = 3; f < 7; ++f) {
+    const MultiObjectStageFrame out = resumed.Process(f, f * 0.1, frames[f].bgr, frames[f].log_background, nullptr);
+    const MultiObjectStageFrame& want = expected[f];
+    ASSERT_EQ(out.tracks.size(), want.tracks.size()) << "frame " << f;
+    for (size_t k = 0; k < out.tracks.size(); ++k) {
+      EXPECT_EQ(out.tracks[k].label, want.tracks[k].label) << "frame " << f;
+      EXPECT_EQ(out.tracks[k].state, want.tracks[k].state) << "frame " << f;
+      EXPECT_NEAR(out.tracks[k].x_m, want.tracks[k].x_m, 1e-6) << "frame " << f;
+      EXPECT_NEAR(out.tracks[k].y_m, want.tracks[k].y_m, 1e-6) << "frame " << f;
+    }
+    EXPECT_EQ(out.new_labels, want.new_labels) << "frame " << f;
+    long differing = 0, labelled = 0;
+    auto acc = want.grids.label->getConstAccessor();
+    for (auto it = out.grids.label->cbeginValueOn(); it; ++it, ++labelled)
+      if (acc.getValue(it.getCoord()) != *it) ++differing;
+    EXPECT_EQ(labelled, static_cast<long>(want.grids.label->activeVoxelCount())) << "frame " << f;
+    EXPECT_EQ(differing, 0) << "frame " << f;
+  }
+  EXPECT_EQ(resumed.Labels(), whole.Labels());
+  EXPECT_EQ(resumed.SummaryJson()["discoveries"], whole.SummaryJson()["discoveries"]);
+  EXPECT_THROW(resumed.LoadState(dir / "no_such_state"), InputError);
+}
+
 TEST(MultiObjectStage, LabelNumbersWithAGapRoundTripThroughDynamicVdb) {
   // Scene objects 1 and 3: the grids are p_object_1..3 with p_object_2 empty, and the label grid
   // holds 3 (not the position 2) where the second person is.

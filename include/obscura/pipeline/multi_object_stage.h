@@ -76,6 +76,15 @@ class MultiObjectStage {
 
   void SetOccluderUpdateHook(std::function<void(const multiobject::OccluderUpdateContext&)> hook);
 
+  /// Saves the temporal state after the last processed frame under `dir` (created): the tracker's
+  /// (MultiObjectTracker::SaveState, in dir/tracker) and this stage's (dir/stage.json: the last
+  /// frame, labels, discoveries and re-identifications so far), so that `reconstruct --resume`
+  /// continues a multi-object run. stage.json is written last, atomically: the commit point.
+  void SaveState(const std::filesystem::path& dir) const;
+  /// Restores a state saved by SaveState (same cameras; this stage's options). Throws InputError
+  /// naming the file and key.
+  void LoadState(const std::filesystem::path& dir);
+
   /// Labels known so far (offline and discovered), ascending.
   std::vector<int> Labels() const;
 
