@@ -646,6 +646,20 @@ ReconstructSummary RunReconstruction(const Scene& scene, const ReconstructOption
   j["per_frame"] = per_frame;
   if (occluder) j["occluder"] = OccluderJson(*occluder, occluder_updates, occluder_volume, summary.occluder_files);
   if (mo_stage) j["multi_object"] = mo_stage->SummaryJson();
+  // Adaptive fusion: what the view-miss estimation found (ε per view, the scale λ kept).
+  if (const ViewMissEstimate* vm = evidence.ViewMiss()) {
+    nlohmann::json views = nlohmann::json::array();
+    for (size_t c = 0; c < scene.cameras.size(); ++c)
+      views.push_back({{"camera", scene.cameras[c].name},
+                       {"p_view_miss", vm->p_view_miss.at(c)},
+                       {"p_view_miss_em", vm->p_view_miss_em.at(c)},
+                       {"support", vm->support.at(c)}});
+    j["view_miss"] = {{"scale", vm->scale},           {"scale_scores", vm->scale_scores},
+                      {"iterations", vm->iterations}, {"sample_voxels", vm->sample_voxels},
+                      {"cell_size_px", vm->cell_size_px}, {"views", views}};
+  } else {
+    j["view_miss"] = nullptr;
+  }
   j["resume"] = {{"resumed_after_frame", summary.resumed_after_frame},
                  {"checkpoint_every", options.checkpoint_every},
                  {"options_hash", options_hash},

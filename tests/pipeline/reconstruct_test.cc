@@ -7,6 +7,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <opencv2/imgcodecs.hpp>
 
 #include "obscura/core/error.h"
@@ -251,6 +253,37 @@ TEST_F(SphereSceneTest, BackgroundSubtractionMatchesMasks) {
     uni += pm[i] >= 0.5f || pb[i] >= 0.5f;
   }
   EXPECT_GE(static_cast<double>(inter) / uni, 0.97);
+}
+
+TEST_F(SphereSceneTest, AdaptiveFusionWritesItsViewMissEstimateToRunJson) {
+  const Scene scene = LoadScene(sphere_.scene_file);
+  ReconstructOptions o = QuietOptions(out_.path() / "adaptive");
+  o.frames = FrameRange{0, 0};
+  o.report = false;
+  o.use_masks = false;
+  o.evidence.sensor.fusion = ViewFusion::kRobust;
+  o.evidence.estimate_view_miss = true;  // `--fusion adaptive`
+  RunReconstruction(scene, o);
+  const auto read_json = [](const fs::path& file) {
+    std::ifstream in(file);
+    return nlohmann::json::parse(in);
+  };
+  const nlohmann::json vm = read_json(o.out_dir / "run.json").at("view_miss");
+  ASSERT_TRUE(vm.is_object()) << vm;
+  ASSERT_EQ(vm.at("views").size(), scene.cameras.size());
+  const double scale = vm.at("scale").get<double>();
+  for (size_t c = 0; c < scene.cameras.size(); ++c) {
+    const nlohmann::json& v = vm.at("views")[c];
+    EXPECT_EQ(v.at("camera"), scene.cameras[c].name);
+    const ViewMissEstimationOptions& vo = o.evidence.view_miss;  // ε_i = clamp(λ ε_i^EM)
+    EXPECT_NEAR(v.at("p_view_miss").get<double>(),
+                std::clamp(scale * v.at("p_view_miss_em").get<double>(), vo.min_p_view_miss, vo.max_p_view_miss), 1e-12);
+  }
+  ReconstructOptions masks = QuietOptions(out_.path() / "masks");
+  masks.frames = FrameRange{0, 0};
+  masks.report = false;
+  RunReconstruction(scene, masks);
+  EXPECT_TRUE(read_json(masks.out_dir / "run.json").at("view_miss").is_null()) << "no estimate with given masks";
 }
 
 TEST_F(SphereSceneTest, FramesOutsideTheSceneAreAnInputErrorAndWriteNothing) {
