@@ -89,6 +89,10 @@ struct FrameWork {
   std::vector<cv::Mat> log_background;  // log L_∅ per view (multi-object)
   std::vector<cv::Mat> share;           // foreground share m per view (occluder update frames)
   HullResult hull;
+  // With the occluder prior: the frame's hull without it, the occluder update's P_G (eqs. 2-11 take
+  // the occlusion-free dynamic probability; the prior-shaped hull would feed its own errors back).
+  openvdb::FloatGrid::ConstPtr occlusion_free_p_object;
+  double occlusion_free_hull_s = 0;  // added to the record's hull_s
   bool hull_done = false;
   DynamicFrameGrids grids;  // what dynamic.vdb gets
   std::vector<multiobject::TrackRecord> tracks;
@@ -362,6 +366,12 @@ ReconstructSummary RunReconstruction(const Scene& scene, const ReconstructOption
                 if (!w->keep_for_report && !multi_object) w->images.clear();
                 w->record.likelihoods_s = Since(t0);
                 if (hull_in_parallel) hull_of(*w, {});
+                else if (w->update_occluder && !multi_object) {
+                  const auto th = Clock::now();
+                  w->occlusion_free_p_object =
+                      ComputeProbabilisticHull(scene.cameras, w->evidence, scene.volume, options.hull).p_object;
+                  w->occlusion_free_hull_s = Since(th);
+                }
                 return w;
               }) &
           // 3. inference (serial, in frame order): occluder-aware hull with the map after the
@@ -375,6 +385,7 @@ ReconstructSummary RunReconstruction(const Scene& scene, const ReconstructOption
                   w->record.occlusion_s = occlusion_s;
                   for (const ViewOcclusion& v : occlusion) w->record.occluded_views += v.Empty() ? 0 : 1;
                   hull_of(*w, occlusion);
+                  w->record.hull_s += w->occlusion_free_hull_s;
                 }
                 w->grids.frame = w->frame;
                 w->grids.time_s = w->time_s;
@@ -396,6 +407,7 @@ ReconstructSummary RunReconstruction(const Scene& scene, const ReconstructOption
                   w->grids.p_object = {w->hull.p_object};
                 }
                 if (w->update_occluder) {
+                  if (w->occlusion_free_p_object) p_dynamic = std::move(w->occlusion_free_p_object);
                   const OccluderFrameUpdate u = occluder->Update(*p_dynamic, w->share, w->frame);
                   w->record.occluder_s = u.seconds;
                   w->record.occluder_updated = true;

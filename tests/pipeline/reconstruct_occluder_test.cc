@@ -37,9 +37,8 @@ ReconstructOptions Options(const fs::path& out, int first, int last) {
   o.report = false;
   o.hull.coarsest_voxel_size_m = 0.64;
   o.occluder.use_prior = true;  // exercise the occluder-aware hull (off by default)
-  // Eight frames of one walk reveal the pillar from few directions, and corroborated modes keep
-  // each view's reliability term <= P_d: with the default R > 0.8 no voxel would act as a prior
-  // here. R > 0.5 lets the prior act on later frames (what the continuation tests must cover).
+  // Eight frames of one walk reveal the pillar from few directions: R > 0.5 (not the default 0.8)
+  // lets the prior act on later frames, which the continuation tests must cover.
   o.occluder.prior.reliability_min = 0.5;
   return o;
 }
@@ -135,6 +134,21 @@ TEST_F(ReconstructOccluder, WritesTheMapItsExportsAndItsVolumeSeries) {
   for (const FrameRecord& r : whole_summary_->per_frame) occluded += r.occluded_views;
   EXPECT_GT(occluded, 0) << "the pillar is reliable early enough that the prior acts on later frames, "
                             "so the continuation and resume tests cover the occluder-aware hull";
+}
+
+TEST_F(ReconstructOccluder, TheMapIsTheSameWithAndWithoutThePriorInTheHull) {
+  // The update's P_G is the occlusion-free hull (eqs. 2-11), not the hull the prior shaped: a
+  // false reliable occluder must not grow the hull behind it and so feed more evidence to itself.
+  ReconstructOptions o = Options(out_ / "no_prior", 0, kFrames - 1);
+  o.occluder.use_prior = false;
+  RunReconstruction(*scene_, o);
+  const OccluderMap with_prior = OccluderMap::Load(whole_->path() / "occluder/occluder.ot");
+  const OccluderMap without = OccluderMap::Load(out_ / "no_prior/occluder/occluder.ot");
+  EXPECT_TRUE(with_prior.SameState(without));
+  int differing_frames = 0;
+  for (int t = 0; t < kFrames; ++t)
+    differing_frames += SameFrame(FrameVdb(whole_->path(), t), FrameVdb(out_ / "no_prior", t)) ? 0 : 1;
+  EXPECT_GT(differing_frames, 0) << "the prior changed the hull of some frame (the test is not vacuous)";
 }
 
 TEST_F(ReconstructOccluder, TwoRunsContinuedFromTheSavedMapEqualOneRun) {
