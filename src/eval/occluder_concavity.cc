@@ -99,8 +99,9 @@ ConcavityScore ScoreOccluderConcavities(const openvdb::FloatGrid& p_occluder, co
     score.components.push_back(component);
   }
 
-  // Revealed: a true object behind the voxel in some view (revealed_occluder.h), or in the voxel.
-  openvdb::BoolGrid::Ptr revealed = ComputeRevealedOccluder(*concavity, h_t, objects_union, cameras, threaded);
+  // Revealed: a camera sees a true object through the voxel, past no true occluder (revealed_occluder.h),
+  // or a true object occupied the voxel.
+  openvdb::BoolGrid::Ptr revealed = ComputeRevealedFree(*concavity, h_t, objects_union, true_occluder, cameras, threaded);
   {
     auto union_acc = objects_union.getConstAccessor();
     auto revealed_acc = revealed->getAccessor();

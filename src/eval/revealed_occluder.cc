@@ -13,20 +13,19 @@
 
 namespace obscura::eval {
 
-bool RayHitsObjectBehind(const Eigen::Vector3d& camera_center_in_world, const Eigen::Vector3d& point_in_world,
-                         const openvdb::BoolGrid::ConstAccessor& objects, const openvdb::CoordBBox& objects_bbox,
-                         double voxel_size_m) {
-  if (objects_bbox.empty()) return false;
-  // Index space of the objects' lattice: voxel c covers [c - 1/2, c + 1/2) per axis.
-  // Ray o + s d, with s = 1 at the point and s > 1 behind it.
-  const Eigen::Vector3d o = camera_center_in_world / voxel_size_m;
-  const Eigen::Vector3d d = (point_in_world - camera_center_in_world) / voxel_size_m;
+double FirstActiveAlongRay(const Eigen::Vector3d& origin_in_world, const Eigen::Vector3d& direction_in_world,
+                           const openvdb::BoolGrid::ConstAccessor& grid, const openvdb::CoordBBox& grid_bbox,
+                           double voxel_size_m, double s_min, double s_max, bool skip_first_voxel) {
   constexpr double kInf = std::numeric_limits<double>::infinity();
-  double s_enter = 1.0, s_exit = kInf;
+  if (grid_bbox.empty() || !(s_min < s_max)) return kInf;
+  // Index space of the lattice: voxel c covers [c - 1/2, c + 1/2) per axis. Ray o + s d.
+  const Eigen::Vector3d o = origin_in_world / voxel_size_m;
+  const Eigen::Vector3d d = direction_in_world / voxel_size_m;
+  double s_enter = s_min, s_exit = s_max;
   for (int a = 0; a < 3; ++a) {
-    const double lo = objects_bbox.min()[a] - 0.5, hi = objects_bbox.max()[a] + 0.5;
+    const double lo = grid_bbox.min()[a] - 0.5, hi = grid_bbox.max()[a] + 0.5;
     if (d[a] == 0) {
-      if (o[a] < lo || o[a] >= hi) return false;
+      if (o[a] < lo || o[a] >= hi) return kInf;
       continue;
     }
     double s0 = (lo - o[a]) / d[a], s1 = (hi - o[a]) / d[a];
@@ -34,9 +33,9 @@ bool RayHitsObjectBehind(const Eigen::Vector3d& camera_center_in_world, const Ei
     s_enter = std::max(s_enter, s0);
     s_exit = std::min(s_exit, s1);
   }
-  if (!(s_enter < s_exit)) return false;
+  if (!(s_enter < s_exit)) return kInf;
 
-  const bool starts_at_point = s_enter == 1.0;
+  const bool starts_at_s_min = s_enter == s_min;
   const Eigen::Vector3d start = o + d * s_enter;
   int cell[3], step[3];
   double s_next[3], s_delta[3];
@@ -56,15 +55,43 @@ bool RayHitsObjectBehind(const Eigen::Vector3d& camera_center_in_world, const Ei
       s_delta[a] = kInf;
     }
   }
-  // The point's own voxel is not "behind" it; a cell entered later through the box face is.
-  if (!starts_at_point && objects.isValueOn(openvdb::Coord(cell[0], cell[1], cell[2]))) return true;
+  // The voxel at s_min is skipped on request; a voxel entered later (also through the box face) is not.
+  if (!(skip_first_voxel && starts_at_s_min) && grid.isValueOn(openvdb::Coord(cell[0], cell[1], cell[2])))
+    return s_enter;
   while (true) {
     const int a = s_next[0] < s_next[1] ? (s_next[0] < s_next[2] ? 0 : 2) : (s_next[1] < s_next[2] ? 1 : 2);
-    if (s_next[a] >= s_exit) return false;
+    if (s_next[a] >= s_exit) return kInf;
+    const double s_cell = s_next[a];
     cell[a] += step[a];
     s_next[a] += s_delta[a];
-    if (objects.isValueOn(openvdb::Coord(cell[0], cell[1], cell[2]))) return true;
+    if (grid.isValueOn(openvdb::Coord(cell[0], cell[1], cell[2]))) return s_cell;
   }
+}
+
+bool RayHitsObjectBehind(const Eigen::Vector3d& camera_center_in_world, const Eigen::Vector3d& point_in_world,
+                         const openvdb::BoolGrid::ConstAccessor& objects, const openvdb::CoordBBox& objects_bbox,
+                         double voxel_size_m) {
+  // s = 1 at the point, s > 1 behind it; the point's own voxel is not "behind" it.
+  return FirstActiveAlongRay(camera_center_in_world, point_in_world - camera_center_in_world, objects, objects_bbox,
+                             voxel_size_m, 1.0, std::numeric_limits<double>::infinity(), true) <
+         std::numeric_limits<double>::infinity();
+}
+
+bool RaySeesObjectThroughPoint(const Eigen::Vector3d& camera_center_in_world, const Eigen::Vector3d& point_in_world,
+                               const openvdb::BoolGrid::ConstAccessor& objects, const openvdb::CoordBBox& objects_bbox,
+                               double objects_voxel_size_m, const openvdb::BoolGrid::ConstAccessor& blockers,
+                               const openvdb::CoordBBox& blockers_bbox, double blockers_voxel_size_m) {
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  const Eigen::Vector3d d = point_in_world - camera_center_in_world;
+  // Nothing static between the camera and the point (s in [0, 1))...
+  if (FirstActiveAlongRay(camera_center_in_world, d, blockers, blockers_bbox, blockers_voxel_size_m, 0.0, 1.0,
+                          false) < kInf)
+    return false;
+  // ...and an object behind the point before the first static voxel behind it.
+  const double s_blocked =
+      FirstActiveAlongRay(camera_center_in_world, d, blockers, blockers_bbox, blockers_voxel_size_m, 1.0, kInf, true);
+  return FirstActiveAlongRay(camera_center_in_world, d, objects, objects_bbox, objects_voxel_size_m, 1.0, s_blocked,
+                             true) < kInf;
 }
 
 openvdb::BoolGrid::Ptr ComputeRevealedOccluder(const openvdb::BoolGrid& true_occluder_voxels,
@@ -94,6 +121,55 @@ openvdb::BoolGrid::Ptr ComputeRevealedOccluder(const openvdb::BoolGrid& true_occ
         Eigen::Vector2d pixel;
         if (!cameras[c].Project(x, &pixel) || !cameras[c].InImage(pixel)) continue;
         if (RayHitsObjectBehind(centers[c], x, objects, objects_bbox, objects_voxel_size_m)) {
+          is_revealed[v] = 1;
+          break;
+        }
+      }
+    }
+  };
+  const tbb::blocked_range<size_t> all(0, voxels.size(), 256);
+  if (threaded) tbb::parallel_for(all, body);
+  else body(all);
+
+  auto acc = revealed->getAccessor();
+  for (size_t v = 0; v < voxels.size(); ++v)
+    if (is_revealed[v]) acc.setValueOn(voxels[v], true);
+  return revealed;
+}
+
+openvdb::BoolGrid::Ptr ComputeRevealedFree(const openvdb::BoolGrid& free_voxels, double voxel_size_m,
+                                           const openvdb::BoolGrid& objects_union,
+                                           const openvdb::BoolGrid& true_occluder_voxels,
+                                           const std::vector<Camera>& cameras, bool threaded) {
+  auto revealed = openvdb::BoolGrid::create(false);
+  revealed->setTransform(openvdb::math::Transform::createLinearTransform(voxel_size_m));
+  revealed->setName("revealed_free");
+  std::vector<openvdb::Coord> voxels;
+  ForEachActiveVoxel(free_voxels, free_voxels.evalActiveVoxelBoundingBox(),
+                     [&](const openvdb::Coord& ijk, bool) { voxels.push_back(ijk); });
+  if (voxels.empty() || objects_union.empty()) return revealed;
+
+  const double objects_voxel_size_m = LatticeVoxelSize(objects_union, "objects union");
+  const openvdb::CoordBBox objects_bbox = objects_union.evalActiveVoxelBoundingBox();
+  const double occluder_voxel_size_m = true_occluder_voxels.empty()
+                                           ? voxel_size_m
+                                           : LatticeVoxelSize(true_occluder_voxels, "true occluder");
+  const openvdb::CoordBBox occluder_bbox = true_occluder_voxels.evalActiveVoxelBoundingBox();
+  std::vector<Eigen::Vector3d> centers;
+  for (const Camera& camera : cameras) centers.push_back(camera.CenterInWorld());
+  std::vector<char> is_revealed(voxels.size(), 0);
+
+  auto body = [&](const tbb::blocked_range<size_t>& range) {
+    openvdb::BoolGrid::ConstAccessor objects = objects_union.getConstAccessor();
+    openvdb::BoolGrid::ConstAccessor occluder = true_occluder_voxels.getConstAccessor();
+    for (size_t v = range.begin(); v != range.end(); ++v) {
+      const Eigen::Vector3d x(voxels[v].x() * voxel_size_m, voxels[v].y() * voxel_size_m,
+                              voxels[v].z() * voxel_size_m);
+      for (size_t c = 0; c < cameras.size(); ++c) {
+        Eigen::Vector2d pixel;
+        if (!cameras[c].Project(x, &pixel) || !cameras[c].InImage(pixel)) continue;
+        if (RaySeesObjectThroughPoint(centers[c], x, objects, objects_bbox, objects_voxel_size_m, occluder,
+                                      occluder_bbox, occluder_voxel_size_m)) {
           is_revealed[v] = 1;
           break;
         }

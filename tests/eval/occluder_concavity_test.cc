@@ -52,8 +52,11 @@ struct Map {
   }
 };
 
-ConcavityScore Score(const Map& map, const openvdb::BoolGrid& objects, const std::vector<Camera>& cameras = {}) {
-  const auto truth = Mask(ArchBoxes(), kH);
+ConcavityScore Score(const Map& map, const openvdb::BoolGrid& objects, const std::vector<Camera>& cameras = {},
+                     const std::vector<openvdb::CoordBBox>& more_occluders = {}) {
+  std::vector<openvdb::CoordBBox> boxes = ArchBoxes();
+  boxes.insert(boxes.end(), more_occluders.begin(), more_occluders.end());
+  const auto truth = Mask(boxes, kH);
   return ScoreOccluderConcavities(*map.p, *map.reliability, *truth, kH, objects, cameras, Volume(),
                                   OccluderThresholds{}, /*threaded=*/false);
 }
@@ -121,6 +124,24 @@ TEST(OccluderConcavity, PersonSeenThroughThePassageRevealsIt) {
   EXPECT_DOUBLE_EQ(*seen.total.raw_occluder_fraction, 1.0);
   // Without the camera the person behind reveals nothing.
   EXPECT_EQ(Score(filled, *behind).total.revealed_voxels, 0);
+}
+
+TEST(OccluderConcavity, PassageHiddenByAWallIsNotRevealed) {
+  // As above, but a wall stands between the camera and the arch, or between the arch and the
+  // person: the camera never sees the person through the passage, so no free-space evidence.
+  const std::vector<Camera> cameras = {
+      testing::LookAtCamera("front", {0.48, -3.0, 0.5}, {0.48, 0.7, 0.4}, 160, 120, 120)};
+  const auto behind = Mask({Box(10, 15, 0, 14, 19, 19)}, kH);
+  Map filled;
+  filled.Occluder(Box(0, 0, 0, 24, 4, 29));
+  const std::int64_t open = Score(filled, *behind, cameras).total.revealed_voxels;
+  ASSERT_GT(open, 100);
+  EXPECT_EQ(Score(filled, *behind, cameras, {Box(-10, -12, 0, 34, -11, 36)}).total.revealed_voxels, 0);
+  EXPECT_EQ(Score(filled, *behind, cameras, {Box(-10, 8, 0, 34, 9, 36)}).total.revealed_voxels, 0);
+  // A low wall that hides only the lower part of the passage from the camera keeps the upper part.
+  const std::int64_t partly = Score(filled, *behind, cameras, {Box(-10, -12, 0, 34, -11, 8)}).total.revealed_voxels;
+  EXPECT_GT(partly, 0);
+  EXPECT_LT(partly, open);
 }
 
 TEST(OccluderConcavity, SeparateAndDiagonallyTouchingBoxes) {

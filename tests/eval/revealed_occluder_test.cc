@@ -119,6 +119,132 @@ TEST(ComputeRevealedOccluder, RandomScenesMatchBruteForceInEveryDirection) {
   }
 }
 
+/// The open interval (s_in, s_out) of C + s (X - C) inside the cube of `cell`, clipped to (lo, hi).
+bool RayInterval(const Eigen::Vector3d& c, const Eigen::Vector3d& x, const openvdb::Coord& cell, double h, double lo,
+                 double hi, double* s_in_out) {
+  double s_in = lo, s_out = hi;
+  for (int a = 0; a < 3; ++a) {
+    const double b0 = (cell[a] - 0.5) * h, b1 = (cell[a] + 0.5) * h, d = x[a] - c[a];
+    if (d == 0) {
+      if (c[a] <= b0 || c[a] >= b1) return false;
+      continue;
+    }
+    double s0 = (b0 - c[a]) / d, s1 = (b1 - c[a]) / d;
+    if (s0 > s1) std::swap(s0, s1);
+    s_in = std::max(s_in, s0);
+    s_out = std::min(s_out, s1);
+  }
+  *s_in_out = s_in;
+  return s_in < s_out;
+}
+
+/// Brute force of ComputeRevealedFree: every blocker and object cube against every ray.
+std::set<openvdb::Coord> BruteForceRevealedFree(const std::vector<openvdb::Coord>& free_voxels,
+                                                const std::vector<openvdb::Coord>& blockers,
+                                                const std::vector<openvdb::Coord>& objects,
+                                                const std::vector<Camera>& cameras, double h) {
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  std::set<openvdb::Coord> revealed;
+  for (const openvdb::Coord& f : free_voxels) {
+    const Eigen::Vector3d x(f.x() * h, f.y() * h, f.z() * h);
+    for (const Camera& cam : cameras) {
+      Eigen::Vector2d px;
+      if (!cam.Project(x, &px) || !cam.InImage(px)) continue;
+      const Eigen::Vector3d c = cam.CenterInWorld();
+      bool blocked_in_front = false;
+      double s_blocked = kInf, s;
+      for (const openvdb::Coord& b : blockers) {
+        if (RayInterval(c, x, b, h, 0.0, 1.0, &s)) blocked_in_front = true;
+        if (b != f && RayInterval(c, x, b, h, 1.0, kInf, &s)) s_blocked = std::min(s_blocked, s);
+      }
+      if (blocked_in_front) continue;
+      bool seen = false;
+      for (const openvdb::Coord& p : objects)
+        if (p != f && RayInterval(c, x, p, h, 1.0, kInf, &s) && s < s_blocked) seen = true;
+      if (seen) {
+        revealed.insert(f);
+        break;
+      }
+    }
+  }
+  return revealed;
+}
+
+TEST(ComputeRevealedFree, RandomScenesMatchBruteForce) {
+  const double h = 0.05;
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-1, 1);
+  size_t total_revealed = 0, total_unrevealed = 0;
+  for (int trial = 0; trial < 5; ++trial) {
+    std::vector<Camera> cameras;
+    for (int c = 0; c < 4; ++c) {
+      const Eigen::Vector3d center(1.3 * u(rng) + (c % 2 ? 1.7 : -1.7), 1.9 * u(rng), 0.5 + 0.8 * u(rng));
+      cameras.push_back(testing::LookAtCamera("c" + std::to_string(c), center, {0.01 * u(rng), 0.02 * u(rng), 0.1},
+                                              80, 60, 30));
+    }
+    auto blockers = openvdb::BoolGrid::create(false);
+    auto objects = openvdb::BoolGrid::create(false);
+    auto free_grid = openvdb::BoolGrid::create(false);
+    for (auto* g : {blockers.get(), objects.get(), free_grid.get()})
+      g->setTransform(openvdb::math::Transform::createLinearTransform(h));
+    std::vector<openvdb::Coord> blocker_voxels, object_voxels, free_voxels;
+    for (int n = 0; n < 120; ++n) {
+      const openvdb::Coord o(int(rng() % 16) - 8, int(rng() % 16) - 8, int(rng() % 10) - 3);
+      if (!blockers->tree().isValueOn(o)) blocker_voxels.push_back(o);
+      blockers->tree().setValueOn(o, true);
+    }
+    for (int n = 0; n < 60; ++n) {
+      const openvdb::Coord p(int(rng() % 20) - 10, int(rng() % 20) - 10, int(rng() % 10) - 3);
+      if (!objects->tree().isValueOn(p)) object_voxels.push_back(p);
+      objects->tree().setValueOn(p, true);
+    }
+    for (int n = 0; n < 200; ++n) {
+      const openvdb::Coord f(int(rng() % 16) - 8, int(rng() % 16) - 8, int(rng() % 10) - 3);
+      if (blockers->tree().isValueOn(f) || free_grid->tree().isValueOn(f)) continue;
+      free_voxels.push_back(f);
+      free_grid->tree().setValueOn(f, true);
+    }
+    const auto serial = ComputeRevealedFree(*free_grid, h, *objects, *blockers, cameras, /*threaded=*/false);
+    const auto parallel = ComputeRevealedFree(*free_grid, h, *objects, *blockers, cameras, /*threaded=*/true);
+    const std::set<openvdb::Coord> expected =
+        BruteForceRevealedFree(free_voxels, blocker_voxels, object_voxels, cameras, h);
+    std::set<openvdb::Coord> got, got_parallel;
+    for (auto it = serial->cbeginValueOn(); it; ++it) got.insert(it.getCoord());
+    for (auto it = parallel->cbeginValueOn(); it; ++it) got_parallel.insert(it.getCoord());
+    EXPECT_EQ(got, expected) << "trial " << trial;
+    EXPECT_EQ(got_parallel, got) << "trial " << trial;
+    total_revealed += expected.size();
+    total_unrevealed += free_voxels.size() - expected.size();
+  }
+  // Both outcomes occur, so the comparison is not vacuous.
+  EXPECT_GT(total_revealed, 20u);
+  EXPECT_GT(total_unrevealed, 20u);
+}
+
+TEST(ComputeRevealedFree, WallBetweenCameraAndPersonHidesTheFreeSpaceInFrontOfIt) {
+  // Camera 0 looks along +x. Free voxels in front of a person box; a wall between the camera and
+  // the free voxels hides everything, a wall behind the person nothing.
+  const double h = testing::kEvalVoxelM;
+  const std::vector<Camera> cameras = {testing::EvalCameras()[0]};
+  auto make = [&](const openvdb::CoordBBox& b) {
+    auto g = openvdb::BoolGrid::create(false);
+    g->setTransform(openvdb::math::Transform::createLinearTransform(h));
+    for (auto it = b.begin(); it; ++it) g->tree().setValueOn(*it, true);
+    return g;
+  };
+  const auto free_space = make(Box(-2, -2, 22, 2, 2, 28));
+  const auto person = make(Box(5, -2, 22, 8, 2, 28));
+  auto no_blockers = openvdb::BoolGrid::create(false);
+  no_blockers->setTransform(openvdb::math::Transform::createLinearTransform(h));
+  const auto wall_in_front = make(Box(-8, -10, 15, -7, 10, 35));
+  const auto wall_behind = make(Box(12, -10, 15, 13, 10, 35));
+  const auto open = ComputeRevealedFree(*free_space, h, *person, *no_blockers, cameras);
+  EXPECT_GT(open->activeVoxelCount(), 50u);
+  EXPECT_EQ(ComputeRevealedFree(*free_space, h, *person, *wall_in_front, cameras)->activeVoxelCount(), 0u);
+  EXPECT_EQ(ComputeRevealedFree(*free_space, h, *person, *wall_behind, cameras)->activeVoxelCount(),
+            open->activeVoxelCount());
+}
+
 TEST(ComputeRevealedOccluder, ObjectInFrontOfTheOccluderRevealsNothing) {
   const double h = testing::kEvalVoxelM;
   const std::vector<Camera> cameras = {testing::EvalCameras()[0]};  // looks along +x

@@ -12,8 +12,10 @@
 ///   that are not occluder: for an arch its passage, for a bench the space under the seat, for a
 ///   pillar only the corners of its box;
 /// - **revealed** concavity: the concavity voxels the data can tell are free: a true object
-///   occupied the voxel in some frame, or a true object lies behind it on some camera's viewing
-///   line (the test of revealed_occluder.h: the method then receives evidence there);
+///   occupied the voxel in some frame, or some camera sees a true object through the voxel, with
+///   no true occluder between the camera and the object (ComputeRevealedFree of
+///   revealed_occluder.h: the pixel shows the person, and the method receives free-space
+///   evidence there; space the occluder itself hides from every camera is not revealed);
 /// - scored are the revealed concavity voxels whose map voxel (the one containing the voxel's
 ///   centre) is not within one map voxel of the true occluder (the tolerance of the precision).
 ///   `raw_occluder_fraction` / `reliable_occluder_fraction`: the share of them the map calls

@@ -29,12 +29,29 @@
 
 namespace obscura::eval {
 
+/// The smallest ray parameter s in [s_min, s_max) at which the ray origin + s * direction (world
+/// coordinates) is inside an active voxel of `grid` (lattice of voxel size `voxel_size_m`, active
+/// voxels within `grid_bbox`), or +infinity. With `skip_first_voxel` the voxel containing the point
+/// at s_min is ignored. A 3D DDA (Amanatides & Woo 1987) clipped to the bounding box.
+double FirstActiveAlongRay(const Eigen::Vector3d& origin_in_world, const Eigen::Vector3d& direction_in_world,
+                           const openvdb::BoolGrid::ConstAccessor& grid, const openvdb::CoordBBox& grid_bbox,
+                           double voxel_size_m, double s_min, double s_max, bool skip_first_voxel);
+
 /// True if the half-line from `camera_center_in_world` through `point_in_world`, beyond the voxel
 /// of `objects` that contains the point, passes through an active voxel of `objects` (a mask on
 /// the outputs.md lattice of voxel size `voxel_size_m`).
 bool RayHitsObjectBehind(const Eigen::Vector3d& camera_center_in_world, const Eigen::Vector3d& point_in_world,
                          const openvdb::BoolGrid::ConstAccessor& objects, const openvdb::CoordBBox& objects_bbox,
                          double voxel_size_m);
+
+/// True if camera `camera_center_in_world` sees an object *through* `point_in_world`: no voxel of
+/// `blockers` (the true static occluder) lies on the segment from the camera to the point, and the
+/// half-line beyond the point's voxel reaches a voxel of `objects` before any voxel of `blockers`.
+/// The pixel then shows the object, and the point receives free-space evidence (eqs. 6-11).
+bool RaySeesObjectThroughPoint(const Eigen::Vector3d& camera_center_in_world, const Eigen::Vector3d& point_in_world,
+                               const openvdb::BoolGrid::ConstAccessor& objects, const openvdb::CoordBBox& objects_bbox,
+                               double objects_voxel_size_m, const openvdb::BoolGrid::ConstAccessor& blockers,
+                               const openvdb::CoordBBox& blockers_bbox, double blockers_voxel_size_m);
 
 /// The revealed subset of `true_occluder_voxels` (a mask on the gt occluder lattice of voxel size
 /// `occluder_voxel_size_m`), given the union of the true objects over all frames (`objects_union`,
@@ -44,5 +61,16 @@ openvdb::BoolGrid::Ptr ComputeRevealedOccluder(const openvdb::BoolGrid& true_occ
                                                double occluder_voxel_size_m,
                                                const openvdb::BoolGrid& objects_union,
                                                const std::vector<Camera>& cameras, bool threaded = true);
+
+/// The subset of `free_voxels` (free space, e.g. an arch's passage; lattice `voxel_size_m`) that the
+/// data can reveal *as free*: some camera, in whose image the voxel's centre projects, sees a true
+/// object through the voxel (RaySeesObjectThroughPoint, with `true_occluder_voxels` as blockers and
+/// `objects_union` the true objects of all frames). Unlike the occluder test above, visibility is
+/// required: free-space evidence needs the pixel to show the person. The static occluder is the
+/// same in every frame, so the union over frames gives the same answer as testing frame by frame.
+openvdb::BoolGrid::Ptr ComputeRevealedFree(const openvdb::BoolGrid& free_voxels, double voxel_size_m,
+                                           const openvdb::BoolGrid& objects_union,
+                                           const openvdb::BoolGrid& true_occluder_voxels,
+                                           const std::vector<Camera>& cameras, bool threaded = true);
 
 }  // namespace obscura::eval
