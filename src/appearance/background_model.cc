@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <vector>
 #include <opencv2/core/utility.hpp>
 #include <opencv2/imgcodecs.hpp>
 
@@ -144,30 +145,40 @@ cv::Mat BackgroundModel::LogLikelihood(const cv::Mat& bgr, const cv::Vec3f& gain
   const int w = bgr.cols, h = bgr.rows;
   const cv::Vec3f g = gain_bgr;
   cv::Mat out(bgr.size(), CV_32FC1);
-  // log N(I; g ⊙ μ, diag σ²) = -½ Σ_c (I_c - g_c μ_c)² / σ_c² - ½ Σ_c log(2π σ_c²), model pixel (xm, ym).
-  auto log_density = [&](const cv::Vec3b& v, int xm, int ym) {
-    const cv::Vec3f& mu = mean_.ptr<cv::Vec3f>(ym)[xm];
-    const cv::Vec3f& iv = inv_variance_.ptr<cv::Vec3f>(ym)[xm];
-    const float d0 = v[0] - g[0] * mu[0], d1 = v[1] - g[1] * mu[1], d2 = v[2] - g[2] * mu[2];
-    return log_norm_.ptr<float>(ym)[xm] - 0.5f * (d0 * d0 * iv[0] + d1 * d1 * iv[1] + d2 * d2 * iv[2]);
-  };
+  // log N(I; g ⊙ μ, diag σ²) = -½ Σ_c (I_c - g_c μ_c)² / σ_c² - ½ Σ_c log(2π σ_c²), model pixel
+  // (xm, d) with d the row of the window (row pointers below, clamped to the image).
+  const int win = 2 * r + 1;
   cv::parallel_for_(cv::Range(0, h), [&](const cv::Range& rows) {
+    std::vector<const cv::Vec3f*> mu_rows(win), iv_rows(win);
+    std::vector<const float*> ln_rows(win);
+    auto log_density = [&](const cv::Vec3b& v, int xm, int d) {
+      const cv::Vec3f& mu = mu_rows[d][xm];
+      const cv::Vec3f& iv = iv_rows[d][xm];
+      const float d0 = v[0] - g[0] * mu[0], d1 = v[1] - g[1] * mu[1], d2 = v[2] - g[2] * mu[2];
+      return ln_rows[d][xm] - 0.5f * (d0 * d0 * iv[0] + d1 * d1 * iv[1] + d2 * d2 * iv[2]);
+    };
     for (int y = rows.start; y < rows.end; ++y) {
+      for (int d = 0; d < win; ++d) {  // window row d is image row clamp(y - r + d)
+        const int ym = std::clamp(y - r + d, 0, h - 1);
+        mu_rows[d] = mean_.ptr<cv::Vec3f>(ym);
+        iv_rows[d] = inv_variance_.ptr<cv::Vec3f>(ym);
+        ln_rows[d] = log_norm_.ptr<float>(ym);
+      }
       const cv::Vec3b* src = bgr.ptr<cv::Vec3b>(y);
       float* dst = out.ptr<float>(y);
       const float* offset = accept_offset.empty() ? nullptr : accept_offset.ptr<float>(y);
       for (int x = 0; x < w; ++x) {
-        float best = log_density(src[x], x, y);
+        float best = log_density(src[x], x, r);
         if (r == 0 || best >= accept_log_likelihood + (offset != nullptr ? offset[x] : 0.0f)) {
           dst[x] = best;
           continue;
         }
-        // Max over the model pixels of the (2r+1)^2 window, clamped to the image.
-        for (int dy = -r; dy <= r; ++dy) {
-          const int ym = std::clamp(y + dy, 0, h - 1);
+        // Max over the model pixels of the (2r+1)^2 window, clamped to the image (columns clamped
+        // only near the left and right borders).
+        const bool interior = x >= r && x + r < w;
+        for (int d = 0; d < win; ++d)
           for (int dx = -r; dx <= r; ++dx)
-            best = std::max(best, log_density(src[x], std::clamp(x + dx, 0, w - 1), ym));
-        }
+            best = std::max(best, log_density(src[x], interior ? x + dx : std::clamp(x + dx, 0, w - 1), d));
         dst[x] = best;
       }
     }

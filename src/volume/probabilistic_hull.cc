@@ -160,6 +160,31 @@ class HullEvaluator {
       const double alive_min = prune ? logit_min_stored_ - kBoundMargin - suffix_hi[v] : kDropped;
       const ProjectedView& view = views_[v];
       const Eigen::Vector3d& a2 = view.a2();
+      if (!view.occluded()) {
+        // Nearest pixels of the whole block first (branch-free, vectorized kernel, the same pixels
+        // as EvidenceAt), then the look-ups; dropped voxels are skipped at the look-up.
+        const float* evidence = view.evidence();
+        const int ni = box.hi.x() - box.lo.x() + 1, nj = box.hi.y() - box.lo.y() + 1;
+        const int k0 = box.lo.z(), nk = box.hi.z() - box.lo.z() + 1;
+        int32_t pixel[512];
+        volume_internal::NearestPixelBlock(view.kernel_camera(), view.a0().data(), view.a1().data(), a2.data(),
+                                           view.t().data(), box.lo.x(), ni, box.lo.y(), nj, k0, nk, pixel);
+        const int32_t* p = pixel;
+        for (int i = box.lo.x(); i <= box.hi.x(); ++i) {
+          for (int j = box.lo.y(); j <= box.hi.y(); ++j, p += nk) {
+            double* row = acc + LeafOffset(i, j, 0);
+            for (int t = 0; t < nk; ++t) {
+              double& a = row[(k0 + t) & 7];
+              if (prune && a < alive_min) {
+                a = kDropped;
+                continue;
+              }
+              a += p[t] >= 0 ? evidence[p[t]] : 0.0f;
+            }
+          }
+        }
+        continue;
+      }
       for (int i = box.lo.x(); i <= box.hi.x(); ++i) {
         for (int j = box.lo.y(); j <= box.hi.y(); ++j) {
           const Eigen::Vector3d rb = view.RowBase(i, j);

@@ -97,6 +97,10 @@ ProjectedView::ProjectedView(const Camera& camera, const cv::Mat& evidence, doub
       evidence_(evidence.ptr<float>(0)),
       stride_(evidence.step1()),
       pyramid_(evidence) {
+  kernel_camera_ = PixelKernelCamera{fx_,        skew_,      cx_,    fy_,     cy_,
+                                     k1_,        k2_,        p1_,    p2_,     k3_,
+                                     distorted_, r2_valid_,  Camera::kMinDepthM, width_, height_,
+                                     static_cast<int>(stride_)};
   if (occlusion == nullptr || occlusion->Empty()) return;
   CV_Assert(occlusion->front_depth_m.type() == CV_32FC1 && occlusion->p_front.type() == CV_32FC1 &&
             occlusion->front_depth_m.size() == evidence.size() && occlusion->p_front.size() == evidence.size());
@@ -113,17 +117,11 @@ ProjectedView::ProjectedView(const Camera& camera, const cv::Mat& evidence, doub
   occluded_pyramid_ = std::make_unique<MinMaxPyramid>(occluded);
 }
 
-bool ProjectedView::PixelOf(double x, double y, double z, double* u, double* v,
-                            bool* in_valid_radius) const {
-  const double nx = x / z, ny = y / z;
+bool ProjectedView::PixelOfNormalized(double nx, double ny, double* u, double* v) const {
   double dx = nx, dy = ny;
-  *in_valid_radius = true;
   if (distorted_) {
     const double r2 = nx * nx + ny * ny;
-    if (r2 > r2_valid_) {
-      *in_valid_radius = false;
-      return false;
-    }
+    if (r2 > r2_valid_) return false;
     const double radial = 1.0 + r2 * (k1_ + r2 * (k2_ + r2 * k3_));
     dx = nx * radial + 2.0 * p1_ * nx * ny + p2_ * (r2 + 2.0 * nx * nx);
     dy = ny * radial + p1_ * (r2 + 2.0 * ny * ny) + 2.0 * p2_ * nx * ny;
@@ -160,22 +158,38 @@ void ProjectedView::CellBounds(const Eigen::Vector3i& lo_ijk, const Eigen::Vecto
   double umin = std::numeric_limits<double>::infinity(), vmin = umin, umax = -umin, vmax = -umin;
   double nx_min = umin, ny_min = umin, nx_max = -umin, ny_max = -umin;
   int outside_radius = 0;
-  for (int c = 0; c < 8; ++c) {
-    const Eigen::Vector3d& p = corner_cam[c];
-    nx_min = std::min(nx_min, p.x() / p.z());
-    nx_max = std::max(nx_max, p.x() / p.z());
-    ny_min = std::min(ny_min, p.y() / p.z());
-    ny_max = std::max(ny_max, p.y() / p.z());
-    double u, v;
-    bool valid;
-    if (!PixelOf(p.x(), p.y(), p.z(), &u, &v, &valid)) {
-      ++outside_radius;
-      continue;
+  if (!distorted_) {
+    // Pinhole: one reciprocal per corner (the image of the cube is its corners' convex hull; the
+    // rounding difference to Camera::Project's x / z is far below the 1e-6 px padding below).
+    for (int c = 0; c < 8; ++c) {
+      const Eigen::Vector3d& p = corner_cam[c];
+      const double inv_z = 1.0 / p.z();
+      const double nx = p.x() * inv_z, ny = p.y() * inv_z;
+      const double u = fx_ * nx + skew_ * ny + cx_, v = fy_ * ny + cy_;
+      umin = std::min(umin, u);
+      umax = std::max(umax, u);
+      vmin = std::min(vmin, v);
+      vmax = std::max(vmax, v);
     }
-    umin = std::min(umin, u);
-    umax = std::max(umax, u);
-    vmin = std::min(vmin, v);
-    vmax = std::max(vmax, v);
+  } else {
+    for (int c = 0; c < 8; ++c) {
+      const Eigen::Vector3d& p = corner_cam[c];
+      const double inv_z = 1.0 / p.z();
+      const double nx = p.x() * inv_z, ny = p.y() * inv_z;
+      nx_min = std::min(nx_min, nx);
+      nx_max = std::max(nx_max, nx);
+      ny_min = std::min(ny_min, ny);
+      ny_max = std::max(ny_max, ny);
+      double u, v;
+      if (!PixelOfNormalized(nx, ny, &u, &v)) {
+        ++outside_radius;
+        continue;
+      }
+      umin = std::min(umin, u);
+      umax = std::max(umax, u);
+      vmin = std::min(vmin, v);
+      vmax = std::max(vmax, v);
+    }
   }
   if (outside_radius > 0) {
     // The normalized projection of the cube lies in the corners' normalized bounding box; if that

@@ -36,6 +36,7 @@
 #include "obscura/core/camera.h"
 #include "obscura/volume/view_occlusion.h"
 #include "volume/min_max_pyramid.h"
+#include "volume/voxel_pixel_kernel.h"
 
 namespace obscura::volume_internal {
 
@@ -62,13 +63,21 @@ class ProjectedView {
   /// Camera-frame point of index-space position ijk: A * ijk + t. Row base + k step form, so that
   /// every caller computes bit-identical values for the same voxel.
   Eigen::Vector3d RowBase(int i, int j) const { return a0_ * i + a1_ * j + t_; }
+  const Eigen::Vector3d& a0() const { return a0_; }
+  const Eigen::Vector3d& a1() const { return a1_; }
   const Eigen::Vector3d& a2() const { return a2_; }
+  const Eigen::Vector3d& t() const { return t_; }
 
   const MinMaxPyramid& pyramid() const { return pyramid_; }
   bool occluded() const { return front_depth_ != nullptr; }
 
+  /// The camera for NearestPixelRow (same numbers as EvidenceAt) and the evidence map it indexes.
+  const PixelKernelCamera& kernel_camera() const { return kernel_camera_; }
+  const float* evidence() const { return evidence_; }
+
  private:
-  bool PixelOf(double x, double y, double z, double* u, double* v, bool* in_valid_radius) const;
+  /// Pixel (u, v) of the normalized point (nx, ny) = (x / z, y / z); false outside r2_valid.
+  bool PixelOfNormalized(double nx, double ny, double* u, double* v) const;
 
   Eigen::Vector3d a0_, a1_, a2_, t_;  // columns of A = R * voxel_size_m, and t
   double fx_, skew_, cx_, fy_, cy_;
@@ -85,6 +94,7 @@ class ProjectedView {
   const float* occluded_evidence_ = nullptr;
   cv::Mat front_depth_mat_, occluded_evidence_mat_;
   std::unique_ptr<MinMaxPyramid> front_pyramid_, occluded_pyramid_;
+  PixelKernelCamera kernel_camera_;
 };
 
 inline float ProjectedView::EvidenceAt(double x, double y, double z) const {

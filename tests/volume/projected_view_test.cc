@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
 /// @file projected_view_test.cc
-/// @brief Per-voxel projection against Camera::Project, and conservativeness of the cell bounds:
-///        every voxel of a random cell has its evidence inside the cell's [lo, hi].
+/// @brief Per-voxel projection against Camera::Project, the vectorized block kernel against the
+///        scalar projection, and conservativeness of the cell bounds: every voxel of a random cell
+///        has its evidence inside the cell's [lo, hi].
 #include "volume/projected_view.h"
 
 #include <gtest/gtest.h>
@@ -74,6 +75,52 @@ TEST(ProjectedView, EvidenceAtMatchesCameraProjectNearestPixel) {
         ASSERT_EQ(got, want) << i << "," << j << "," << k;
       }
   EXPECT_GT(inside, 1000);
+}
+
+// The block kernel of the exact evaluation picks, for every voxel, the pixel EvidenceAt reads (or
+// none where EvidenceAt returns 0 for an unseen voxel): blocks of 4 and 8 (the vector paths) and
+// odd sizes (the generic path), in front of, around and behind the camera.
+void CheckBlockKernelMatchesEvidenceAt(const Camera& cam, int seed) {
+  const cv::Mat e = PatternEvidence(cam.image_width, cam.image_height, seed) + 100.0f;  // > 0: unseen is 0
+  const ProjectedView view(cam, e, 0.02);
+  std::mt19937 gen(seed);
+  std::uniform_int_distribution<int> pos(-150, 150), size(1, 8);
+  const float* evidence = view.evidence();
+  int seen = 0, unseen = 0;
+  for (int trial = 0; trial < 600; ++trial) {
+    const int ni = size(gen), nj = size(gen), nk = trial % 3 == 0 ? 4 : trial % 3 == 1 ? 8 : size(gen);
+    const int i0 = pos(gen), j0 = pos(gen), k0 = pos(gen) / 2;
+    int32_t pixel[512];
+    NearestPixelBlock(view.kernel_camera(), view.a0().data(), view.a1().data(), view.a2().data(), view.t().data(), i0,
+                      ni, j0, nj, k0, nk, pixel);
+    for (int di = 0; di < ni; ++di)
+      for (int dj = 0; dj < nj; ++dj)
+        for (int dk = 0; dk < nk; ++dk) {
+          const int i = i0 + di, j = j0 + dj, k = k0 + dk;
+          const Eigen::Vector3d rb = view.RowBase(i, j);
+          const float want = view.EvidenceAt(rb.x() + view.a2().x() * k, rb.y() + view.a2().y() * k, rb.z() + view.a2().z() * k);
+          const int32_t p = pixel[(di * nj + dj) * nk + dk];
+          const float got = p >= 0 ? evidence[p] : 0.0f;
+          ASSERT_EQ(got, want) << "voxel " << i << "," << j << "," << k << " block " << ni << "x" << nj << "x" << nk;
+          ++(p >= 0 ? seen : unseen);
+        }
+  }
+  EXPECT_GT(seen, 5000);
+  EXPECT_GT(unseen, 500);
+}
+
+TEST(ProjectedView, BlockKernelPicksTheSamePixelsPinhole) {
+  CheckBlockKernelMatchesEvidenceAt(LookAtCamera("c", Eigen::Vector3d(3.0, 0.5, 1.0), Eigen::Vector3d(0, 0, 0), 140, 160, 120), 21);
+}
+
+TEST(ProjectedView, BlockKernelPicksTheSamePixelsCameraInsideTheVolume) {
+  CheckBlockKernelMatchesEvidenceAt(LookAtCamera("c", Eigen::Vector3d(0.3, 0.2, 0.5), Eigen::Vector3d(2, 1, 0), 100, 160, 120), 22);
+}
+
+TEST(ProjectedView, BlockKernelPicksTheSamePixelsWithLensDistortion) {
+  Camera cam = LookAtCamera("c", Eigen::Vector3d(-2.5, 1.5, 1.5), Eigen::Vector3d(0, 0, 0), 120, 160, 120);
+  cam.dist << -0.25, 0.08, 0.002, -0.001, -0.01;
+  CheckBlockKernelMatchesEvidenceAt(cam, 23);
 }
 
 TEST(ProjectedView, CellBoundsContainEveryVoxelPinhole) {
