@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 /// @file occluder_integrator.cc
 /// @brief Per-frame occluder update: pooling, per-view depth buffers, eq. (10)-(12) evidence,
-///        serial tree accumulation. The only OpenVDB-heavy translation unit besides the export.
+///        batched tree accumulation. The only OpenVDB-heavy translation unit besides the export.
 #include "obscura/occluder/occluder_integrator.h"
 
 #include <tbb/blocked_range.h>
@@ -498,9 +498,24 @@ OccluderUpdateSummary OccluderIntegrator::IntegrateSparse(const std::vector<cv::
   map->BeginFrame(frame);
   double tree_s = 0, evidence_s = 0;
   long voxels_updated = 0;
-  // Serial accumulation of one chunk in lattice order (one at a time, in chunk order).
+  // Accumulation of one chunk (one chunk at a time, in chunk order; batched or voxel by voxel).
   auto add_chunk_to_tree = [&, map](const Scratch::Chunk* ch, long first_idx, long chunk_rows) {
     const auto t_tree = Clock::now();
+    if (options_.batched_tree_insert) {
+      OccluderEvidenceChunk chunk;
+      chunk.index_min = index_min_;
+      chunk.dims = dims_;
+      chunk.first_row = first_idx / nx;
+      chunk.num_rows = chunk_rows;
+      chunk.evidence_q = ch->evidence_q.data();
+      chunk.has_evidence = ch->has_evidence.data();
+      chunk.views_seen = ch->views_seen.data();
+      chunk.reliability_q = ch->reliability_q.data();
+      chunk.row_any = ch->row_any.data();
+      voxels_updated += map->AddEvidenceChunk(chunk, options_.threaded);
+      tree_s += Since(t_tree);
+      return;
+    }
     for (long local_row = 0; local_row < chunk_rows; ++local_row) {
       if (!ch->row_any[local_row]) continue;
       for (long local = local_row * nx; local < (local_row + 1) * nx; ++local) {
@@ -515,7 +530,7 @@ OccluderUpdateSummary OccluderIntegrator::IntegrateSparse(const std::vector<cv::
   tbb::task_group tree_task;  // the tree update of the previous chunk, overlapping this one's evidence
   bool tree_pending = false;
   // Chunks of whole lattice rows: evidence in parallel into the chunk's buffers, then added to the
-  // tree serially in lattice order (the same order for any chunk size: identical maps).
+  // tree (AddEvidenceChunk; identical maps for any chunk size).
   long chunk_number = 0;
   for (long chunk_r0 = 0; chunk_r0 < rows && any_dynamic; chunk_r0 += rows_per_chunk, ++chunk_number) {
     const auto t_chunk = Clock::now();

@@ -3,7 +3,12 @@
 /// @brief OccluderMap: accumulation, queries, persistence (.ot) and merging.
 #include "obscura/occluder/occluder_map.h"
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
 #include <algorithm>
+#include <atomic>
+#include <mutex>
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -69,9 +74,20 @@ bool OccluderMapOptions::Check(std::string* error) const {
   std::string model_error;
   std::ostringstream msg;
   if (!(std::isfinite(resolution_m) && resolution_m > 0)) msg << "resolution_m must be > 0; ";
+  if (!(std::isfinite(max_map_mb) && max_map_mb >= 0)) msg << "max_map_mb must be >= 0 (0: no budget); ";
   if (!model.Check(&model_error)) msg << model_error;
   if (error) *error = msg.str();
   return msg.str().empty();
+}
+
+double BudgetedResolution(const VolumeSpec& volume, double resolution_m, double max_map_mb) {
+  if (!(max_map_mb > 0) || !(resolution_m > 0)) return resolution_m;
+  const double budget_bytes = max_map_mb * 1024.0 * 1024.0;
+  VolumeSpec lattice = volume;
+  lattice.voxel_size_m = resolution_m;
+  for (int doublings = 0; doublings < 30; ++doublings, lattice.voxel_size_m *= 2)
+    if (static_cast<double>(lattice.VoxelCount()) * OccluderMap::kBytesPerVoxel <= budget_bytes) break;
+  return lattice.voxel_size_m;
 }
 
 OccluderMap::OccluderMap(const OccluderMapOptions& options, int num_views)
@@ -148,18 +164,109 @@ int64_t OccluderMap::QuantizeLogOdds(double log_odds) {
   return static_cast<int64_t>(std::llround(log_odds / kLogOddsQuantum));
 }
 
+namespace {
+/// One frame's evidence into one voxel's payload (the single definition of the update), with the
+/// class change of the voxel counted into *tracked when thresholds are given.
+void ApplyEvidence(OccluderVoxelData* d, int64_t evidence_q, int views_seen, const uint8_t* view_reliability_q,
+                   int num_views, const OccluderModelOptions& model, const OccluderThresholds* thresholds,
+                   OccluderVolumeCounts* tracked) {
+  const double prior_logit = thresholds ? Logit(model.p_occluder_prior) : 0.0;
+  const double p_free = 0.5 * model.p_occluder_prior;
+  if (thresholds) AddClass(*d, prior_logit, model.p_detect, p_free, *thresholds, -1, tracked);
+  d->log_odds_q += evidence_q;
+  d->frames_with_evidence += 1;
+  d->views_seen = static_cast<uint8_t>(std::max<int>(d->views_seen, views_seen));
+  for (int i = 0; i < num_views; ++i)
+    d->view_reliability_max[i] = std::max(d->view_reliability_max[i], view_reliability_q[i]);
+  if (thresholds) AddClass(*d, prior_logit, model.p_detect, p_free, *thresholds, +1, tracked);
+}
+}  // namespace
+
 void OccluderMap::AddEvidence(const Eigen::Vector3i& ijk, int64_t evidence_q, int views_seen,
                               const uint8_t* view_reliability_q) {
   OccluderVoxelData& d = tree_->TouchLeaf(KeyOf(ijk))->data();
-  const double prior_logit = tracked_thresholds_ ? Logit(options_.model.p_occluder_prior) : 0.0;
-  const double p_free = 0.5 * options_.model.p_occluder_prior;
-  if (tracked_thresholds_) AddClass(d, prior_logit, options_.model.p_detect, p_free, *tracked_thresholds_, -1, &tracked_);
-  d.log_odds_q += evidence_q;
-  d.frames_with_evidence += 1;
-  d.views_seen = static_cast<uint8_t>(std::max<int>(d.views_seen, views_seen));
-  for (int i = 0; i < num_views_; ++i)
-    d.view_reliability_max[i] = std::max(d.view_reliability_max[i], view_reliability_q[i]);
-  if (tracked_thresholds_) AddClass(d, prior_logit, options_.model.p_detect, p_free, *tracked_thresholds_, +1, &tracked_);
+  ApplyEvidence(&d, evidence_q, views_seen, view_reliability_q, num_views_, options_.model,
+                tracked_thresholds_ ? &*tracked_thresholds_ : nullptr, &tracked_);
+}
+
+long OccluderMap::AddEvidenceChunk(const OccluderEvidenceChunk& c, bool threaded) {
+  if (c.num_rows <= 0) return 0;
+  const long nx = c.dims.x(), ny = c.dims.y();
+  KeyOf(c.index_min);  // the key range check, once for the lattice
+  KeyOf(c.index_min + c.dims - Eigen::Vector3i::Ones());
+  // Tree blocks: a depth-12 node holds the keys with equal (key >> 4) on every axis (16^3
+  // voxels). Rows are grouped by their (y, z) block row; a group's subtrees are its own.
+  constexpr unsigned kBlockDepth = 12, kBlockShift = 16 - kBlockDepth;
+  std::vector<std::pair<uint32_t, long>> rows;  // (group, local row), ascending
+  for (long local_row = 0; local_row < c.num_rows; ++local_row) {
+    if (!c.row_any[local_row]) continue;
+    const long r = c.first_row + local_row;
+    const uint32_t ky = static_cast<uint32_t>(c.index_min.y() + r % ny + kKeyOffset) >> kBlockShift;
+    const uint32_t kz = static_cast<uint32_t>(c.index_min.z() + r / ny + kKeyOffset) >> kBlockShift;
+    rows.emplace_back((kz << 16) | ky, local_row);
+  }
+  std::stable_sort(rows.begin(), rows.end(),
+                   [](const auto& a, const auto& b) { return a.first < b.first; });
+  std::vector<size_t> group_begin;
+  for (size_t a = 0; a < rows.size(); ++a)
+    if (a == 0 || rows[a].first != rows[a - 1].first) group_begin.push_back(a);
+  group_begin.push_back(rows.size());
+  const long num_groups = static_cast<long>(group_begin.size()) - 1;
+  const int kx_block0 = (c.index_min.x() + kKeyOffset) >> kBlockShift;
+  const size_t x_blocks = static_cast<size_t>(((c.index_min.x() + nx - 1 + kKeyOffset) >> kBlockShift) - kx_block0 + 1);
+  const OccluderThresholds* thresholds = tracked_thresholds_ ? &*tracked_thresholds_ : nullptr;
+  std::mutex top_mutex;  // the nodes above the tree blocks are shared between groups
+  std::atomic<long> created_total{0}, updated_total{0};
+  std::mutex tracked_mutex;
+  tree_->EnsureRoot();
+  auto fill_groups = [&](long g0, long g1) {
+    std::vector<OccluderOcTreeNode*> top(x_blocks, nullptr);
+    long created = 0, updated = 0;
+    OccluderVolumeCounts delta;
+    for (long g = g0; g < g1; ++g) {
+      std::fill(top.begin(), top.end(), nullptr);
+      for (size_t a = group_begin[g]; a < group_begin[g + 1]; ++a) {
+        const long local_row = rows[a].second;
+        const long r = c.first_row + local_row;
+        const int j = c.index_min.y() + static_cast<int>(r % ny);
+        const int k = c.index_min.z() + static_cast<int>(r / ny);
+        for (long i_off = 0; i_off < nx; ++i_off) {
+          const long local = local_row * nx + i_off;
+          if (!c.has_evidence[local]) continue;
+          const octomap::OcTreeKey key(static_cast<octomap::key_type>(c.index_min.x() + i_off + kKeyOffset),
+                                       static_cast<octomap::key_type>(j + kKeyOffset),
+                                       static_cast<octomap::key_type>(k + kKeyOffset));
+          OccluderOcTreeNode*& block = top[static_cast<size_t>((key[0] >> kBlockShift) - kx_block0)];
+          if (!block) {
+            std::lock_guard<std::mutex> lock(top_mutex);
+            block = tree_->TouchNode(key, kBlockDepth);
+          }
+          OccluderOcTreeNode* leaf = tree_->TouchLeafBelow(block, kBlockDepth, key, &created);
+          ApplyEvidence(&leaf->data(), c.evidence_q[local], c.views_seen[local],
+                        c.reliability_q + static_cast<size_t>(local) * num_views_, num_views_,
+                        options_.model, thresholds, &delta);
+          ++updated;
+        }
+      }
+    }
+    created_total += created;
+    updated_total += updated;
+    if (thresholds) {
+      std::lock_guard<std::mutex> lock(tracked_mutex);
+      tracked_.voxels += delta.voxels;
+      tracked_.occupied += delta.occupied;
+      tracked_.reliable += delta.reliable;
+      tracked_.free += delta.free;
+    }
+  };
+  if (threaded && num_groups > 1) {
+    tbb::parallel_for(tbb::blocked_range<long>(0, num_groups, 1),
+                      [&](const tbb::blocked_range<long>& r) { fill_groups(r.begin(), r.end()); });
+  } else {
+    fill_groups(0, num_groups);
+  }
+  tree_->AddCreatedNodes(created_total.load());
+  return updated_total.load();
 }
 
 OccluderVolumeCounts OccluderMap::CountVolumes(const OccluderThresholds& thresholds) const {

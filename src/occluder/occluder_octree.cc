@@ -62,6 +62,16 @@ OccluderOcTreeNode* OccluderOcTree::TouchLeaf(const octomap::OcTreeKey& key) {
   return node;
 }
 
+OccluderOcTreeNode* OccluderOcTree::TouchNode(const octomap::OcTreeKey& key, unsigned depth) {
+  EnsureRoot();
+  OccluderOcTreeNode* node = root;
+  for (unsigned d = 0; d < depth && d < tree_depth; ++d) {
+    const unsigned pos = octomap::computeChildIdx(key, static_cast<int>(tree_depth - 1 - d));
+    node = nodeChildExists(node, pos) ? getNodeChild(node, pos) : createNodeChild(node, pos);
+  }
+  return node;
+}
+
 std::ostream& OccluderOcTree::writeData(std::ostream& s) const {
   s.write(kMagic, sizeof(kMagic));
   WritePod(s, kFormatVersion);

@@ -40,6 +40,20 @@ class OccluderOcTreeNode : public octomap::OcTreeDataNode<OccluderVoxelData> {
  public:
   OccluderVoxelData& data() { return value; }
   const OccluderVoxelData& data() const { return value; }
+  /// Child `i`, created if absent, exactly as OcTreeBaseImpl::createNodeChild does (same child
+  /// array allocation, freed by the tree's deleteNodeRecurs) but without touching the tree's
+  /// counters: safe when no other thread touches this node. *created counts new nodes.
+  OccluderOcTreeNode* TouchChildUnsynchronized(unsigned i, long* created) {
+    if (children == nullptr) {
+      children = new octomap::AbstractOcTreeNode*[8];
+      for (unsigned c = 0; c < 8; ++c) children[c] = nullptr;
+    }
+    if (children[i] == nullptr) {
+      children[i] = new OccluderOcTreeNode();
+      ++*created;
+    }
+    return static_cast<OccluderOcTreeNode*>(children[i]);
+  }
 };
 
 /// Tree-level state written before the nodes.
@@ -61,6 +75,25 @@ class OccluderOcTree : public octomap::OcTreeBaseImpl<OccluderOcTreeNode, octoma
 
   /// The leaf for `key`, created (with its path) if absent. Reuses the path of the previous call.
   OccluderOcTreeNode* TouchLeaf(const octomap::OcTreeKey& key);
+  /// The node at `depth` on the path of `key`, created (with its path, counted) if absent.
+  /// Not thread-safe; does not use or change the TouchLeaf path cache.
+  OccluderOcTreeNode* TouchNode(const octomap::OcTreeKey& key, unsigned depth);
+  /// The leaf of `key` below `node` (the node at `depth` on the key's path), created if absent
+  /// with TouchChildUnsynchronized: threads may work under disjoint nodes at once. The caller adds
+  /// *created to the tree's size afterwards (AddCreatedNodes).
+  OccluderOcTreeNode* TouchLeafBelow(OccluderOcTreeNode* node, unsigned depth,
+                                     const octomap::OcTreeKey& key, long* created) const {
+    for (unsigned d = depth; d < tree_depth; ++d)
+      node = node->TouchChildUnsynchronized(
+          octomap::computeChildIdx(key, static_cast<int>(tree_depth - 1 - d)), created);
+    return node;
+  }
+  /// Accounts for nodes created by TouchLeafBelow.
+  void AddCreatedNodes(long created) {
+    if (created == 0) return;
+    tree_size += static_cast<size_t>(created);
+    size_changed = true;
+  }
   /// Ensures a root exists (so that the written file always carries the metadata).
   void EnsureRoot();
   /// Iterates depth-16 leaves with their keys.

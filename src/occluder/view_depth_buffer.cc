@@ -119,12 +119,16 @@ void ViewDepthBuffer::BuildCoverageTiles() {
   tiles_y_ = (height_ + t - 1) / t;
   const size_t stride = static_cast<size_t>(tiles_x_) + 1;
   tile_sat_.assign(stride * (static_cast<size_t>(tiles_y_) + 1), 0);
-  // Mark covered tiles at (ty + 1, tx + 1), then integrate.
+  covered_bits_.assign((static_cast<size_t>(width_) * height_ + 63) / 64, 0);
+  // Mark covered pixels, and covered tiles at (ty + 1, tx + 1), then integrate.
   for (int v = 0; v < height_; ++v) {
     const size_t row = static_cast<size_t>(v) * width_;
     uint32_t* sat_row = tile_sat_.data() + (static_cast<size_t>(v / t) + 1) * stride + 1;
     for (int u = 0; u < width_; ++u)
-      if (front_offsets_[row + u] != front_offsets_[row + u + 1]) sat_row[u / t] = 1;
+      if (front_offsets_[row + u] != front_offsets_[row + u + 1]) {
+        sat_row[u / t] = 1;
+        covered_bits_[(row + u) >> 6] |= uint64_t{1} << ((row + u) & 63);
+      }
   }
   for (int ty = 1; ty <= tiles_y_; ++ty) {
     uint32_t* r = tile_sat_.data() + static_cast<size_t>(ty) * stride;
@@ -152,27 +156,12 @@ bool ViewDepthBuffer::AnyCoveredIn(int u0, int u1, int v0, int v1) const {
   return sum > 0;
 }
 
-float ViewDepthBuffer::MaxInFront(int pixel_index, float depth_m) const {
-  const Entry* first = front_.data() + front_offsets_[pixel_index];
-  const Entry* last = front_.data() + front_offsets_[pixel_index + 1];
-  float best = 0.0f;
-  for (const Entry* e = first; e != last && e->depth_m < depth_m; ++e) best = e->p;
-  return best;
-}
-
-float ViewDepthBuffer::MaxBehind(int pixel_index, float depth_m) const {
-  const Entry* first = back_.data() + back_offsets_[pixel_index];
-  const Entry* last = back_.data() + back_offsets_[pixel_index + 1];
-  for (const Entry* e = first; e != last; ++e)
-    if (e->depth_m > depth_m) return e->p;
-  return 0.0f;
-}
-
 size_t ViewDepthBuffer::memory_bytes() const {
   return (front_offsets_.capacity() + back_offsets_.capacity() + counts_.capacity()) *
              sizeof(uint32_t) +
          (front_.capacity() + back_.capacity() + raw_.capacity()) * sizeof(Entry) +
-         rects_.capacity() * sizeof(SplatRect) + tile_sat_.capacity() * sizeof(uint32_t);
+         rects_.capacity() * sizeof(SplatRect) + tile_sat_.capacity() * sizeof(uint32_t) +
+         covered_bits_.capacity() * sizeof(uint64_t);
 }
 
 }  // namespace obscura

@@ -6,6 +6,8 @@
 #include <chrono>
 #include <cmath>
 
+#include <spdlog/spdlog.h>
+
 #include "obscura/core/error.h"
 #include "obscura/occluder/occluder_export.h"
 #include "obscura/occluder/occlusion_prior.h"
@@ -24,13 +26,35 @@ OccluderMap CheckedMap(OccluderMap map, const Scene& scene, const std::string& s
                      std::to_string(scene.cameras.size()));
   return map;
 }
+
+/// A map without accumulated state whose worst case (every lattice voxel a leaf) exceeds the
+/// budget occluder.map.max_map_mb is replaced by an empty one at the coarsest-needed power-of-two
+/// multiple of its resolution (BudgetedResolution). A map with frames keeps its resolution.
+OccluderMap BudgetedMap(OccluderMap map, const Scene& scene, double max_map_mb, std::string* warning) {
+  if (!map.frames().empty() || map.NumVoxels() > 0) return map;
+  const double res = BudgetedResolution(scene.volume, map.resolution_m(), max_map_mb);
+  if (res == map.resolution_m()) return map;
+  VolumeSpec lattice = scene.volume;
+  lattice.voxel_size_m = map.resolution_m();
+  const double worst_mb = static_cast<double>(lattice.VoxelCount()) * OccluderMap::kBytesPerVoxel / (1024.0 * 1024.0);
+  *warning = "occluder resolution coarsened from " + std::to_string(map.resolution_m()) + " m to " +
+             std::to_string(res) + " m: the map over " + std::to_string(lattice.VoxelCount()) +
+             " lattice voxels could need " + std::to_string(static_cast<long>(worst_mb)) +
+             " MB, over occluder.map.max_map_mb = " + std::to_string(static_cast<long>(max_map_mb)) +
+             " (raise it, or 0 for no budget)";
+  spdlog::warn("{}", *warning);
+  OccluderMapOptions options = map.options();
+  options.resolution_m = res;
+  return OccluderMap(options, map.num_views());
+}
 }  // namespace
 
 OccluderStage::OccluderStage(const Scene& scene, const ReconstructOccluderOptions& options, OccluderMap map,
                              const std::string& map_source)
     : scene_(scene),
       options_(options),
-      map_(CheckedMap(std::move(map), scene, map_source)),
+      map_(BudgetedMap(CheckedMap(std::move(map), scene, map_source), scene, options.map.max_map_mb,
+                       &budget_warning_)),
       map_source_(map_source),
       // The occluder lattice is the reconstruction volume at the map's own resolution.
       integrator_(scene.cameras, scene.volume, map_.resolution_m(), options.integrator) {

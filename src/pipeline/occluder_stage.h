@@ -54,6 +54,9 @@ class OccluderStage {
                              int frame);
 
   const OccluderMap& map() const { return map_; }
+  /// Non-empty when the map's resolution was coarsened to fit occluder.map.max_map_mb (the
+  /// message, also logged as a warning; run.json's occluder.map.resolution_m is the chosen one).
+  const std::string& budget_warning() const { return budget_warning_; }
   const ReconstructOccluderOptions& options() const { return options_; }
   /// occluder/occluder.{ot,bt,vdb} under out_dir, atomically; returns the paths.
   std::vector<std::filesystem::path> WriteOutputs(const std::filesystem::path& out_dir) const;
@@ -61,6 +64,7 @@ class OccluderStage {
  private:
   const Scene& scene_;
   ReconstructOccluderOptions options_;
+  std::string budget_warning_;  // declared before map_: set while map_ is initialised
   OccluderMap map_;
   std::string map_source_;
   OccluderIntegrator integrator_;

@@ -40,6 +40,8 @@ Pair RunBoth(const std::vector<Camera>& cameras, const std::vector<int>& frames,
   const double res = walk.scene.volume.voxel_size_m;
   OccluderIntegratorOptions culled_options, full_options;
   full_options.cull_frusta = false;
+  // The reference also takes the reference tree path: AddEvidence voxel by voxel, serially.
+  full_options.batched_tree_insert = false;
   OccluderIntegrator culled(cameras, walk.scene.volume, res, culled_options);
   OccluderIntegrator full(cameras, walk.scene.volume, res, full_options);
   const int n = static_cast<int>(cameras.size());

@@ -20,8 +20,9 @@
 ///     (or P_G > 0 at X) into all views as before. The map is identical (tested);
 ///  4. evidence log F_t(1) - log F_t(0) (eq. 10) and the per-view reliability terms (eq. 12) are
 ///     computed in parallel, one chunk of lattice rows at a time, into reusable chunk buffers,
-///     then added to the OctoMap tree serially in lattice order (deterministic for any chunk size;
-///     consecutive voxels share the tree path).
+///     then added to the OctoMap tree (OccluderMap::AddEvidenceChunk: one descent per 16^3 tree
+///     block, disjoint block rows in parallel; every voxel's update is a commutative integer sum
+///     and max, so the map is the same for any chunk size, thread count or order).
 /// "In front of X" / "behind X" exclude a band of half an occluder voxel around X's depth.
 /// Scratch memory is sparse or blockwise: P_G is kept as the sorted list of dynamic cells, and the
 /// per-voxel evidence is computed and added chunk by chunk (`chunk_voxels`), so memory grows with
@@ -71,6 +72,10 @@ struct OccluderIntegratorOptions {
   long chunk_voxels = 1L << 20;
   /// Use TBB (false: serial; the result is identical either way).
   bool threaded = true;
+  /// Add each chunk to the map with OccluderMap::AddEvidenceChunk (one descent per 16^3 tree
+  /// block, block rows in parallel when `threaded`). false: AddEvidence voxel by voxel in lattice
+  /// order (the reference path). The map is identical either way (tested).
+  bool batched_tree_insert = true;
   /// Frustum culling (file comment, step 3): visit only the lattice blocks inside some view's
   /// dynamic frustum. false: every lattice voxel is projected into every view (the reference
   /// path; the map is identical either way, tested). The work then scales with the voxels near

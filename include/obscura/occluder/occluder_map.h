@@ -30,6 +30,7 @@
 #include <string>
 #include <vector>
 
+#include "obscura/core/volume_spec.h"
 #include "obscura/occluder/occluder_model.h"
 
 namespace obscura {
@@ -39,8 +40,18 @@ struct OccluderMapOptions {
   double resolution_m = 0.04;
   /// The model constants; stored in the map, so a continued run uses the same ones.
   OccluderModelOptions model;
+  /// Memory budget of a *new* map, MiB (0: none). When the worst case of the map, every lattice
+  /// voxel of the volume holding a leaf (OccluderMap::kBytesPerVoxel each), exceeds it, the
+  /// resolution is coarsened by powers of two until it fits (BudgetedResolution; a warning says
+  /// so). Not stored in the map: a continued or resumed map keeps its own resolution.
+  double max_map_mb = 1024;
   bool Check(std::string* error) const;
 };
+
+/// The occluder resolution for a new map over `volume` (its voxel_size_m is ignored): the
+/// requested `resolution_m`, doubled until lattice voxels x OccluderMap::kBytesPerVoxel <=
+/// max_map_mb MiB (unchanged when max_map_mb is 0 or it fits already).
+double BudgetedResolution(const VolumeSpec& volume, double resolution_m, double max_map_mb);
 
 /// What the map knows about one voxel.
 struct OccluderVoxelState {
@@ -83,6 +94,20 @@ struct OccluderVolumeCounts {
   }
 };
 
+/// One chunk of per-voxel evidence on a lattice, as the integrator computes it: whole lattice rows
+/// r = k_off * dims.y + j_off (voxel index r * dims.x + i_off), rows first_row ... first_row +
+/// num_rows - 1; arrays indexed from the chunk's first voxel.
+struct OccluderEvidenceChunk {
+  Eigen::Vector3i index_min = Eigen::Vector3i::Zero();  ///< ijk of lattice index 0
+  Eigen::Vector3i dims = Eigen::Vector3i::Zero();       ///< lattice voxels per axis
+  long first_row = 0, num_rows = 0;
+  const int64_t* evidence_q = nullptr;     ///< per voxel: quantized eq. (10) increment
+  const uint8_t* has_evidence = nullptr;   ///< per voxel: 1 = add it (read only in row_any rows)
+  const uint8_t* views_seen = nullptr;     ///< per voxel
+  const uint8_t* reliability_q = nullptr;  ///< per voxel x num_views(): round(255 (1 - P_Ĝ) P_Ǧ)
+  const uint8_t* row_any = nullptr;        ///< per row: some voxel of the row has evidence
+};
+
 nlohmann::json ToJson(const OccluderMapInfo& info);
 std::string ToText(const OccluderMapInfo& info);
 
@@ -94,6 +119,11 @@ class OccluderMap {
   static constexpr int kMaxViews = 32;
   /// Fixed-point quantum of the accumulated log-odds (nats).
   static constexpr double kLogOddsQuantum = 1.0 / 4294967296.0;  // 2^-32
+  /// Heap bytes of one voxel of a dense map (what the budget max_map_mb counts): the leaf node
+  /// (8-byte child pointer + 48-byte payload, one 64-byte malloc chunk), an eighth of its parent's
+  /// child array (8 pointers, one 80-byte chunk) and the inner nodes above (~1/7 of a leaf's
+  /// share again). Measured on plaza: 86.3 MB for 1.23 M voxels (73.6 B, tests check <= this).
+  static constexpr double kBytesPerVoxel = 76.0;
 
   /// A new, empty map for a rig of `num_views` cameras (1 ... kMaxViews). Throws InputError on
   /// invalid options.
@@ -124,6 +154,12 @@ class OccluderMap {
   /// round(255 (1 - P_Ĝ) P_Ǧ). Consecutive calls on nearby voxels share the tree path.
   void AddEvidence(const Eigen::Vector3i& ijk, int64_t evidence_q, int views_seen,
                    const uint8_t* view_reliability_q);
+  /// The same for every voxel of `chunk` with has_evidence (at most once each): the map ends up
+  /// exactly as with AddEvidence voxel by voxel (tested). The tree is descended once per 16^3-voxel
+  /// tree block (a depth-12 node), and the blocks of different (y, z) block rows are filled in
+  /// parallel (`threaded`): their subtrees are disjoint, the shared nodes above are created under
+  /// a lock. Returns the voxels updated. Throws InputError if the lattice exceeds the key range.
+  long AddEvidenceChunk(const OccluderEvidenceChunk& chunk, bool threaded);
   static int64_t QuantizeLogOdds(double log_odds);
   static double DequantizeLogOdds(int64_t q) { return static_cast<double>(q) * kLogOddsQuantum; }
 

@@ -58,14 +58,27 @@ class ViewDepthBuffer {
 
   int width() const { return width_; }
   int height() const { return height_; }
-  /// True when no cell covers the pixel.
+  /// True when no cell covers the pixel. Reads a 1-bit-per-pixel map (115 KB for 1280x720, cache
+  /// resident), not the offsets: the occluder update asks this for every voxel and view.
   bool Empty(int pixel_index) const {
-    return front_offsets_[pixel_index] == front_offsets_[pixel_index + 1];
+    return ((covered_bits_[static_cast<size_t>(pixel_index) >> 6] >> (pixel_index & 63)) & 1u) == 0;
   }
   /// max p over cells covering the pixel with depth < depth_m (0 if none).
-  float MaxInFront(int pixel_index, float depth_m) const;
+  float MaxInFront(int pixel_index, float depth_m) const {
+    const Entry* first = front_.data() + front_offsets_[pixel_index];
+    const Entry* last = front_.data() + front_offsets_[pixel_index + 1];
+    float best = 0.0f;
+    for (const Entry* e = first; e != last && e->depth_m < depth_m; ++e) best = e->p;
+    return best;
+  }
   /// max p over cells covering the pixel with depth > depth_m (0 if none).
-  float MaxBehind(int pixel_index, float depth_m) const;
+  float MaxBehind(int pixel_index, float depth_m) const {
+    const Entry* first = back_.data() + back_offsets_[pixel_index];
+    const Entry* last = back_.data() + back_offsets_[pixel_index + 1];
+    for (const Entry* e = first; e != last; ++e)
+      if (e->depth_m > depth_m) return e->p;
+    return 0.0f;
+  }
   /// Camera depth of the nearest cell with p > 0 covering the pixel; false if none.
   bool NearestDepth(int pixel_index, float* depth_m) const {
     if (Empty(pixel_index)) return false;
@@ -92,6 +105,7 @@ class ViewDepthBuffer {
   std::vector<Entry> front_, back_;
   int tiles_x_ = 0, tiles_y_ = 0;
   std::vector<uint32_t> tile_sat_;  // (tiles_y_ + 1) x (tiles_x_ + 1) summed covered-tile counts
+  std::vector<uint64_t> covered_bits_;  // bit pix: front_offsets_[pix] != front_offsets_[pix + 1]
   void BuildCoverageTiles();
   // Scratch, kept between frames.
   std::vector<SplatRect> rects_;
