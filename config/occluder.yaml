@@ -4,6 +4,7 @@
 occluder:
   map:                              # OccluderMapOptions (stored in occluder.ot; a continued run reuses them)
     resolution_m: 0.04              # occluder voxel edge, metres (its own lattice, centre = ijk * resolution_m)
+    max_map_mb: 1024                # budget of a new map: resolution doubled while lattice voxels x 76 B exceed it (0: none; not stored)
     model:                          # OccluderModelOptions, eqs. (1)-(9)
       p_occluder_prior: 0.1         # P_o: prior p(O), p(Ô), p(Ǒ); value of unknown space
       p_detect: 0.9                 # P_d: p(S=1 | dynamic first)            (eq. 9)
@@ -17,10 +18,12 @@ occluder:
     p_view_miss: 0.2                # ε of the corroboration: one of the other views misses a dynamic cell
     chunk_voxels: 1048576           # evidence computed and added per chunk of lattice rows (scratch bound; result independent)
     threaded: true                  # TBB; results are identical serial or threaded
+    batched_tree_insert: true       # chunk into the tree per 16^3 tree block, block rows in parallel (false: voxel by voxel; identical map)
   thresholds:                       # OccluderThresholds: the conservative occluder
     p_threshold: 0.5                # p(O) > this
-    reliability_min: 0.8            # R > this (eq. 12, Sect. 5.1.1); R = sum_i min(1, rho_i / P_d) / max(views that observed X, 3) (docs/occluder.md, "Reliability R")
+    reliability_min: 0.8            # R > this (eq. 12, Sect. 5.1.1); R = sum_i min(1, rho_i / P_d) / max(views that observed X, 4): 3 make X inferable, 1 confirms (docs/occluder.md, "Reliability R")
   prior:                            # OcclusionPriorOptions, Sect. 3.1.6 (BuildViewOcclusion, FrontOccluderBuffer)
     reliability_min: 0.8            # only reliable voxels act as occluders
     p_occluder_min: 0.5             # reliable voxels below this p(O) are not splatted; p_front = max p(O) of the first layer (one resolution_m deep)
+    soft_reliability: false         # p(O) weighted by (R - reliability_min) / (1 - reliability_min) (--occluder-prior-soft)
     p_dynamic_given_occluder: 0.01  # P_go: p(G=1 | O=1) at X

@@ -81,7 +81,7 @@ occluder:                    # ReconstructOccluderOptions (pipeline/reconstruct.
     resolution_m: 0.04       # --occluder-resolution
     model: {p_occluder_prior: 0.1, p_detect: 0.9, p_false_alarm: 0.05, p_correlation: 0.9, p_dynamic_given_occluder: 0.01}
   integrator: {p_dynamic_min: 0.01, min_views: 3, threaded: true}
-  prior: {reliability_min: 0.8, p_occluder_min: 0.5, p_dynamic_given_occluder: 0.01}
+  prior: {reliability_min: 0.8, p_occluder_min: 0.5, p_dynamic_given_occluder: 0.01, soft_reliability: false}  # --occluder-prior-soft: p(O) (R - 0.8) / 0.2
   thresholds: {p_threshold: 0.5, reliability_min: 0.8}   # the conservative occluder of run.json and the report
 multi_object:                # MultiObjectStageOptions (pipeline/multi_object_stage.h; config/multiobject.yaml)
   enabled: false             # --multi-object: labels 1..m and U, tracking, discovery; needs `background`

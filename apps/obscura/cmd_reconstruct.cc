@@ -61,6 +61,7 @@ struct ReconstructArgs {
   bool no_occluder = false;
   bool no_occluder_prior = false;
   bool occluder_prior = false;
+  bool occluder_prior_soft = false;
   int occluder_every = 1;
   double occluder_resolution = 0.04;
   std::string occluder_map;
@@ -104,6 +105,8 @@ void SetupReconstruct(CLI::App& root) {
   cmd->add_flag("--no-occluder", a->no_occluder, "No static-occluder map (method part A only)");
   auto* prior_on = cmd->add_flag("--occluder-prior", a->occluder_prior,
                                  "Use the occluder map in the hull (Sect. 3.1.6; off by default, see docs/reconstruct.md)");
+  cmd->add_flag("--occluder-prior-soft", a->occluder_prior_soft,
+                "With --occluder-prior: weight each reliable voxel's p(O) by (R - 0.8) / 0.2 (docs/occluder.md)");
   cmd->add_flag("--no-occluder-prior", a->no_occluder_prior,
                 "Accumulate the occluder map but do not use it in the hull (the default)")
       ->excludes(prior_on);
@@ -152,6 +155,7 @@ void SetupReconstruct(CLI::App& root) {
     o.report_frames = a->report_frames;
     o.occluder.enabled = !a->no_occluder;
     o.occluder.use_prior = a->occluder_prior && !a->no_occluder_prior;
+    o.occluder.prior.soft_reliability = a->occluder_prior_soft;
     o.occluder.every = a->occluder_every;
     o.occluder.map.resolution_m = a->occluder_resolution;
     o.occluder.continue_from = a->occluder_map;

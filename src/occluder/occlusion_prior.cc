@@ -5,6 +5,7 @@
 
 #include <tbb/parallel_for.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <opencv2/core.hpp>
@@ -36,7 +37,11 @@ ProbabilityCells ReliableOccluderCells(const OccluderMap& map, const OcclusionPr
   map.ForEachVoxel([&](const Eigen::Vector3i& ijk, const OccluderVoxelState& s) {
     if (s.reliability > options.reliability_min && s.p_occluder >= options.p_occluder_min) {
       cells.centers_in_world.push_back((ijk.cast<double>() * map.resolution_m()).cast<float>());
-      cells.p.push_back(static_cast<float>(s.p_occluder));
+      // p(Ô) of Sect. 3.1.6; with soft_reliability weighted by how far R is past the cut (eq. 12).
+      const double w = options.soft_reliability && options.reliability_min < 1
+                           ? std::min(1.0, (s.reliability - options.reliability_min) / (1.0 - options.reliability_min))
+                           : 1.0;
+      cells.p.push_back(static_cast<float>(s.p_occluder * w));
     }
   });
   return cells;

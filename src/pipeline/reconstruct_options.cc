@@ -187,7 +187,8 @@ nlohmann::json ToJson(const ReconstructOptions& o) {
                    {"prior",
                     {{"reliability_min", occ.prior.reliability_min},
                      {"p_occluder_min", occ.prior.p_occluder_min},
-                     {"p_dynamic_given_occluder", occ.prior.p_dynamic_given_occluder}}},
+                     {"p_dynamic_given_occluder", occ.prior.p_dynamic_given_occluder},
+                     {"soft_reliability", occ.prior.soft_reliability}}},
                    {"thresholds",
                     {{"p_threshold", occ.thresholds.p_threshold},
                      {"reliability_min", occ.thresholds.reliability_min}}}};

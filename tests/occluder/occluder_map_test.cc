@@ -17,6 +17,7 @@
 #include "obscura/occluder/occluder_integrator.h"
 #include "obscura/occluder/occluder_map.h"
 #include "obscura/occluder/occluder_model.h"
+#include "occluder/occluder_octree.h"
 #include "occluder/pillar_scene.h"
 
 namespace obscura {
@@ -197,25 +198,126 @@ TEST(OccluderMap, ReliabilityEqualsABruteForceOverRandomObservationsAcrossMergeA
   EXPECT_GT(floor_limited, 0);
 }
 
-TEST(OccluderMap, ReliabilityNeedsThreeFullyCorroboratedViewsAndIgnoresViewsThatNeverObserved) {
-  // A corroborated line carries at most P_Ǧ = P_d: three such views, unobstructed, give R = 1
-  // whatever the other six cameras (which never had anyone behind X) did; two give 2/3 < 0.8.
+TEST(OccluderMap, ReliabilityNeedsFourFullyCorroboratedViewsAndIgnoresViewsThatNeverObserved) {
+  // A corroborated line carries at most P_Ǧ = P_d: four such views, unobstructed, give R = 1
+  // whatever the other five cameras (which never had anyone behind X) did; three give 3/4 < 0.8
+  // (the inferable minimum needs one confirming view, occluder_model.h kReliabilityMinViews).
   OccluderMapOptions options;
   const double pd = options.model.p_detect;
   const uint8_t full = static_cast<uint8_t>(255.0 * pd + 0.5);
   OccluderMap map(options, 9);
   map.BeginFrame(0);
-  const uint8_t three[9] = {full, full, full, 0, 0, 0, 0, 0, 0};
-  const uint8_t two[9] = {full, 0, full, 0, 0, 0, 0, 0, 0};
-  const uint8_t half[9] = {full, full, full, static_cast<uint8_t>(full / 2), 0, 0, 0, 0, 0};
-  map.AddEvidence({0, 0, 0}, 0, 9, three);
-  map.AddEvidence({1, 0, 0}, 0, 9, two);
+  const uint8_t four[9] = {full, full, full, 0, full, 0, 0, 0, 0};
+  const uint8_t three[9] = {full, 0, full, 0, 0, full, 0, 0, 0};
+  const uint8_t half[9] = {full, full, full, static_cast<uint8_t>(full / 2), full, 0, 0, 0, 0};
+  map.AddEvidence({0, 0, 0}, 0, 9, four);
+  map.AddEvidence({1, 0, 0}, 0, 9, three);
   map.AddEvidence({2, 0, 0}, 0, 9, half);
   EXPECT_DOUBLE_EQ(map.Reliability({0, 0, 0}), 1.0);
-  EXPECT_NEAR(map.Reliability({1, 0, 0}), 2.0 / 3.0, 1e-12);
-  EXPECT_NEAR(map.Reliability({2, 0, 0}), (3.0 + (full / 2) / (255.0 * pd)) / 4.0, 1e-12);
+  EXPECT_NEAR(map.Reliability({1, 0, 0}), 3.0 / 4.0, 1e-12);
+  EXPECT_LT(map.Reliability({1, 0, 0}), 0.8);
+  EXPECT_NEAR(map.Reliability({2, 0, 0}), (4.0 + (full / 2) / (255.0 * pd)) / 5.0, 1e-12);
   EXPECT_GT(map.Reliability({2, 0, 0}), 0.8);
   EXPECT_EQ(map.Reliability({3, 0, 0}), 0.0);  // no evidence at all
+}
+
+TEST(OccluderMap, ChunkInsertionEqualsVoxelByVoxelOnAnUnalignedLattice) {
+  // AddEvidenceChunk (per 16^3 tree block, block rows in parallel) against AddEvidence voxel by
+  // voxel: random evidence on a lattice whose origin is not a multiple of 16 and straddles 0, in
+  // chunks that cut block rows, over three frames, with volume tracking on.
+  const Eigen::Vector3i index_min(-37, -21, -5), dims(70, 41, 35);
+  const int views = 7;
+  OccluderMapOptions options;
+  options.resolution_m = 0.05;
+  OccluderMap batched(options, views), reference(options, views);
+  const OccluderThresholds t{0.3, 0.2};
+  batched.TrackVolumes(t);
+  reference.TrackVolumes(t);
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> uni(0, 1);
+  const long nx = dims.x(), rows = static_cast<long>(dims.y()) * dims.z();
+  for (int frame = 0; frame < 3; ++frame) {
+    batched.BeginFrame(frame);
+    reference.BeginFrame(frame);
+    const long rows_per_chunk = 97 + 211 * frame;  // cuts block rows at different places
+    for (long r0 = 0; r0 < rows; r0 += rows_per_chunk) {
+      const long r1 = std::min(rows, r0 + rows_per_chunk), n = (r1 - r0) * nx;
+      std::vector<int64_t> e(n);
+      std::vector<uint8_t> has(n, 0), seen(n), rel(static_cast<size_t>(n) * views), row_any(r1 - r0, 0);
+      for (long q = 0; q < n; ++q) {
+        if (uni(rng) > 0.3) continue;
+        has[q] = 1;
+        row_any[q / nx] = 1;
+        e[q] = OccluderMap::QuantizeLogOdds(4.0 * (uni(rng) - 0.6));
+        seen[q] = static_cast<uint8_t>(3 + rng() % (views - 2));
+        for (int v = 0; v < views; ++v) rel[q * views + v] = static_cast<uint8_t>(uni(rng) < 0.5 ? 0 : rng() % 256);
+        const long idx = r0 * nx + q;
+        const Eigen::Vector3i ijk = index_min + Eigen::Vector3i(static_cast<int>(idx % nx),
+                                                                static_cast<int>((idx / nx) % dims.y()),
+                                                                static_cast<int>(idx / nx / dims.y()));
+        reference.AddEvidence(ijk, e[q], seen[q], rel.data() + q * views);
+      }
+      OccluderEvidenceChunk c;
+      c.index_min = index_min;
+      c.dims = dims;
+      c.first_row = r0;
+      c.num_rows = r1 - r0;
+      c.evidence_q = e.data();
+      c.has_evidence = has.data();
+      c.views_seen = seen.data();
+      c.reliability_q = rel.data();
+      c.row_any = row_any.data();
+      const long added = batched.AddEvidenceChunk(c, /*threaded=*/frame != 1);
+      EXPECT_EQ(added, std::count(has.begin(), has.end(), uint8_t{1}));
+    }
+    ASSERT_TRUE(batched.SameState(reference)) << "frame " << frame;
+    EXPECT_EQ(*batched.TrackedVolumes(), batched.CountVolumes(t));
+    EXPECT_EQ(*batched.TrackedVolumes(), *reference.TrackedVolumes());
+    EXPECT_EQ(batched.tree().size(), batched.tree().calcNumNodes());
+    EXPECT_EQ(batched.tree().size(), reference.tree().size());
+  }
+  EXPECT_GT(batched.NumVoxels(), 20000);
+}
+
+TEST(OccluderMap, TheMemoryBudgetCoarsensTheResolutionByPowersOfTwo) {
+  VolumeSpec courtyard;  // 40 x 40 x 4 m
+  courtyard.min_m = Eigen::Vector3d(-20, -20, 0);
+  courtyard.max_m = Eigen::Vector3d(20, 20, 4);
+  // 4 cm: 1001 x 1001 x 101 lattice voxels x 76 B = 7.3 GiB; 8 cm: 501 x 501 x 51 -> 0.91 GiB.
+  EXPECT_DOUBLE_EQ(BudgetedResolution(courtyard, 0.04, 1024), 0.08);
+  EXPECT_DOUBLE_EQ(BudgetedResolution(courtyard, 0.04, 8192), 0.04);
+  EXPECT_DOUBLE_EQ(BudgetedResolution(courtyard, 0.04, 0), 0.04);  // no budget
+  EXPECT_DOUBLE_EQ(BudgetedResolution(courtyard, 0.04, 200), 0.16);  // 251 x 251 x 26 -> 119 MiB
+  VolumeSpec plaza;  // 6 x 6 x 2.2 m: 151 x 151 x 56 x 76 B = 92 MiB, fits
+  plaza.min_m = Eigen::Vector3d(-3, -3, 0);
+  plaza.max_m = Eigen::Vector3d(3, 3, 2.2);
+  EXPECT_DOUBLE_EQ(BudgetedResolution(plaza, 0.04, 1024), 0.04);
+  // The chosen lattice fits the budget and the next finer one does not.
+  for (double mb : {10.0, 100.0, 1000.0}) {
+    VolumeSpec l = courtyard;
+    l.voxel_size_m = BudgetedResolution(courtyard, 0.04, mb);
+    EXPECT_LE(static_cast<double>(l.VoxelCount()) * OccluderMap::kBytesPerVoxel, mb * 1024 * 1024);
+    l.voxel_size_m /= 2;
+    EXPECT_GT(static_cast<double>(l.VoxelCount()) * OccluderMap::kBytesPerVoxel, mb * 1024 * 1024);
+  }
+  OccluderMapOptions bad;
+  bad.max_map_mb = -1;
+  EXPECT_FALSE(bad.Check(nullptr));
+}
+
+TEST(OccluderMap, BytesPerVoxelBoundsTheTreeOfADenseBlock) {
+  // A dense 32^3 block of leaves: OctoMap's own accounting of nodes and child arrays (no malloc
+  // headers) per voxel must stay below the budget's figure, which adds the headers.
+  OccluderMapOptions options;
+  OccluderMap map(options, 12);
+  map.BeginFrame(0);
+  const std::vector<uint8_t> rel(12, 9);
+  for (int k = 0; k < 32; ++k)
+    for (int j = 0; j < 32; ++j)
+      for (int i = 0; i < 32; ++i) map.AddEvidence(Eigen::Vector3i(i, j, k), 1, 3, rel.data());
+  const double per_voxel = static_cast<double>(map.tree().memoryUsage()) / map.NumVoxels();
+  EXPECT_GT(per_voxel, 0.8 * OccluderMap::kBytesPerVoxel - 16);  // the figure is not far off
+  EXPECT_LE(per_voxel, OccluderMap::kBytesPerVoxel);
 }
 
 TEST(OccluderMap, RejectsDoubleCountedFrames) {

@@ -4,8 +4,10 @@
 ///        every configuration of (H, G, O) at X and (Ô, Ĥ, Ĝ, Ǒ, Ȟ, Ǧ, S) per view is enumerated.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
+#include <vector>
 
 #include "obscura/occluder/occluder_model.h"
 
@@ -159,6 +161,32 @@ TEST(OccluderModelOptions, RejectsOutOfRangeValues) {
   m = {};
   m.p_detect = 0.01;  // below P_fa
   EXPECT_FALSE(m.Check(&error));
+}
+
+TEST(Reliability, ACueSeenByTheInferableMinimumOfViewsNeedsAConfirmingView) {
+  // R (eq. 12) from per-view maxima: fully corroborated, unobstructed observations (ρ = P_d) count
+  // as 1; views that never observed X (ρ = 0) do not count; fewer than kReliabilityMinViews
+  // observing views are divided by the floor, so the inferable minimum of three perfect views is
+  // not reliable (R = 3/4 < 0.8) and a fourth confirming view makes it so.
+  const double pd = 0.9;
+  const uint8_t full = static_cast<uint8_t>(255.0 * pd + 0.5);
+  ASSERT_EQ(kReliabilityMinViews, kInferableMinViews + 1);
+  for (int observing = 1; observing <= 9; ++observing) {
+    std::vector<uint8_t> q(9, 0);
+    for (int i = 0; i < observing; ++i) q[(2 * i) % 9] = full;  // any views, not the first ones
+    const double r = ReliabilityFromViewMaxima(q.data(), 9, pd);
+    const double expected = std::min(1.0, full / (255.0 * pd)) * observing /
+                            std::max(observing, kReliabilityMinViews);
+    EXPECT_NEAR(r, expected, 1e-12) << observing << " observing views";
+    EXPECT_EQ(r > 0.8, observing > kInferableMinViews) << observing << " observing views";
+  }
+  // Weak views (a person behind X contradicted by one other view: q_-i = 0.65, counting 0.72):
+  // a four-view cue stays reliable with one or two of them, not with three.
+  const uint8_t weak = static_cast<uint8_t>(255.0 * 0.65 + 0.5);
+  const uint8_t two_weak[5] = {full, full, weak, weak, 0};
+  EXPECT_GT(ReliabilityFromViewMaxima(two_weak, 5, pd), 0.8);
+  const uint8_t three_weak[5] = {full, weak, weak, weak, 0};
+  EXPECT_LT(ReliabilityFromViewMaxima(three_weak, 5, pd), 0.8);
 }
 
 }  // namespace

@@ -117,9 +117,10 @@ TEST(OccluderScene, ReliableOccluderFromTheProbabilisticHullRecoversTheRevealedP
               "%.3f within one voxel; recall %.3f of %ld revealed pillar voxels\n",
               s.predicted, s.precision_strict, s.precision_one_voxel, s.recall, s.revealed);
   EXPECT_GT(s.revealed, 3000);
-  EXPECT_GE(s.recall, 0.7);  // measured 0.874
-  // Measured 0.884 strict / 0.916 within one voxel with corroborated viewing-line modes
-  // (docs/occluder.md, "Corroboration"); the literal form gives 0.735 / 0.768 (test below).
+  EXPECT_GE(s.recall, 0.7);  // measured 0.901 (session 6, reliability floor 4)
+  // Measured 0.878 strict / 0.915 within one voxel with corroborated viewing-line modes
+  // (docs/occluder.md, "Corroboration", "Known limits": the rest is a hug of the pillar seen by
+  // all 8 views); the literal form gives 0.701 / 0.734 (test below).
   EXPECT_GE(s.precision_one_voxel, 0.9);
   EXPECT_GE(s.precision_strict, 0.86);
 }
@@ -150,9 +151,9 @@ TEST(OccluderScene, ReliableOccluderFromTheExactDynamicShapeIsPrecise) {
   std::printf("[occluder scene, exact dynamic shape] %ld reliable voxels: precision %.3f strict, "
               "%.3f within one voxel; recall %.3f of %ld revealed pillar voxels\n",
               s.predicted, s.precision_strict, s.precision_one_voxel, s.recall, s.revealed);
-  EXPECT_GE(s.recall, 0.7);               // measured 0.857
-  EXPECT_GE(s.precision_strict, 0.87);     // measured 0.899 (0.880 without corroboration)
-  EXPECT_GE(s.precision_one_voxel, 0.9);   // measured 0.926 (0.918)
+  EXPECT_GE(s.recall, 0.7);               // measured 0.958 (session 6)
+  EXPECT_GE(s.precision_strict, 0.87);     // measured 0.904
+  EXPECT_GE(s.precision_one_voxel, 0.9);   // measured 0.929
 }
 
 // Expected person volume Σ_X p(X) v over voxels within 0.5 m of the person's axis, m^3.
@@ -260,6 +261,54 @@ TEST(OcclusionAwareHull, PersonBehindThePillarKeepsItsVolumeWithTheLearnedMap) {
     EXPECT_LT(v_without, 0.9 * v_clear) << "the pillar should cut the hull without reasoning";
     EXPECT_NEAR(v_with, v_clear, 0.15 * v_clear) << "within 15 % of the unoccluded volume";
   }
+}
+
+TEST(OcclusionAwareHull, SoftReliabilityWeightsTheFrontOccluderAndKeepsThePersonBehindThePillar) {
+  // soft_reliability: p(Ô) = p(O) (R - 0.8) / 0.2. Same covered pixels and depths as the hard cut,
+  // p_front never larger, much smaller on some pixels (voxels just past R = 0.8) but not on all
+  // (most pillar voxels have R ~ 1), and on the learned
+  // pillar map (R ~ 1 on the pillar) the person behind it still keeps its volume within 15 %.
+  const PillarWalk& walk = SharedPillarWalk();
+  const testing::PillarScene& scene = walk.scene;
+  OcclusionPriorOptions soft;
+  soft.soft_reliability = true;
+  const std::vector<ViewOcclusion> hard_occ = BuildViewOcclusion(HullMap(), scene.cameras);
+  const std::vector<ViewOcclusion> soft_occ = BuildViewOcclusion(HullMap(), scene.cameras, soft);
+  long smaller = 0, covered = 0;
+  for (int i = 0; i < scene.num_cameras; ++i) {
+    ASSERT_FALSE(soft_occ[i].Empty());
+    for (int pix = 0; pix < soft_occ[i].p_front.rows * soft_occ[i].p_front.cols; ++pix) {
+      const float dh = hard_occ[i].front_depth_m.ptr<float>()[pix], ds = soft_occ[i].front_depth_m.ptr<float>()[pix];
+      const float ph = hard_occ[i].p_front.ptr<float>()[pix], ps = soft_occ[i].p_front.ptr<float>()[pix];
+      ASSERT_EQ(std::isfinite(dh), std::isfinite(ds));
+      if (!std::isfinite(dh)) continue;
+      ++covered;
+      EXPECT_FLOAT_EQ(dh, ds);
+      EXPECT_LE(ps, ph + 1e-6f);
+      smaller += ps < 0.9f * ph;  // weakened by more than 10 %: R < 0.98 in the first layer
+    }
+  }
+  EXPECT_GT(smaller, 0);
+  EXPECT_LT(smaller, covered);
+  SilhouetteSensorOptions sensor;
+  sensor.fusion = ViewFusion::kConsistent;
+  HullOptions hull;
+  hull.coarsest_voxel_size_m = 0.32;
+  hull.logit_offset = sensor.PriorLogitOffset();
+  const double a = 2 * M_PI * 0.5 / scene.num_cameras + M_PI;  // behind the pillar from camera 0
+  const Eigen::Vector3d person(scene.orbit_radius_m * std::cos(a), scene.orbit_radius_m * std::sin(a), 0);
+  std::vector<cv::Mat> occluded, unoccluded;
+  for (int i = 0; i < scene.num_cameras; ++i) {
+    occluded.push_back(EvidenceFromMask(scene.RenderMask(i, person, true), sensor));
+    unoccluded.push_back(EvidenceFromMask(scene.RenderMask(i, person, false), sensor));
+  }
+  const double v_clear =
+      PersonVolume(*ComputeProbabilisticHull(scene.cameras, unoccluded, scene.volume, hull).p_object, person);
+  const double v_soft =
+      PersonVolume(*ComputeProbabilisticHull(scene.cameras, occluded, scene.volume, hull, soft_occ).p_object, person);
+  std::printf("[occlusion-aware hull, soft reliability] person volume %.1f%% of unoccluded; p_front < 0.9 hard on "
+              "%ld of %ld covered pixels\n", 100 * v_soft / v_clear, smaller, covered);
+  EXPECT_NEAR(v_soft, v_clear, 0.15 * v_clear);
 }
 
 TEST(OcclusionAwareEvidence, ReliableOccluderInFrontSilencesTheView) {

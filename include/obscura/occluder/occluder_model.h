@@ -136,9 +136,18 @@ inline double ReliabilityTerm(const ViewObservation& view) {
   return (1.0 - view.p_front) * view.p_back;
 }
 
-/// Views below which a voxel's occlusion cue is never trusted: the reliability R divides by at
-/// least this many views (the same 3 below which a voxel is not inferable at all).
-constexpr int kReliabilityMinViews = 3;
+/// The fewest views that make a voxel inferable at all (OccluderIntegratorOptions::min_views
+/// default): with fewer, eq. (10) is not evaluated.
+constexpr int kInferableMinViews = 3;
+/// Views below which a voxel's occlusion cue is never trusted: R divides by at least this many
+/// observing views, so with fewer R <= n_obs / kReliabilityMinViews. One view's occlusion cue is
+/// a whole segment of its line (every voxel between the camera and the vanished person gets it),
+/// so X is localised only where the observing views' segments intersect; three observing views on
+/// a ring are often neighbours whose segments meet in an elongated region around X. The floor is
+/// therefore one confirming view above the inferable minimum (docs/occluder.md, "Reliability R":
+/// on plaza, 77 % of the reliable voxels more than 3 voxels from any true occluder had exactly 3
+/// observing views, against 8 % of those on a true occluder).
+constexpr int kReliabilityMinViews = kInferableMinViews + 1;
 
 /// Reliability R (eq. 12, Sect. 3.1.5) from the per-view maxima ρ_i = max_t (1 - P_Ĝ) P_Ǧ:
 ///
@@ -151,8 +160,9 @@ constexpr int kReliabilityMinViews = 3;
 /// that ever observed X unobstructed with something dynamic behind it, not over every camera that
 /// sees X: a view whose line behind X never crosses the part of the volume where people walk
 /// could never contribute, and should not count against X. The floor keeps the paper's intent
-/// that a cue from an abnormally low number of views is not trusted: with fewer than 3 observing
-/// views R <= 2/3. Each ρ_i is a per-view maximum, so R is exactly continuable and mergeable.
+/// that a cue from an abnormally low number of views is not trusted: with fewer than 4 observing
+/// views (the 3 that make X inferable plus one confirming view) R <= 3/4 < 0.8. Each ρ_i is a
+/// per-view maximum, so R is exactly continuable and mergeable.
 /// `view_max_q` holds round(255 ρ_i) for `num_views` views.
 inline double ReliabilityFromViewMaxima(const uint8_t* view_max_q, int num_views, double p_detect) {
   double sum = 0;

@@ -38,6 +38,11 @@ struct OcclusionPriorOptions {
   double p_occluder_min = 0.5;
   /// P_go: p(G = 1 | O = 1) at X.
   double p_dynamic_given_occluder = 0.01;
+  /// Soft reliability: a reliable voxel hides with p(Ô) = p(O) w(R), w = (R - reliability_min) /
+  /// (1 - reliability_min) (0 at the threshold, 1 at R = 1), instead of p(O): a voxel just past
+  /// the cut silences a view only a little (docs/occluder.md, "Occluder-aware dynamic inference").
+  /// Off by default in the library; `obscura reconstruct --occluder-prior-soft` turns it on.
+  bool soft_reliability = false;
   bool Check(std::string* error) const;
 };
 
