@@ -8,7 +8,9 @@
 /// discovery and localization. Counters give the per-stage seconds of the last frame and the
 /// active voxel count. Run: build-*/bench/bench_multiobject --benchmark_min_time=3
 /// MO_DECIDED_EMPTY_P=1 (environment) runs the full evaluation (MultiObjectOptions::decided_empty_p)
-/// for a same-run comparison; labelled_voxels counts the refined argmax != ∅.
+/// for a same-run comparison; labelled_voxels counts the refined argmax != ∅. MO_BLOCKS=0 turns
+/// the coarse-to-fine block evaluation off (MultiObjectOptions::blocks.enabled), MO_FINE_PASSES=k
+/// sets blocks.fine_passes.
 /// The allocator is set as `obscura reconstruct` sets it (apps/obscura/cmd_reconstruct.cc: freed
 /// per-frame buffers stay in the heap), so the benchmark measures the stage as the CLI runs it and
 /// not the kernel's page faults on fresh mmap'd blocks (about a quarter of the time without it).
@@ -54,6 +56,8 @@ void BM_AlgorithmOnePerFrame_Cluster(benchmark::State& state) {
   volume.voxel_size_m = 0.02;
   MultiObjectOptions options;
   if (const char* e = std::getenv("MO_DECIDED_EMPTY_P")) options.decided_empty_p = std::atof(e);
+  if (const char* e = std::getenv("MO_BLOCKS")) options.blocks.enabled = std::atoi(e) != 0;
+  if (const char* e = std::getenv("MO_FINE_PASSES")) options.blocks.fine_passes = std::atoi(e);
   MultiObjectTracker tracker(cameras, volume, options);
   for (const AnalyticPerson& p : persons) {
     std::vector<ColorGmm> models;
@@ -88,6 +92,8 @@ void BM_AlgorithmOnePerFrame_Cluster(benchmark::State& state) {
   state.counters["localization_s"] = r.timing.localization_s;
   state.counters["labels"] = tracker.NumObjects();
   state.counters["refined_evaluations"] = static_cast<double>(r.refined_evaluations);
+  state.counters["block_evaluations"] = static_cast<double>(r.block_evaluations);
+  state.counters["fine_voxels"] = static_cast<double>(r.fine_voxels);
   state.counters["total_s"] = r.timing.total_s;
 }
 BENCHMARK(BM_AlgorithmOnePerFrame_Cluster)->Unit(benchmark::kMillisecond)->UseRealTime();

@@ -6,6 +6,10 @@ multiobject:
   p_min_stored: 0.01      # output grids: smaller posteriors are background (0)
   discover: true          # create labels from U (Sect. 4.3)
   absent_labels_to_unknown: true   # a label localized as absent ("lost") gives its posterior to U in the outputs
+  blocks:                 # coarse-to-fine labels on 2x2x2 blocks (block_inference.h, docs step 4)
+    enabled: true         # false = every active voxel at voxel resolution (the paper)
+    settled_p: 0.99       # a block is final when its argmax p >= this and its 26 neighbours share the argmax
+    fine_passes: 1        # voxel-resolution passes over the voxels of unsettled blocks
   sensor:
     p_detect: 0.9         # P_d of d_l(S)
   prior:                  # p(G), Sect. 4.2 cylindrical soft prior

@@ -10,6 +10,7 @@ obscura_add_library(multiobject
     object_discovery.cc
     appearance_learning.cc
     tracks_csv.cc
+    block_inference.cc
     multi_object_tracker.cc
     label_vdb.cc
     tracker_state.cc

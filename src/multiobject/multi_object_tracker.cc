@@ -17,7 +17,7 @@ namespace obscura::multiobject {
 bool MultiObjectOptions::Check(std::string* error) const {
   if (!sensor.Check(error) || !prior.Check(error) || !dominant.Check(error) ||
       !refined.Check(error) || !localization.Check(error) || !discovery.Check(error) ||
-      !appearance.Check(error))
+      !appearance.Check(error) || !blocks.Check(error))
     return false;
   HullOptions h = hull;
   h.p_object_prior = prior.p_dynamic;
@@ -108,14 +108,31 @@ MultiObjectFrameResult MultiObjectTracker::ProcessFrame(const MultiObjectFrameIn
   }
   r.timing.hull_s = Since(t0);
   t0 = Clock::now();
-  VoxelProjections proj = ProjectVoxels(cameras_, r.active);
+  // Coarse-to-fine (block_inference.h): the inference runs on 2x2x2 blocks first; `all_active`
+  // keeps every active voxel, r.active becomes the voxels kept after the block decision.
+  const bool use_blocks = options_.blocks.enabled;
+  const ActiveVoxels all_active = use_blocks ? r.active : ActiveVoxels{};
+  VoxelBlocks blocks;
+  VoxelProjections block_proj;
+  VoxelProjections proj;
+  std::vector<cv::Rect> term_roi;  // per view: where the colour maps and mixed terms are computed
+  if (use_blocks) {
+    blocks = GroupIntoBlocks(all_active);
+    block_proj = ProjectVoxels(cameras_, blocks.blocks);
+    term_roi = VoxelRegionsAroundBlocks(cameras_, block_proj, volume_.voxel_size_m);
+    SetRegionsOfInterest(cameras_, term_roi, &block_proj);
+  } else {
+    proj = ProjectVoxels(cameras_, r.active);
+    term_roi = proj.roi;
+  }
   r.timing.hull_s += Since(t0);
 
   // Object colour log-likelihood maps, inside each view's region of interest only.
   std::vector<std::vector<cv::Mat>> log_objects(n);  // [view][object]
   auto compute_object_maps = [&](size_t first_object) {
     for (int i = 0; i < n; ++i) {
-      const cv::Rect roi = proj.roi[i];
+      const cv::Rect roi = term_roi[i];
+      log_objects[i].resize(first_object);
       for (size_t k = first_object; k < objects_.size(); ++k) {
         cv::Mat map(in.bgr[i].size(), CV_32FC1);
         if (roi.area() > 0) objects_[k].models[i].LogLikelihood(in.bgr[i](roi)).copyTo(map(roi));
@@ -125,67 +142,169 @@ MultiObjectFrameResult MultiObjectTracker::ProcessFrame(const MultiObjectFrameIn
   };
   std::vector<MixedPixelTerms> terms(n);
   std::vector<DominantBuffer> buffers;
+  auto compute_terms = [&]() {
+    for (int i = 0; i < n; ++i)
+      terms[i] = ComputeMixedPixelTerms(in.log_background[i], log_objects[i], kLogUniformColorDensity,
+                                        term_roi[i], options_.sensor);
+  };
+  // Refinement passes (eqs. 13-23, RefinedInferenceOptions::passes) over `act`, with voxels decided
+  // empty leaving the active set (MultiObjectOptions::decided_empty_p) after every pass but the
+  // last. `keep_index` (optional) tracks the surviving rows' indices into the original set, and
+  // `dropped_rows` (optional, rows of the original set) receives each dropped row's posterior.
+  auto refine_passes = [&](ActiveVoxels& act, VoxelProjections& pj, LabelDistributions& coarse,
+                           LabelDistributions& priors, LabelDistributions& post,
+                           std::vector<uint32_t>* keep_index, LabelDistributions* dropped_rows,
+                           double* buffer_s) {
+    auto drop_decided = [&](const LabelDistributions& decided_by) {
+      if (options_.decided_empty_p >= 1) return;
+      std::vector<uint32_t> keep;
+      keep.reserve(act.size());
+      for (size_t v = 0; v < act.size(); ++v)
+        if (decided_by.Row(v)[0] < options_.decided_empty_p) keep.push_back(static_cast<uint32_t>(v));
+      if (keep.size() == act.size()) return;
+      if (!use_blocks) r.decided_empty_voxels += act.size() - keep.size();
+      if (keep_index && dropped_rows) {
+        const int L = decided_by.num_labels;
+        for (size_t v = 0, j = 0; v < act.size(); ++v) {
+          if (j < keep.size() && keep[j] == v) {
+            ++j;
+            continue;
+          }
+          std::copy_n(decided_by.Row(v), L, dropped_rows->Row((*keep_index)[v]));
+        }
+      }
+      act = SelectVoxels(act, keep);
+      pj = SelectProjections(pj, keep);
+      coarse = SelectRows(coarse, keep);
+      if (post.num_labels == coarse.num_labels) post = SelectRows(post, keep);
+      priors = SelectRows(priors, keep);
+      if (keep_index)
+        for (uint32_t& k : keep) k = (*keep_index)[k];
+      if (keep_index) *keep_index = std::move(keep);
+    };
+    post = LabelDistributions{};
+    const auto td0 = Clock::now();
+    drop_decided(coarse);
+    *buffer_s += Since(td0);
+    const RefinedInferenceOptions& refined = options_.refined;
+    for (int pass = 0; pass < refined.passes; ++pass) {
+      const auto tb = Clock::now();
+      buffers = BuildDominantBuffers(cameras_, act, pj, pass == 0 ? coarse : post, options_.dominant);
+      *buffer_s += Since(tb);
+      post = ComputeRefinedPosteriors(pj, terms, buffers, priors, refined, act.voxel_size_m);
+      r.refined_evaluations += act.size();
+      if (pass + 1 < refined.passes) {
+        const auto td = Clock::now();
+        drop_decided(post);
+        *buffer_s += Since(td);
+      }
+    }
+  };
   auto run_inference = [&]() {
     ++r.inference_passes;
     auto t = Clock::now();
-    for (int i = 0; i < n; ++i)
-      terms[i] = ComputeMixedPixelTerms(in.log_background[i], log_objects[i], kLogUniformColorDensity,
-                                        proj.roi[i], options_.sensor);
+    compute_terms();
     r.timing.likelihoods_s += Since(t);
     t = Clock::now();
     std::vector<ObjectPriorState> states;
     for (const Object& o : objects_) states.push_back(o.prior);
-    const LabelDistributions priors = ComputeLabelPriors(r.active, states, options_.prior);
-    r.coarse = ComputeCoarsePosteriors(proj, terms, priors);  // eq. (24)
+    const ActiveVoxels& eval_set = use_blocks ? blocks.blocks : r.active;
+    const VoxelProjections& eval_proj = use_blocks ? block_proj : proj;
+    const LabelDistributions priors = ComputeLabelPriors(eval_set, states, options_.prior);
+    LabelDistributions coarse = ComputeCoarsePosteriors(eval_proj, terms, priors);  // eq. (24)
     // Sect. 4.1-4.2: labels without a location from the previous frame (first frame, new or lost
     // labels) are localized from the coarse result, which gives the refined inference its p(G).
     bool relocalized = false;
-    for (size_t k = 0; k < objects_.size(); ++k) {
-      if (states[k].localized) continue;
-      const Localization loc = LocalizeLabel(r.active, r.coarse, static_cast<int>(k) + 1, options_.localization);
-      if (loc.present) {
-        states[k] = {true, loc.xy_m};
-        relocalized = true;
+    {
+      const ActiveVoxels& voxels = use_blocks ? all_active : r.active;
+      LabelDistributions voxel_coarse;
+      for (size_t k = 0; k < objects_.size(); ++k) {
+        if (states[k].localized) continue;
+        if (use_blocks && voxel_coarse.num_labels == 0) {
+          std::vector<uint32_t> all(voxels.size());
+          for (size_t v = 0; v < all.size(); ++v) all[v] = static_cast<uint32_t>(v);
+          voxel_coarse = BlockRowsToVoxels(coarse, blocks.block_of, all);
+        }
+        const Localization loc = LocalizeLabel(voxels, use_blocks ? voxel_coarse : coarse,
+                                               static_cast<int>(k) + 1, options_.localization);
+        if (loc.present) {
+          states[k] = {true, loc.xy_m};
+          relocalized = true;
+        }
       }
     }
     LabelDistributions refined_priors =
-        relocalized ? ComputeLabelPriors(r.active, states, options_.prior) : priors;
-    // Voxels decided empty leave the active set (MultiObjectOptions::decided_empty_p): after the
-    // coarse inference and after every refinement pass but the last.
-    auto drop_decided = [&](const LabelDistributions& decided_by) {
-      if (options_.decided_empty_p >= 1) return;
-      std::vector<uint32_t> keep;
-      keep.reserve(r.active.size());
-      for (size_t v = 0; v < r.active.size(); ++v)
-        if (decided_by.Row(v)[0] < options_.decided_empty_p) keep.push_back(static_cast<uint32_t>(v));
-      if (keep.size() == r.active.size()) return;
-      r.decided_empty_voxels += r.active.size() - keep.size();
-      r.active = SelectVoxels(r.active, keep);
-      proj = SelectProjections(proj, keep);
-      r.coarse = SelectRows(r.coarse, keep);
-      if (r.refined.num_labels == r.coarse.num_labels) r.refined = SelectRows(r.refined, keep);
-      refined_priors = SelectRows(refined_priors, keep);
-    };
-    r.refined = LabelDistributions{};
-    drop_decided(r.coarse);
+        relocalized ? ComputeLabelPriors(eval_set, states, options_.prior) : priors;
     r.timing.coarse_s += Since(t);
     t = Clock::now();
-    const RefinedInferenceOptions& refined = options_.refined;
-    double buffer_s = 0;
-    for (int pass = 0; pass < refined.passes; ++pass) {  // eqs. (13)-(23), see RefinedInferenceOptions::passes
-      const auto tb = Clock::now();
-      buffers = BuildDominantBuffers(cameras_, r.active, proj, pass == 0 ? r.coarse : r.refined, options_.dominant);
-      buffer_s += Since(tb);
-      r.refined = ComputeRefinedPosteriors(proj, terms, buffers, refined_priors, refined, r.active.voxel_size_m);
-      r.refined_evaluations += r.active.size();
-      if (pass + 1 < refined.passes) {
-        const auto td = Clock::now();
-        drop_decided(r.refined);
-        buffer_s += Since(td);
+    double buffer_s = 0, projection_s = 0;
+    if (!use_blocks) {
+      r.refined = LabelDistributions{};
+      r.coarse = std::move(coarse);
+      refine_passes(r.active, proj, r.coarse, refined_priors, r.refined, nullptr, nullptr, &buffer_s);
+    } else {
+      // Blocks: the passes on the blocks, with the decided ones' last posterior kept.
+      const int L = coarse.num_labels;
+      LabelDistributions block_post = coarse;  // rows of every block
+      {
+        ActiveVoxels act = blocks.blocks;
+        VoxelProjections pj = block_proj;
+        LabelDistributions c = coarse, post;
+        std::vector<uint32_t> alive(act.size());
+        for (size_t b = 0; b < alive.size(); ++b) alive[b] = static_cast<uint32_t>(b);
+        // A block decided empty after the coarse inference or a pass keeps its posterior of then
+        // (p(∅) >= decided_empty_p), written to block_post by the drop; the others get the last pass.
+        refine_passes(act, pj, c, refined_priors, post, &alive, &block_post, &buffer_s);
+        for (size_t j = 0; j < alive.size(); ++j)
+          std::copy_n(post.Row(j), L, block_post.Row(alive[j]));
       }
+      const std::vector<uint8_t> settled =
+          SettledBlocks(blocks.blocks, block_post, options_.blocks.settled_p);
+      std::vector<uint32_t> keep, fine;  // voxels kept; indices into keep of the unsettled ones
+      keep.reserve(all_active.size());
+      for (size_t v = 0; v < all_active.size(); ++v) {
+        const uint32_t b = blocks.block_of[v];
+        const float* row = block_post.Row(b);
+        const bool settled_empty = settled[b] && row[0] >= row[std::max_element(row, row + L) - row];
+        if (settled_empty) continue;
+        if (!settled[b]) fine.push_back(static_cast<uint32_t>(keep.size()));
+        keep.push_back(static_cast<uint32_t>(v));
+      }
+      r.block_evaluations = r.refined_evaluations;
+      r.decided_empty_voxels = all_active.size() - keep.size();
+      r.active = SelectVoxels(all_active, keep);
+      r.coarse = BlockRowsToVoxels(coarse, blocks.block_of, keep);
+      r.refined = BlockRowsToVoxels(block_post, blocks.block_of, keep);
+      const auto tp = Clock::now();
+      proj = ProjectVoxels(cameras_, r.active);  // only the kept voxels are projected
+      if (!SetRegionsOfInterest(cameras_, term_roi, &proj)) {
+        // A voxel footprint outside the blocks' regions (strong distortion): grow the regions and
+        // recompute the maps and terms there (rare; correctness over speed).
+        for (int i = 0; i < n; ++i) term_roi[i] |= proj.roi[i];
+        compute_object_maps(0);
+        compute_terms();
+        SetRegionsOfInterest(cameras_, term_roi, &proj);
+        SetRegionsOfInterest(cameras_, term_roi, &block_proj);  // for a second inference (discovery)
+      }
+      projection_s = Since(tp);
+      // Voxel resolution at the unsettled blocks (label and silhouette boundaries, uncertain).
+      const ActiveVoxels fine_active = SelectVoxels(r.active, fine);
+      const VoxelProjections fine_proj = SelectProjections(proj, fine);
+      const LabelDistributions fine_priors = ComputeLabelPriors(fine_active, states, options_.prior);
+      for (int pass = 0; pass < options_.blocks.fine_passes; ++pass) {
+        const auto tb = Clock::now();
+        buffers = BuildDominantBuffers(cameras_, r.active, proj, r.refined, options_.dominant);
+        buffer_s += Since(tb);
+        const LabelDistributions post = ComputeRefinedPosteriors(fine_proj, terms, buffers, fine_priors,
+                                                                 options_.refined, r.active.voxel_size_m);
+        r.refined_evaluations += fine.size();
+        for (size_t j = 0; j < fine.size(); ++j) std::copy_n(post.Row(j), L, r.refined.Row(fine[j]));
+      }
+      r.fine_voxels = fine.size();
     }
     r.timing.buffers_s += buffer_s;
-    r.timing.refined_s += Since(t) - buffer_s;
+    r.timing.hull_s += projection_s;
+    r.timing.refined_s += Since(t) - buffer_s - projection_s;
   };
   t0 = Clock::now();
   compute_object_maps(0);

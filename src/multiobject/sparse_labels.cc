@@ -90,6 +90,7 @@ VoxelProjections ProjectVoxels(const std::vector<Camera>& cameras, const ActiveV
 ActiveVoxels SelectVoxels(const ActiveVoxels& active, const std::vector<uint32_t>& keep) {
   ActiveVoxels out;
   out.voxel_size_m = active.voxel_size_m;
+  out.origin_m = active.origin_m;
   out.ijk.reserve(keep.size());
   for (uint32_t v : keep) out.ijk.push_back(active.ijk[v]);
   return out;
@@ -124,6 +125,28 @@ LabelDistributions SelectRows(const LabelDistributions& distributions, const std
   for (size_t j = 0; j < keep.size(); ++j)
     std::copy_n(distributions.p.begin() + keep[j] * L, L, out.p.begin() + j * L);
   return out;
+}
+
+bool SetRegionsOfInterest(const std::vector<Camera>& cameras, const std::vector<cv::Rect>& roi,
+                          VoxelProjections* p) {
+  const int n = p->num_views;
+  if (static_cast<int>(roi.size()) != n || static_cast<int>(cameras.size()) != n) return false;
+  for (int i = 0; i < n; ++i)
+    if (p->roi[i].area() > 0 && (p->roi[i] & roi[i]) != p->roi[i]) return false;
+  p->roi = roi;
+  p->roi_index.assign(p->pixel.size(), -1);
+  const size_t V = p->pixel.size() / std::max(n, 1);
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, V, 8192), [&](const tbb::blocked_range<size_t>& r) {
+    for (size_t v = r.begin(); v != r.end(); ++v)
+      for (int i = 0; i < n; ++i) {
+        const size_t idx = v * n + i;
+        const int px = p->pixel[idx];
+        if (px < 0) continue;
+        const int w = cameras[i].image_width;
+        p->roi_index[idx] = (px / w - roi[i].y) * roi[i].width + (px % w - roi[i].x);
+      }
+  });
+  return true;
 }
 
 ActiveVoxels ActiveVoxelsInBox(const Eigen::Vector3i& index_min, const Eigen::Vector3i& index_max,

@@ -10,7 +10,7 @@ function(obscura_multiobject_test name)
   gtest_discover_tests(${target} TEST_PREFIX "multiobject/${name}." DISCOVERY_TIMEOUT 60)
 endfunction()
 
-foreach(name mixed_pixel_terms refined_inference localization object_discovery tracks_csv
+foreach(name mixed_pixel_terms refined_inference localization object_discovery tracks_csv block_inference
              multi_object_tracker)
   obscura_multiobject_test(${name})
 endforeach()

@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <algorithm>
 #include <filesystem>
+#include <cstdio>
 #include <map>
 
 #include "obscura/core/error.h"
@@ -197,6 +198,7 @@ TEST(MultiObjectTracker, DroppingDecidedEmptyVoxelsKeepsTheFullEvaluationsLabels
   MultiObjectOptions full = FastOptions();
   full.discover = false;
   full.decided_empty_p = 1.0;  // every active voxel through every pass (the paper)
+  full.blocks.enabled = false;  // the voxel-resolution rule alone (blocks: the next test)
   MultiObjectOptions dropped = full;
   dropped.decided_empty_p = 0.99;
   const MultiObjectFrameResult a = RunThreeKnownPeople(full).back();
@@ -224,6 +226,113 @@ TEST(MultiObjectTracker, DroppingDecidedEmptyVoxelsKeepsTheFullEvaluationsLabels
     EXPECT_NEAR(a.tracks[k].x_m, b.tracks[k].x_m, 0.01) << "label " << a.tracks[k].label;
     EXPECT_NEAR(a.tracks[k].y_m, b.tracks[k].y_m, 0.01) << "label " << a.tracks[k].label;
   }
+}
+
+std::vector<AnalyticPerson> ThreePeople() {
+  const cv::Vec3b colours[3] = {{40, 40, 200}, {200, 60, 30}, {30, 160, 60}};
+  std::vector<AnalyticPerson> persons;
+  for (int k = 0; k < 3; ++k) {
+    AnalyticPerson p = Walker(-0.5 + 0.5 * k, 0.15 * (k % 2));  // as RunThreeKnownPeople
+    p.label = k + 1;
+    p.bgr = colours[k];
+    persons.push_back(p);
+  }
+  return persons;
+}
+
+/// Label precision against the analytic people (argmax != ∅ voxels whose centre lies in the
+/// person of that label) and the labelled volume outside every person (ghost, voxels).
+std::pair<double, long> PrecisionAndGhost(const MultiObjectFrameResult& r,
+                                          const std::vector<AnalyticPerson>& persons) {
+  long labelled = 0, correct = 0, ghost = 0;
+  for (size_t v = 0; v < r.active.size(); ++v) {
+    const int l = Argmax(r.refined, v);
+    if (l == 0 || l > static_cast<int>(persons.size())) continue;
+    ++labelled;
+    bool inside_any = false;
+    for (const AnalyticPerson& p : persons) inside_any |= p.Contains(r.active.Center(v));
+    correct += persons[l - 1].Contains(r.active.Center(v));
+    ghost += !inside_any;
+  }
+  return {labelled > 0 ? double(correct) / labelled : 0.0, ghost};
+}
+
+TEST(MultiObjectTracker, CoarseToFineBlocksKeepTheFullEvaluationsLabelsExceptAtBoundaries) {
+  // MultiObjectOptions::blocks (block_inference.h) against the full evaluation (every active voxel
+  // through every pass at voxel resolution, the paper): three people, 6 views (128x96), 5 cm
+  // voxels, so 10 cm blocks against people of radius 0.2 m: most labelled voxels lie within a
+  // voxel of a label boundary, the hardest case for blocks.
+  MultiObjectOptions full = FastOptions();
+  full.discover = false;
+  full.decided_empty_p = 1.0;
+  full.blocks.enabled = false;
+  MultiObjectOptions blocks = FastOptions();
+  blocks.discover = false;
+  ASSERT_TRUE(blocks.blocks.enabled);
+  const MultiObjectFrameResult a = RunThreeKnownPeople(full).back();
+  const MultiObjectFrameResult b = RunThreeKnownPeople(blocks).back();
+  ASSERT_GT(b.block_evaluations, 0u);
+  EXPECT_LT(b.refined_evaluations, a.refined_evaluations / 2) << "the blocks must save work";
+  std::map<int64_t, size_t> in_a, in_b;
+  for (size_t v = 0; v < a.active.size(); ++v) in_a[VoxelKey(a.active.ijk[v])] = v;
+  for (size_t v = 0; v < b.active.size(); ++v) in_b[VoxelKey(b.active.ijk[v])] = v;
+  // A boundary voxel of the full evaluation: one of its 26 neighbours has another argmax (an
+  // inactive neighbour counts as ∅).
+  auto label_a = [&](const Eigen::Vector3i& c) {
+    const auto it = in_a.find(VoxelKey(c));
+    return it == in_a.end() ? 0 : Argmax(a.refined, it->second);
+  };
+  long labelled = 0, boundary_labelled = 0, changed = 0, changed_inside = 0, inside = 0;
+  double sum_abs_inside = 0;
+  const int L = a.refined.num_labels;
+  for (size_t v = 0; v < a.active.size(); ++v) {
+    const Eigen::Vector3i c = a.active.ijk[v];
+    const int la = Argmax(a.refined, v);
+    const auto it = in_b.find(VoxelKey(c));
+    const int lb = it == in_b.end() ? 0 : Argmax(b.refined, it->second);
+    bool boundary = false;
+    for (int dz = -1; dz <= 1; ++dz)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) boundary |= label_a(c + Eigen::Vector3i(dx, dy, dz)) != la;
+    labelled += la != 0;
+    boundary_labelled += la != 0 && boundary;
+    if (la != lb && (la != 0 || lb != 0)) {
+      ++changed;
+      changed_inside += !boundary;
+    }
+    if (boundary || la == 0) continue;
+    ++inside;  // interior of a label region: posterior bound
+    for (int l = 0; l < L; ++l) {
+      const double pb = it == in_b.end() ? (l == 0 ? 1.0 : 0.0) : b.refined.Row(it->second)[l];
+      sum_abs_inside += std::abs(a.refined.Row(v)[l] - pb);
+    }
+  }
+  ASSERT_GT(labelled, 500);
+  ASSERT_GT(inside, 100);
+  // Stated tolerance (docs/multiobject.md): away from label boundaries the labels are those of the
+  // full evaluation (<= 0.5 % of the labelled voxels differ; measured 0.1 %) and the posterior's
+  // L1 distance is <= 0.3 on average (measured 0.25: the block's prior-decided interior); at
+  // boundaries (here 82 % of the labelled voxels) up to 20 % of the labelled voxels differ
+  // (measured 16 %, mostly voxels the full evaluation calls ∅), and against the truth the label
+  // precision is at most 0.03 lower (measured 0.831 -> 0.810) and the ghost at most 1.5x
+  // (measured 1.36x; blocks.fine_passes = 2: 0.836 and 1.13x).
+  EXPECT_LE(changed_inside, 0.005 * labelled) << changed_inside << " of " << labelled;
+  EXPECT_LE(changed, 0.20 * labelled) << changed << " of " << labelled << " (" << boundary_labelled
+                                      << " at boundaries)";
+  EXPECT_LE(sum_abs_inside / inside, 0.3);
+  const auto persons = ThreePeople();
+  const auto [precision_a, ghost_a] = PrecisionAndGhost(a, persons);
+  const auto [precision_b, ghost_b] = PrecisionAndGhost(b, persons);
+  EXPECT_GE(precision_b, precision_a - 0.03) << "full " << precision_a << ", blocks " << precision_b;
+  EXPECT_LE(ghost_b, 1.5 * ghost_a) << "full " << ghost_a << ", blocks " << ghost_b;
+  for (size_t k = 0; k < a.tracks.size(); ++k) {
+    EXPECT_NEAR(a.tracks[k].x_m, b.tracks[k].x_m, 0.02) << "label " << a.tracks[k].label;
+    EXPECT_NEAR(a.tracks[k].y_m, b.tracks[k].y_m, 0.02) << "label " << a.tracks[k].label;
+  }
+  std::printf("labelled %ld (%ld at boundaries), changed %ld (%ld inside), mean L1 inside %.3f, "
+              "precision %.3f -> %.3f, ghost %ld -> %ld voxels, evaluations %zu -> %zu\n",
+              labelled, boundary_labelled, changed, changed_inside, sum_abs_inside / inside, precision_a,
+              precision_b, ghost_a, ghost_b, a.refined_evaluations, b.refined_evaluations);
 }
 
 TEST(MultiObjectTracker, IdenticalInputGivesBitwiseIdenticalResultsWhateverTheThreadCount) {

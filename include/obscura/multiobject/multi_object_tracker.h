@@ -17,6 +17,8 @@
 ///  6. occluder update hook (the pipeline wires it to the occluder module; it gets the refined
 ///     posteriors and the dominant buffers, i.e. the viewing-line modes already extracted);
 ///  7. localization of every label and the priors for the next frame (localization.h).
+/// Steps 1–4 run first on 2x2x2 blocks of the active voxels and then at voxel resolution only
+/// where the block decision is not settled (MultiObjectOptions::blocks, block_inference.h).
 /// Step 5 uses the refined (ghost-free) U rather than the coarse one of the paper, so that ghosts
 /// of the coarse inference never become candidates; it costs a second pass only in frames where a
 /// label is added.
@@ -34,6 +36,7 @@
 #include "obscura/core/camera.h"
 #include "obscura/core/volume_spec.h"
 #include "obscura/multiobject/appearance_learning.h"
+#include "obscura/multiobject/block_inference.h"
 #include "obscura/multiobject/coarse_inference.h"
 #include "obscura/multiobject/dominant_voxels.h"
 #include "obscura/multiobject/localization.h"
@@ -55,6 +58,8 @@ struct MultiObjectOptions {
   LocalizationOptions localization;
   DiscoveryOptions discovery;
   AppearanceLearningOptions appearance;
+  /// Coarse-to-fine labels on 2x2x2 blocks (block_inference.h; docs/multiobject.md, step 4).
+  BlockRefinementOptions blocks;
   /// The single-label hull that selects the active voxels (its p_object_prior is set to
   /// prior.p_dynamic at use).
   HullOptions hull;
@@ -124,8 +129,13 @@ struct MultiObjectFrameResult {
   int inference_passes = 0;
   /// Voxel evaluations of the refined inference over all its passes (work counter).
   size_t refined_evaluations = 0;
-  /// Active voxels dropped as decided empty by the coarse inference (decided_empty_p), all passes.
+  /// Active voxels dropped as decided empty by the coarse inference (decided_empty_p), all passes;
+  /// with blocks: the active voxels of settled ∅ blocks (not in `active`).
   size_t decided_empty_voxels = 0;
+  /// With blocks (MultiObjectOptions::blocks): block evaluations of the refined passes (included
+  /// in refined_evaluations) and the voxels re-evaluated at voxel resolution (unsettled blocks).
+  size_t block_evaluations = 0;
+  size_t fine_voxels = 0;
   /// Voxels whose refined argmax was a label found absent, moved to U (absent_labels_to_unknown).
   size_t absent_label_voxels = 0;
   MultiObjectTiming timing;

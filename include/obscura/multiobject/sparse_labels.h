@@ -33,8 +33,12 @@ struct LabelLayout {
 struct ActiveVoxels {
   double voxel_size_m = 0.02;
   std::vector<Eigen::Vector3i> ijk;
+  /// World position of lattice index (0,0,0): zero for the voxel lattice (shared/spec/outputs.md);
+  /// 2x2x2 blocks of it (block_inference.h) are centred half a voxel further. Localization and
+  /// discovery read only voxel lattices (origin zero).
+  Eigen::Vector3d origin_m = Eigen::Vector3d::Zero();
   size_t size() const { return ijk.size(); }
-  Eigen::Vector3d Center(size_t v) const { return ijk[v].cast<double>() * voxel_size_m; }
+  Eigen::Vector3d Center(size_t v) const { return origin_m + ijk[v].cast<double>() * voxel_size_m; }
 };
 
 /// Per-voxel rows of `num_labels` floats (priors or posteriors), row v at p[v * num_labels].
@@ -90,6 +94,13 @@ VoxelProjections ProjectVoxels(const std::vector<Camera>& cameras, const ActiveV
 ActiveVoxels SelectVoxels(const ActiveVoxels& active, const std::vector<uint32_t>& keep);
 VoxelProjections SelectProjections(const VoxelProjections& projections, const std::vector<uint32_t>& keep);
 LabelDistributions SelectRows(const LabelDistributions& distributions, const std::vector<uint32_t>& keep);
+
+/// Lays the projections' per-view buffers out over `roi` instead (roi[i] must contain
+/// projections->roi[i], i.e. every footprint; checked: false, and nothing changed, if not) and
+/// recomputes roi_index. Used so that voxels and their 2x2x2 blocks share one layout of the mixed
+/// pixel terms.
+bool SetRegionsOfInterest(const std::vector<Camera>& cameras, const std::vector<cv::Rect>& roi,
+                          VoxelProjections* projections);
 
 /// Every voxel of the lattice box [index_min, index_max] (tests: a dense active set).
 ActiveVoxels ActiveVoxelsInBox(const Eigen::Vector3i& index_min, const Eigen::Vector3i& index_max,
