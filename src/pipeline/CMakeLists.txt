@@ -10,10 +10,12 @@ obscura_add_library(pipeline
     gt_masks.cc
     multi_object_stage.cc
     occluder_stage.cc
+    occluder_voxel_prior.cc
     reconstruct.cc
     reconstruct_options.cc
     report.cc
     reprojection.cc
+    unoccluded_views.cc
     view_evidence.cc
     ${OBSCURA_PIPELINE_PLOT_SOURCES}
   DEPS

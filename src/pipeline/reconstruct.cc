@@ -29,6 +29,8 @@
 #include "obscura/volume/dynamic_vdb.h"
 #include "obscura/volume/label_grid.h"
 #include "occluder_stage.h"
+#include "occluder_voxel_prior.h"
+#include "unoccluded_views.h"
 #include "view_evidence.h"
 
 namespace obscura {
@@ -245,6 +247,7 @@ ReconstructSummary RunReconstruction(const Scene& scene, const ReconstructOption
       map.emplace(options.occluder.map, static_cast<int>(n_views));
     }
     occluder = std::make_unique<OccluderStage>(scene, options.occluder, std::move(*map), source);
+    if (!occluder->budget_warning().empty()) summary.warnings.push_back(occluder->budget_warning());
     if (run_count > 0) occluder->CheckNoOverlap(run_frames);
   }
   fs::create_directories(options.out_dir);
@@ -385,7 +388,13 @@ ReconstructSummary RunReconstruction(const Scene& scene, const ReconstructOption
                   w->record.occlusion_s = occlusion_s;
                   for (const ViewOcclusion& v : occlusion) w->record.occluded_views += v.Empty() ? 0 : 1;
                   hull_of(*w, occlusion);
-                  w->record.hull_s += w->occlusion_free_hull_s;
+                  // Sect. 3.1.6 beyond the views' terms: X itself may be a reliable occluder voxel
+                  // (p(O) p(G | O)), and a view hidden by the occluder does not see X (min_views).
+                  const auto t_prior = Clock::now();
+                  ApplyOccluderVoxelPrior(occluder->map(), options.occluder.prior, options.hull.p_object_prior,
+                                          options.hull.p_min_stored, w->hull.p_object.get());
+                  RestrictToUnoccludedViews(scene.cameras, occlusion, options.hull.min_views, w->hull.p_object.get());
+                  w->record.hull_s += Since(t_prior) + w->occlusion_free_hull_s;
                 }
                 w->grids.frame = w->frame;
                 w->grids.time_s = w->time_s;

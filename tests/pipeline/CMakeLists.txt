@@ -3,6 +3,8 @@ obscura_add_test(pipeline/reprojection_test SOURCES reprojection_test.cc DEPS ob
 obscura_add_test(pipeline/real_data_test SOURCES real_data_test.cc DEPS obscura_pipeline)
 obscura_add_test(pipeline/cli_reconstruct_test SOURCES cli_reconstruct_test.cc DEPS obscura_pipeline)
 obscura_add_test(pipeline/reconstruct_occluder_test SOURCES reconstruct_occluder_test.cc DEPS obscura_pipeline obscura_synth)
+obscura_add_test(pipeline/occluder_voxel_prior_test SOURCES occluder_voxel_prior_test.cc DEPS obscura_pipeline)
+obscura_add_test(pipeline/unoccluded_views_test SOURCES unoccluded_views_test.cc DEPS obscura_pipeline)
 obscura_add_test(pipeline/multi_object_stage_test SOURCES multi_object_stage_test.cc DEPS obscura_pipeline)
 # Report tests (report_*_test.cc, one per plot kind) are globbed.
 file(GLOB OBSCURA_REPORT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/report_*_test.cc)
