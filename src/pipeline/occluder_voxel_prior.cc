@@ -50,6 +50,11 @@ OccluderVoxelPriorSummary ApplyOccluderVoxelPrior(const OccluderMap& map, const 
   map.ForEachVoxel([&](const Eigen::Vector3i& m, const OccluderVoxelState& s) {
     if (!(s.reliability > options.reliability_min) || s.p_occluder < options.p_occluder_min) return;
     ++summary.map_voxels;
+    // The p(O) that BuildViewOcclusion splats: with soft_reliability weighted by how far R is past the cut.
+    const double w = options.soft_reliability && options.reliability_min < 1
+                         ? std::min(1.0, (s.reliability - options.reliability_min) / (1.0 - options.reliability_min))
+                         : 1.0;
+    const double p_occluder = s.p_occluder * w;
     int lo[3], hi[3];
     for (int a = 0; a < 3; ++a) CentresIn((m[a] - 0.5) * h_m, (m[a] + 0.5) * h_m, h_d, &lo[a], &hi[a]);
     for (int i = lo[0]; i <= hi[0]; ++i)
@@ -60,7 +65,7 @@ OccluderVoxelPriorSummary ApplyOccluderVoxelPrior(const OccluderMap& map, const 
           if (!acc.probeValue(ijk, p)) continue;  // background: below p_min_stored already
           const double p_c = std::clamp(static_cast<double>(p), 1e-7, 1 - 1e-7);
           const double logit =
-              OccluderVoxelPosteriorLogit(LogitOf(p_c), s.p_occluder, p_object_prior, options.p_dynamic_given_occluder);
+              OccluderVoxelPosteriorLogit(LogitOf(p_c), p_occluder, p_object_prior, options.p_dynamic_given_occluder);
           const double p_new = 1 / (1 + std::exp(-logit));
           if (!(p_new < p)) continue;
           ++summary.voxels_changed;

@@ -38,7 +38,8 @@ struct OccluderVoxelPriorSummary {
 
 /// Applies the factor to every stored voxel of `p_object` (the hull's posterior, lattice convention:
 /// voxel ijk centred at ijk * voxel size) whose centre lies in a reliable occluder voxel of `map`
-/// (the same voxels FrontOccluderBuffer uses). Tiles touched are split. Voxels whose posterior
+/// (the same voxels, with the same p(O), that BuildViewOcclusion splats; soft_reliability weights
+/// it alike). Tiles touched are split. Voxels whose posterior
 /// drops below p_min_stored become background (0, inactive), as the hull stores them.
 OccluderVoxelPriorSummary ApplyOccluderVoxelPrior(const OccluderMap& map, const OcclusionPriorOptions& options,
                                                   double p_object_prior, double p_min_stored,
