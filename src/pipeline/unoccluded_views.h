@@ -10,9 +10,9 @@
 /// keeps that one view's verdict, and space behind an occluder that a single unoccluded view sees
 /// through a person's silhouette becomes a ghost cone. A single view cannot triangulate anything
 /// (that is why the hull leaves voxels seen by fewer than min_views views empty); hidden views
-/// count as not seeing. On plaza with the true occluder as a perfect map and the true visible
-/// silhouettes as masks this rule lowers the ghost volume from 0.149 to 0.046 m^3 per frame
-/// (docs/occluder.md, "Occluder-aware hull").
+/// count as not seeing. With the voxel's own occluder factor (occluder_voxel_prior.h) it takes
+/// plaza, with the true occluder as a perfect map and the true visible silhouettes as masks, from
+/// 0.084 to 0.811 foreground IoU (docs/occluder.md, "What the pipeline adds after the hull").
 #pragma once
 
 #include <openvdb/openvdb.h>
