@@ -171,6 +171,7 @@ nlohmann::json ToJson(const ReconstructOptions& o) {
                    {"continue_from", occ.continue_from.string()},
                    {"map",
                     {{"resolution_m", occ.map.resolution_m},
+                     {"max_map_mb", occ.map.max_map_mb},
                      {"model",
                       {{"p_occluder_prior", model.p_occluder_prior},
                        {"p_detect", model.p_detect},
@@ -183,6 +184,7 @@ nlohmann::json ToJson(const ReconstructOptions& o) {
                      {"corroborate", occ.integrator.corroborate},
                      {"p_view_miss", occ.integrator.p_view_miss},
                      {"chunk_voxels", occ.integrator.chunk_voxels},
+                     {"batched_tree_insert", occ.integrator.batched_tree_insert},
                      {"threaded", occ.integrator.threaded}}},
                    {"prior",
                     {{"reliability_min", occ.prior.reliability_min},
@@ -199,7 +201,11 @@ nlohmann::json ToJson(const ReconstructOptions& o) {
                        {"p_min_stored", mo.p_min_stored},
                        {"decided_empty_p", mo.decided_empty_p},
                        {"localization_column_sum", mo.localization.column_sum},
-                       {"discover", mo.discover}};
+                       {"discover", mo.discover},
+                       {"blocks",
+                        {{"enabled", mo.blocks.enabled},
+                         {"settled_p", mo.blocks.settled_p},
+                         {"fine_passes", mo.blocks.fine_passes}}}};
   j["checkpoint_every"] = o.checkpoint_every;
   j["resume"] = o.resume;
   return j;
