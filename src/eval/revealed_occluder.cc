@@ -8,6 +8,7 @@
 
 #include <cmath>
 #include <limits>
+#include <string>
 
 #include "obscura/eval/lattice.h"
 
@@ -94,33 +95,41 @@ bool RaySeesObjectThroughPoint(const Eigen::Vector3d& camera_center_in_world, co
                              true) < kInf;
 }
 
-openvdb::BoolGrid::Ptr ComputeRevealedOccluder(const openvdb::BoolGrid& true_occluder_voxels,
-                                               double occluder_voxel_size_m,
-                                               const openvdb::BoolGrid& objects_union,
-                                               const std::vector<Camera>& cameras, bool threaded) {
-  auto revealed = openvdb::BoolGrid::create(false);
-  revealed->setTransform(openvdb::math::Transform::createLinearTransform(occluder_voxel_size_m));
-  revealed->setName("revealed_occluder");
-  std::vector<openvdb::Coord> voxels;
-  ForEachActiveVoxel(true_occluder_voxels, true_occluder_voxels.evalActiveVoxelBoundingBox(),
-                     [&](const openvdb::Coord& ijk, bool) { voxels.push_back(ijk); });
-  if (voxels.empty() || objects_union.empty()) return revealed;
+namespace {
 
-  const double objects_voxel_size_m = LatticeVoxelSize(objects_union, "objects union");
-  const openvdb::CoordBBox objects_bbox = objects_union.evalActiveVoxelBoundingBox();
+openvdb::BoolGrid::Ptr EmptyMask(double voxel_size_m, const std::string& name) {
+  auto mask = openvdb::BoolGrid::create(false);
+  mask->setTransform(openvdb::math::Transform::createLinearTransform(voxel_size_m));
+  mask->setName(name);
+  return mask;
+}
+
+/// The voxels of `voxels` (lattice `voxel_size_m`) whose centre projects into some camera's image
+/// and passes `ray_test(camera_center, point)` for that camera. Parallel over voxels unless
+/// `threaded` is false; the result does not depend on it. `make_test` builds one test per task
+/// (it owns the task's grid accessors).
+template <typename MakeTest>
+openvdb::BoolGrid::Ptr RevealedByAnyCamera(const openvdb::BoolGrid& voxels_grid, double voxel_size_m,
+                                           const std::string& name, const std::vector<Camera>& cameras,
+                                           bool threaded, const MakeTest& make_test) {
+  openvdb::BoolGrid::Ptr revealed = EmptyMask(voxel_size_m, name);
+  std::vector<openvdb::Coord> voxels;
+  ForEachActiveVoxel(voxels_grid, voxels_grid.evalActiveVoxelBoundingBox(),
+                     [&](const openvdb::Coord& ijk, bool) { voxels.push_back(ijk); });
+  if (voxels.empty()) return revealed;
   std::vector<Eigen::Vector3d> centers;
   for (const Camera& camera : cameras) centers.push_back(camera.CenterInWorld());
   std::vector<char> is_revealed(voxels.size(), 0);
 
   auto body = [&](const tbb::blocked_range<size_t>& range) {
-    openvdb::BoolGrid::ConstAccessor objects = objects_union.getConstAccessor();
+    auto ray_test = make_test();
     for (size_t v = range.begin(); v != range.end(); ++v) {
-      const Eigen::Vector3d x(voxels[v].x() * occluder_voxel_size_m, voxels[v].y() * occluder_voxel_size_m,
-                              voxels[v].z() * occluder_voxel_size_m);
+      const Eigen::Vector3d x(voxels[v].x() * voxel_size_m, voxels[v].y() * voxel_size_m,
+                              voxels[v].z() * voxel_size_m);
       for (size_t c = 0; c < cameras.size(); ++c) {
         Eigen::Vector2d pixel;
         if (!cameras[c].Project(x, &pixel) || !cameras[c].InImage(pixel)) continue;
-        if (RayHitsObjectBehind(centers[c], x, objects, objects_bbox, objects_voxel_size_m)) {
+        if (ray_test(centers[c], x)) {
           is_revealed[v] = 1;
           break;
         }
@@ -137,53 +146,42 @@ openvdb::BoolGrid::Ptr ComputeRevealedOccluder(const openvdb::BoolGrid& true_occ
   return revealed;
 }
 
+}  // namespace
+
+openvdb::BoolGrid::Ptr ComputeRevealedOccluder(const openvdb::BoolGrid& true_occluder_voxels,
+                                               double occluder_voxel_size_m,
+                                               const openvdb::BoolGrid& objects_union,
+                                               const std::vector<Camera>& cameras, bool threaded) {
+  if (objects_union.empty()) return EmptyMask(occluder_voxel_size_m, "revealed_occluder");
+  const double objects_voxel_size_m = LatticeVoxelSize(objects_union, "objects union");
+  const openvdb::CoordBBox objects_bbox = objects_union.evalActiveVoxelBoundingBox();
+  return RevealedByAnyCamera(true_occluder_voxels, occluder_voxel_size_m, "revealed_occluder", cameras, threaded, [&] {
+    return [objects = objects_union.getConstAccessor(), &objects_bbox, objects_voxel_size_m](
+               const Eigen::Vector3d& center, const Eigen::Vector3d& x) {
+      return RayHitsObjectBehind(center, x, objects, objects_bbox, objects_voxel_size_m);
+    };
+  });
+}
+
 openvdb::BoolGrid::Ptr ComputeRevealedFree(const openvdb::BoolGrid& free_voxels, double voxel_size_m,
                                            const openvdb::BoolGrid& objects_union,
                                            const openvdb::BoolGrid& true_occluder_voxels,
                                            const std::vector<Camera>& cameras, bool threaded) {
-  auto revealed = openvdb::BoolGrid::create(false);
-  revealed->setTransform(openvdb::math::Transform::createLinearTransform(voxel_size_m));
-  revealed->setName("revealed_free");
-  std::vector<openvdb::Coord> voxels;
-  ForEachActiveVoxel(free_voxels, free_voxels.evalActiveVoxelBoundingBox(),
-                     [&](const openvdb::Coord& ijk, bool) { voxels.push_back(ijk); });
-  if (voxels.empty() || objects_union.empty()) return revealed;
-
+  if (objects_union.empty()) return EmptyMask(voxel_size_m, "revealed_free");
   const double objects_voxel_size_m = LatticeVoxelSize(objects_union, "objects union");
   const openvdb::CoordBBox objects_bbox = objects_union.evalActiveVoxelBoundingBox();
   const double occluder_voxel_size_m = true_occluder_voxels.empty()
                                            ? voxel_size_m
                                            : LatticeVoxelSize(true_occluder_voxels, "true occluder");
   const openvdb::CoordBBox occluder_bbox = true_occluder_voxels.evalActiveVoxelBoundingBox();
-  std::vector<Eigen::Vector3d> centers;
-  for (const Camera& camera : cameras) centers.push_back(camera.CenterInWorld());
-  std::vector<char> is_revealed(voxels.size(), 0);
-
-  auto body = [&](const tbb::blocked_range<size_t>& range) {
-    openvdb::BoolGrid::ConstAccessor objects = objects_union.getConstAccessor();
-    openvdb::BoolGrid::ConstAccessor occluder = true_occluder_voxels.getConstAccessor();
-    for (size_t v = range.begin(); v != range.end(); ++v) {
-      const Eigen::Vector3d x(voxels[v].x() * voxel_size_m, voxels[v].y() * voxel_size_m,
-                              voxels[v].z() * voxel_size_m);
-      for (size_t c = 0; c < cameras.size(); ++c) {
-        Eigen::Vector2d pixel;
-        if (!cameras[c].Project(x, &pixel) || !cameras[c].InImage(pixel)) continue;
-        if (RaySeesObjectThroughPoint(centers[c], x, objects, objects_bbox, objects_voxel_size_m, occluder,
-                                      occluder_bbox, occluder_voxel_size_m)) {
-          is_revealed[v] = 1;
-          break;
-        }
-      }
-    }
-  };
-  const tbb::blocked_range<size_t> all(0, voxels.size(), 256);
-  if (threaded) tbb::parallel_for(all, body);
-  else body(all);
-
-  auto acc = revealed->getAccessor();
-  for (size_t v = 0; v < voxels.size(); ++v)
-    if (is_revealed[v]) acc.setValueOn(voxels[v], true);
-  return revealed;
+  return RevealedByAnyCamera(free_voxels, voxel_size_m, "revealed_free", cameras, threaded, [&] {
+    return [objects = objects_union.getConstAccessor(), occluder = true_occluder_voxels.getConstAccessor(),
+            &objects_bbox, &occluder_bbox, objects_voxel_size_m, occluder_voxel_size_m](
+               const Eigen::Vector3d& center, const Eigen::Vector3d& x) {
+      return RaySeesObjectThroughPoint(center, x, objects, objects_bbox, objects_voxel_size_m, occluder,
+                                       occluder_bbox, occluder_voxel_size_m);
+    };
+  });
 }
 
 }  // namespace obscura::eval
