@@ -61,6 +61,10 @@ ConcavityScore Score(const Map& map, const openvdb::BoolGrid& objects, const std
                                   OccluderThresholds{}, /*threaded=*/false);
 }
 
+/// A camera in front of the arch (y < 0) looking through the passage, and a person behind it (y 15..19).
+Camera FrontCamera() { return testing::LookAtCamera("front", {0.48, -3.0, 0.5}, {0.48, 0.7, 0.4}, 160, 120, 120); }
+openvdb::BoolGrid::Ptr PersonBehindTheArch() { return Mask({Box(10, 15, 0, 14, 19, 19)}, kH); }
+
 TEST(OccluderConcavity, ArchComponentAndItsPassageAreFound) {
   const auto truth = Mask(ArchBoxes(), kH);
   const auto components = ConnectedComponents(*truth);
@@ -113,9 +117,8 @@ TEST(OccluderConcavity, OneVoxelDilationOfTheArchIsWithinTolerance) {
 
 TEST(OccluderConcavity, PersonSeenThroughThePassageRevealsIt) {
   // Camera in front of the arch (y < 0) looking through the passage at a person behind it (y 15..19).
-  const std::vector<Camera> cameras = {
-      testing::LookAtCamera("front", {0.48, -3.0, 0.5}, {0.48, 0.7, 0.4}, 160, 120, 120)};
-  const auto behind = Mask({Box(10, 15, 0, 14, 19, 19)}, kH);
+  const std::vector<Camera> cameras = {FrontCamera()};
+  const auto behind = PersonBehindTheArch();
   Map filled;
   filled.Occluder(Box(0, 0, 0, 24, 4, 29));
   const ConcavityScore seen = Score(filled, *behind, cameras);
@@ -129,9 +132,8 @@ TEST(OccluderConcavity, PersonSeenThroughThePassageRevealsIt) {
 TEST(OccluderConcavity, PassageHiddenByAWallIsNotRevealed) {
   // As above, but a wall stands between the camera and the arch, or between the arch and the
   // person: the camera never sees the person through the passage, so no free-space evidence.
-  const std::vector<Camera> cameras = {
-      testing::LookAtCamera("front", {0.48, -3.0, 0.5}, {0.48, 0.7, 0.4}, 160, 120, 120)};
-  const auto behind = Mask({Box(10, 15, 0, 14, 19, 19)}, kH);
+  const std::vector<Camera> cameras = {FrontCamera()};
+  const auto behind = PersonBehindTheArch();
   Map filled;
   filled.Occluder(Box(0, 0, 0, 24, 4, 29));
   const std::int64_t open = Score(filled, *behind, cameras).total.revealed_voxels;

@@ -17,22 +17,30 @@ namespace {
 
 using testing::Box;
 
-/// True if the half-line C + s (X - C), s > 1, passes through the open cube of voxel `cell`
-/// (lattice h): the slab test with a positive-length overlap.
-bool SegmentBehindHitsCell(const Eigen::Vector3d& c, const Eigen::Vector3d& x, const openvdb::Coord& cell, double h) {
-  double s_in = 1.0, s_out = std::numeric_limits<double>::infinity();
+/// The open interval (s_in, s_out) of C + s (X - C) inside the cube of `cell`, clipped to (lo, hi).
+bool RayInterval(const Eigen::Vector3d& c, const Eigen::Vector3d& x, const openvdb::Coord& cell, double h, double lo,
+                 double hi, double* s_in_out) {
+  double s_in = lo, s_out = hi;
   for (int a = 0; a < 3; ++a) {
-    const double lo = (cell[a] - 0.5) * h, hi = (cell[a] + 0.5) * h, d = x[a] - c[a];
+    const double b0 = (cell[a] - 0.5) * h, b1 = (cell[a] + 0.5) * h, d = x[a] - c[a];
     if (d == 0) {
-      if (c[a] <= lo || c[a] >= hi) return false;
+      if (c[a] <= b0 || c[a] >= b1) return false;
       continue;
     }
-    double s0 = (lo - c[a]) / d, s1 = (hi - c[a]) / d;
+    double s0 = (b0 - c[a]) / d, s1 = (b1 - c[a]) / d;
     if (s0 > s1) std::swap(s0, s1);
     s_in = std::max(s_in, s0);
     s_out = std::min(s_out, s1);
   }
+  *s_in_out = s_in;
   return s_in < s_out;
+}
+
+/// True if the half-line C + s (X - C), s > 1, passes through the open cube of voxel `cell`
+/// (lattice h): the slab test with a positive-length overlap.
+bool SegmentBehindHitsCell(const Eigen::Vector3d& c, const Eigen::Vector3d& x, const openvdb::Coord& cell, double h) {
+  double s_in;
+  return RayInterval(c, x, cell, h, 1.0, std::numeric_limits<double>::infinity(), &s_in);
 }
 
 std::set<openvdb::Coord> BruteForceRevealed(const std::vector<openvdb::Coord>& occluder,
@@ -117,25 +125,6 @@ TEST(ComputeRevealedOccluder, RandomScenesMatchBruteForceInEveryDirection) {
     EXPECT_EQ(got_parallel, got) << "trial " << trial;
     EXPECT_GT(expected.size(), 0u) << "trial " << trial;
   }
-}
-
-/// The open interval (s_in, s_out) of C + s (X - C) inside the cube of `cell`, clipped to (lo, hi).
-bool RayInterval(const Eigen::Vector3d& c, const Eigen::Vector3d& x, const openvdb::Coord& cell, double h, double lo,
-                 double hi, double* s_in_out) {
-  double s_in = lo, s_out = hi;
-  for (int a = 0; a < 3; ++a) {
-    const double b0 = (cell[a] - 0.5) * h, b1 = (cell[a] + 0.5) * h, d = x[a] - c[a];
-    if (d == 0) {
-      if (c[a] <= b0 || c[a] >= b1) return false;
-      continue;
-    }
-    double s0 = (b0 - c[a]) / d, s1 = (b1 - c[a]) / d;
-    if (s0 > s1) std::swap(s0, s1);
-    s_in = std::max(s_in, s0);
-    s_out = std::min(s_out, s1);
-  }
-  *s_in_out = s_in;
-  return s_in < s_out;
 }
 
 /// Brute force of ComputeRevealedFree: every blocker and object cube against every ray.

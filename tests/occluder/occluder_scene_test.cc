@@ -223,6 +223,33 @@ double PersonVolume(const openvdb::FloatGrid& p, const Eigen::Vector3d& person) 
   return sum * res * res * res;
 }
 
+/// The person on the orbit `offset` camera steps past the point behind the pillar from camera 0,
+/// its silhouettes with and without the pillar as consistent-fusion evidence, the hull options of
+/// the occlusion-aware hull tests, and its volume in the unoccluded hull.
+struct PersonOnTheOrbit {
+  Eigen::Vector3d person;
+  std::vector<cv::Mat> occluded, unoccluded;
+  HullOptions hull;
+  double v_clear = 0;
+};
+
+PersonOnTheOrbit PersonAt(const testing::PillarScene& scene, double offset) {
+  PersonOnTheOrbit p;
+  SilhouetteSensorOptions sensor;
+  sensor.fusion = ViewFusion::kConsistent;
+  p.hull.coarsest_voxel_size_m = 0.32;
+  p.hull.logit_offset = sensor.PriorLogitOffset();
+  const double a = 2 * M_PI * (offset + 0.5) / scene.num_cameras + M_PI;
+  p.person = Eigen::Vector3d(scene.orbit_radius_m * std::cos(a), scene.orbit_radius_m * std::sin(a), 0);
+  for (int i = 0; i < scene.num_cameras; ++i) {
+    p.occluded.push_back(EvidenceFromMask(scene.RenderMask(i, p.person, true), sensor));
+    p.unoccluded.push_back(EvidenceFromMask(scene.RenderMask(i, p.person, false), sensor));
+  }
+  p.v_clear = PersonVolume(*ComputeProbabilisticHull(scene.cameras, p.unoccluded, scene.volume, p.hull).p_object,
+                           p.person);
+  return p;
+}
+
 TEST(OcclusionAwareHull, PersonBehindThePillarKeepsItsVolumeWithTheLearnedMap) {
   // The map accumulated over the walk (probabilistic hull input, 24 frames) feeds the hull's Sect. 3.1.6
   // view terms through BuildViewOcclusion; the person stands directly behind the pillar as seen
@@ -237,24 +264,12 @@ TEST(OcclusionAwareHull, PersonBehindThePillarKeepsItsVolumeWithTheLearnedMap) {
   // contradicting view, so with one silenced view it tolerates one of the remaining seven:
   // 137-138 %. docs/occluder.md, "Known limits".)
   for (double offset : {0.0, 0.25}) {
-    SilhouetteSensorOptions sensor;
-    sensor.fusion = ViewFusion::kConsistent;
-    HullOptions hull;
-    hull.coarsest_voxel_size_m = 0.32;
-    hull.logit_offset = sensor.PriorLogitOffset();
-    const double a = 2 * M_PI * (offset + 0.5) / scene.num_cameras + M_PI;
-    const Eigen::Vector3d person(scene.orbit_radius_m * std::cos(a), scene.orbit_radius_m * std::sin(a), 0);
-    std::vector<cv::Mat> occluded, unoccluded;
-    for (int i = 0; i < scene.num_cameras; ++i) {
-      occluded.push_back(EvidenceFromMask(scene.RenderMask(i, person, true), sensor));
-      unoccluded.push_back(EvidenceFromMask(scene.RenderMask(i, person, false), sensor));
-    }
-    const double v_clear =
-        PersonVolume(*ComputeProbabilisticHull(scene.cameras, unoccluded, scene.volume, hull).p_object, person);
+    const PersonOnTheOrbit p = PersonAt(scene, offset);
+    const double v_clear = p.v_clear;
     const double v_without =
-        PersonVolume(*ComputeProbabilisticHull(scene.cameras, occluded, scene.volume, hull).p_object, person);
+        PersonVolume(*ComputeProbabilisticHull(scene.cameras, p.occluded, scene.volume, p.hull).p_object, p.person);
     const double v_with = PersonVolume(
-        *ComputeProbabilisticHull(scene.cameras, occluded, scene.volume, hull, occlusion).p_object, person);
+        *ComputeProbabilisticHull(scene.cameras, p.occluded, scene.volume, p.hull, occlusion).p_object, p.person);
     std::printf("[occlusion-aware hull, offset %.2f] expected person volume: unoccluded %.4f m^3, "
                 "without reasoning %.4f (%.1f%%), with the learned map %.4f (%.1f%%)\n", offset,
                 v_clear, v_without, 100 * v_without / v_clear, v_with, 100 * v_with / v_clear);
@@ -290,22 +305,10 @@ TEST(OcclusionAwareHull, SoftReliabilityWeightsTheFrontOccluderAndKeepsThePerson
   }
   EXPECT_GT(smaller, 0);
   EXPECT_LT(smaller, covered);
-  SilhouetteSensorOptions sensor;
-  sensor.fusion = ViewFusion::kConsistent;
-  HullOptions hull;
-  hull.coarsest_voxel_size_m = 0.32;
-  hull.logit_offset = sensor.PriorLogitOffset();
-  const double a = 2 * M_PI * 0.5 / scene.num_cameras + M_PI;  // behind the pillar from camera 0
-  const Eigen::Vector3d person(scene.orbit_radius_m * std::cos(a), scene.orbit_radius_m * std::sin(a), 0);
-  std::vector<cv::Mat> occluded, unoccluded;
-  for (int i = 0; i < scene.num_cameras; ++i) {
-    occluded.push_back(EvidenceFromMask(scene.RenderMask(i, person, true), sensor));
-    unoccluded.push_back(EvidenceFromMask(scene.RenderMask(i, person, false), sensor));
-  }
-  const double v_clear =
-      PersonVolume(*ComputeProbabilisticHull(scene.cameras, unoccluded, scene.volume, hull).p_object, person);
-  const double v_soft =
-      PersonVolume(*ComputeProbabilisticHull(scene.cameras, occluded, scene.volume, hull, soft_occ).p_object, person);
+  const PersonOnTheOrbit p = PersonAt(scene, 0.0);  // behind the pillar from camera 0
+  const double v_clear = p.v_clear;
+  const double v_soft = PersonVolume(
+      *ComputeProbabilisticHull(scene.cameras, p.occluded, scene.volume, p.hull, soft_occ).p_object, p.person);
   std::printf("[occlusion-aware hull, soft reliability] person volume %.1f%% of unoccluded; p_front < 0.9 hard on "
               "%ld of %ld covered pixels\n", 100 * v_soft / v_clear, smaller, covered);
   EXPECT_NEAR(v_soft, v_clear, 0.15 * v_clear);
