@@ -11,6 +11,7 @@
 #include <string>
 
 #include "obscura/eval/lattice.h"
+#include "obscura/eval/object_depth_raster.h"
 
 namespace obscura::eval {
 
@@ -71,18 +72,20 @@ double FirstActiveAlongRay(const Eigen::Vector3d& origin_in_world, const Eigen::
 
 bool RayHitsObjectBehind(const Eigen::Vector3d& camera_center_in_world, const Eigen::Vector3d& point_in_world,
                          const openvdb::BoolGrid::ConstAccessor& objects, const openvdb::CoordBBox& objects_bbox,
-                         double voxel_size_m) {
+                         double voxel_size_m, double s_bound) {
   // s = 1 at the point, s > 1 behind it; the point's own voxel is not "behind" it.
+  if (!(s_bound > 1.0)) return false;
   return FirstActiveAlongRay(camera_center_in_world, point_in_world - camera_center_in_world, objects, objects_bbox,
-                             voxel_size_m, 1.0, std::numeric_limits<double>::infinity(), true) <
-         std::numeric_limits<double>::infinity();
+                             voxel_size_m, 1.0, s_bound, true) < std::numeric_limits<double>::infinity();
 }
 
 bool RaySeesObjectThroughPoint(const Eigen::Vector3d& camera_center_in_world, const Eigen::Vector3d& point_in_world,
                                const openvdb::BoolGrid::ConstAccessor& objects, const openvdb::CoordBBox& objects_bbox,
                                double objects_voxel_size_m, const openvdb::BoolGrid::ConstAccessor& blockers,
-                               const openvdb::CoordBBox& blockers_bbox, double blockers_voxel_size_m) {
+                               const openvdb::CoordBBox& blockers_bbox, double blockers_voxel_size_m,
+                               double s_bound) {
   constexpr double kInf = std::numeric_limits<double>::infinity();
+  if (!(s_bound > 1.0)) return false;
   const Eigen::Vector3d d = point_in_world - camera_center_in_world;
   // Nothing static between the camera and the point (s in [0, 1))...
   if (FirstActiveAlongRay(camera_center_in_world, d, blockers, blockers_bbox, blockers_voxel_size_m, 0.0, 1.0,
@@ -91,8 +94,8 @@ bool RaySeesObjectThroughPoint(const Eigen::Vector3d& camera_center_in_world, co
   // ...and an object behind the point before the first static voxel behind it.
   const double s_blocked =
       FirstActiveAlongRay(camera_center_in_world, d, blockers, blockers_bbox, blockers_voxel_size_m, 1.0, kInf, true);
-  return FirstActiveAlongRay(camera_center_in_world, d, objects, objects_bbox, objects_voxel_size_m, 1.0, s_blocked,
-                             true) < kInf;
+  return FirstActiveAlongRay(camera_center_in_world, d, objects, objects_bbox, objects_voxel_size_m, 1.0,
+                             std::min(s_blocked, s_bound), true) < kInf;
 }
 
 namespace {
@@ -105,12 +108,14 @@ openvdb::BoolGrid::Ptr EmptyMask(double voxel_size_m, const std::string& name) {
 }
 
 /// The voxels of `voxels` (lattice `voxel_size_m`) whose centre projects into some camera's image
-/// and passes `ray_test(camera_center, point)` for that camera. Parallel over voxels unless
-/// `threaded` is false; the result does not depend on it. `make_test` builds one test per task
-/// (it owns the task's grid accessors).
+/// and passes `ray_test(camera_center, point, s_bound)` for that camera, where s_bound is the
+/// camera's ObjectDepthRaster bound for `objects` (no object behind the point beyond it). Parallel
+/// over voxels unless `threaded` is false; the result does not depend on it. `make_test` builds one
+/// test per task (it owns the task's grid accessors).
 template <typename MakeTest>
 openvdb::BoolGrid::Ptr RevealedByAnyCamera(const openvdb::BoolGrid& voxels_grid, double voxel_size_m,
                                            const std::string& name, const std::vector<Camera>& cameras,
+                                           const openvdb::BoolGrid& objects, double objects_voxel_size_m,
                                            bool threaded, const MakeTest& make_test) {
   openvdb::BoolGrid::Ptr revealed = EmptyMask(voxel_size_m, name);
   std::vector<openvdb::Coord> voxels;
@@ -119,6 +124,7 @@ openvdb::BoolGrid::Ptr RevealedByAnyCamera(const openvdb::BoolGrid& voxels_grid,
   if (voxels.empty()) return revealed;
   std::vector<Eigen::Vector3d> centers;
   for (const Camera& camera : cameras) centers.push_back(camera.CenterInWorld());
+  const std::vector<ObjectDepthRaster> rasters = BuildObjectDepthRasters(cameras, objects, objects_voxel_size_m);
   std::vector<char> is_revealed(voxels.size(), 0);
 
   auto body = [&](const tbb::blocked_range<size_t>& range) {
@@ -128,8 +134,10 @@ openvdb::BoolGrid::Ptr RevealedByAnyCamera(const openvdb::BoolGrid& voxels_grid,
                               voxels[v].z() * voxel_size_m);
       for (size_t c = 0; c < cameras.size(); ++c) {
         Eigen::Vector2d pixel;
+        const double s_bound = rasters[c].MaxRayParameter(x);
+        if (!(s_bound > 1.0)) continue;  // no object behind x on this camera's ray
         if (!cameras[c].Project(x, &pixel) || !cameras[c].InImage(pixel)) continue;
-        if (ray_test(centers[c], x)) {
+        if (ray_test(centers[c], x, s_bound)) {
           is_revealed[v] = 1;
           break;
         }
@@ -155,10 +163,11 @@ openvdb::BoolGrid::Ptr ComputeRevealedOccluder(const openvdb::BoolGrid& true_occ
   if (objects_union.empty()) return EmptyMask(occluder_voxel_size_m, "revealed_occluder");
   const double objects_voxel_size_m = LatticeVoxelSize(objects_union, "objects union");
   const openvdb::CoordBBox objects_bbox = objects_union.evalActiveVoxelBoundingBox();
-  return RevealedByAnyCamera(true_occluder_voxels, occluder_voxel_size_m, "revealed_occluder", cameras, threaded, [&] {
+  return RevealedByAnyCamera(true_occluder_voxels, occluder_voxel_size_m, "revealed_occluder", cameras, objects_union,
+                             objects_voxel_size_m, threaded, [&] {
     return [objects = objects_union.getConstAccessor(), &objects_bbox, objects_voxel_size_m](
-               const Eigen::Vector3d& center, const Eigen::Vector3d& x) {
-      return RayHitsObjectBehind(center, x, objects, objects_bbox, objects_voxel_size_m);
+               const Eigen::Vector3d& center, const Eigen::Vector3d& x, double s_bound) {
+      return RayHitsObjectBehind(center, x, objects, objects_bbox, objects_voxel_size_m, s_bound);
     };
   });
 }
@@ -174,12 +183,13 @@ openvdb::BoolGrid::Ptr ComputeRevealedFree(const openvdb::BoolGrid& free_voxels,
                                            ? voxel_size_m
                                            : LatticeVoxelSize(true_occluder_voxels, "true occluder");
   const openvdb::CoordBBox occluder_bbox = true_occluder_voxels.evalActiveVoxelBoundingBox();
-  return RevealedByAnyCamera(free_voxels, voxel_size_m, "revealed_free", cameras, threaded, [&] {
+  return RevealedByAnyCamera(free_voxels, voxel_size_m, "revealed_free", cameras, objects_union, objects_voxel_size_m,
+                             threaded, [&] {
     return [objects = objects_union.getConstAccessor(), occluder = true_occluder_voxels.getConstAccessor(),
             &objects_bbox, &occluder_bbox, objects_voxel_size_m, occluder_voxel_size_m](
-               const Eigen::Vector3d& center, const Eigen::Vector3d& x) {
+               const Eigen::Vector3d& center, const Eigen::Vector3d& x, double s_bound) {
       return RaySeesObjectThroughPoint(center, x, objects, objects_bbox, objects_voxel_size_m, occluder,
-                                       occluder_bbox, occluder_voxel_size_m);
+                                       occluder_bbox, occluder_voxel_size_m, s_bound);
     };
   });
 }

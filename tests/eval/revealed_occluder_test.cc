@@ -4,6 +4,8 @@
 ///        the half-line behind every occluder voxel against every object voxel's cube (slab test).
 #include "obscura/eval/revealed_occluder.h"
 
+#include "obscura/eval/object_depth_raster.h"
+
 #include <gtest/gtest.h>
 
 #include <limits>
@@ -243,6 +245,68 @@ TEST(ComputeRevealedOccluder, ObjectInFrontOfTheOccluderRevealsNothing) {
   for (auto it = Box(5, -10, 15, 6, 10, 35).begin(); it; ++it) occluder->tree().setValueOn(*it, true);
   for (auto it = Box(-8, -2, 22, -5, 2, 28).begin(); it; ++it) objects->tree().setValueOn(*it, true);
   EXPECT_EQ(ComputeRevealedOccluder(*occluder, h, *objects, cameras)->activeVoxelCount(), 0u);
+}
+
+}  // namespace
+}  // namespace obscura::eval
+
+namespace obscura::eval {
+namespace {
+
+TEST(ObjectDepthRaster, BoundsEveryObjectCubeTheRayMeetsAndPrunesRaysWithNothingBehind) {
+  // Random object cubes in front of four cameras; for random points, the raster's bound must exceed
+  // the entry parameter of every cube the ray meets (the brute-force slab test), and say "nothing
+  // behind" (<= 1) for most points behind every object.
+  const double h = 0.05;
+  std::mt19937 rng(23);
+  std::uniform_real_distribution<double> u(-1, 1);
+  size_t met = 0, pruned_far = 0, far_points = 0;
+  for (int trial = 0; trial < 4; ++trial) {
+    auto objects = openvdb::BoolGrid::create(false);
+    std::vector<openvdb::Coord> object_voxels;
+    for (int n = 0; n < 80; ++n) {
+      const openvdb::Coord p(int(rng() % 20) - 10, int(rng() % 20) - 10, int(rng() % 10) - 3);
+      if (!objects->tree().isValueOn(p)) object_voxels.push_back(p);
+      objects->tree().setValueOn(p, true);
+    }
+    for (int c = 0; c < 4; ++c) {
+      const double angle = 1.5708 * c + 0.3 * u(rng);
+      const Eigen::Vector3d center(4 * std::cos(angle), 4 * std::sin(angle), 0.5 + 0.5 * u(rng));
+      const Camera cam = testing::LookAtCamera("c", center, {0.05 * u(rng), 0.05 * u(rng), 0.1}, 80, 60, 30);
+      const ObjectDepthRaster raster(cam, *objects, h, /*max_cells_per_axis=*/64);
+      const Eigen::Vector3d cc = cam.CenterInWorld();
+      for (int n = 0; n < 400; ++n) {
+        // Points between the camera and 1.6x beyond the scene's centre.
+        const Eigen::Vector3d target(0.6 * u(rng), 0.6 * u(rng), 0.1 + 0.3 * u(rng));
+        const double t = 0.3 + 1.3 * (u(rng) + 1) / 2;
+        const Eigen::Vector3d x = cc + t * (target - cc);
+        const double bound = raster.MaxRayParameter(x);
+        double s_in;
+        for (const openvdb::Coord& p : object_voxels)
+          if (RayInterval(cc, x, p, h, 0.0, std::numeric_limits<double>::infinity(), &s_in)) {
+            ++met;
+            EXPECT_LT(s_in, bound) << "trial " << trial << " camera " << c << " cube " << p;
+          }
+        if (t > 1.5) {  // beyond the far side of every object cube (the scene spans radius ~0.7 m)
+          ++far_points;
+          if (bound <= 1.0) ++pruned_far;
+        }
+      }
+    }
+  }
+  EXPECT_GT(met, 500u);
+  EXPECT_GT(far_points, 100u);
+  EXPECT_GT(pruned_far, far_points * 9 / 10);
+}
+
+TEST(ObjectDepthRaster, ObjectBehindTheCameraDisablesTheBound) {
+  const Camera cam = testing::LookAtCamera("c", {0, -3, 0.5}, {0, 0, 0.5}, 80, 60, 30);
+  auto objects = openvdb::BoolGrid::create(false);
+  objects->tree().setValueOn(openvdb::Coord(0, -100, 10), true);  // y = -5 m: behind the camera
+  const ObjectDepthRaster raster(cam, *objects, 0.05);
+  EXPECT_EQ(raster.MaxRayParameter({0, 0, 0.5}), std::numeric_limits<double>::infinity());
+  const ObjectDepthRaster empty(cam, *openvdb::BoolGrid::create(false), 0.05);
+  EXPECT_LE(empty.MaxRayParameter({0, 0, 0.5}), 1.0);
 }
 
 }  // namespace

@@ -17,12 +17,14 @@
 /// too). Because the occluder is static and the ray fixed, "some frame" is the same as "the union
 /// of the true objects over all frames", so each (X, camera) ray is marched once through that
 /// union: a 3D DDA (Amanatides & Woo 1987) over the union's lattice, clipped to the union's
-/// bounding box.
+/// bounding box, and skipped or shortened where a per-camera depth raster of the union
+/// (object_depth_raster.h) proves that no object lies behind the voxel.
 #pragma once
 
 #include <openvdb/openvdb.h>
 
 #include <Eigen/Core>
+#include <limits>
 #include <vector>
 
 #include "obscura/core/camera.h"
@@ -39,19 +41,22 @@ double FirstActiveAlongRay(const Eigen::Vector3d& origin_in_world, const Eigen::
 
 /// True if the half-line from `camera_center_in_world` through `point_in_world`, beyond the voxel
 /// of `objects` that contains the point, passes through an active voxel of `objects` (a mask on
-/// the outputs.md lattice of voxel size `voxel_size_m`).
+/// the outputs.md lattice of voxel size `voxel_size_m`). `s_bound` (ray parameter, 1 at the point):
+/// a known bound beyond which no object lies on the ray (ObjectDepthRaster); the march stops there.
 bool RayHitsObjectBehind(const Eigen::Vector3d& camera_center_in_world, const Eigen::Vector3d& point_in_world,
                          const openvdb::BoolGrid::ConstAccessor& objects, const openvdb::CoordBBox& objects_bbox,
-                         double voxel_size_m);
+                         double voxel_size_m, double s_bound = std::numeric_limits<double>::infinity());
 
 /// True if camera `camera_center_in_world` sees an object *through* `point_in_world`: no voxel of
 /// `blockers` (the true static occluder) lies on the segment from the camera to the point, and the
 /// half-line beyond the point's voxel reaches a voxel of `objects` before any voxel of `blockers`.
 /// The pixel then shows the object, and the point receives free-space evidence (eqs. 6-11).
+/// `s_bound` as for RayHitsObjectBehind.
 bool RaySeesObjectThroughPoint(const Eigen::Vector3d& camera_center_in_world, const Eigen::Vector3d& point_in_world,
                                const openvdb::BoolGrid::ConstAccessor& objects, const openvdb::CoordBBox& objects_bbox,
                                double objects_voxel_size_m, const openvdb::BoolGrid::ConstAccessor& blockers,
-                               const openvdb::CoordBBox& blockers_bbox, double blockers_voxel_size_m);
+                               const openvdb::CoordBBox& blockers_bbox, double blockers_voxel_size_m,
+                               double s_bound = std::numeric_limits<double>::infinity());
 
 /// The revealed subset of `true_occluder_voxels` (a mask on the gt occluder lattice of voxel size
 /// `occluder_voxel_size_m`), given the union of the true objects over all frames (`objects_union`,
