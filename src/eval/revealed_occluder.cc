@@ -57,16 +57,50 @@ double FirstActiveAlongRay(const Eigen::Vector3d& origin_in_world, const Eigen::
       s_delta[a] = kInf;
     }
   }
+  // One DDA step into the next cell; false when that cell starts at or beyond s_exit.
+  double s_cell = s_enter;
+  auto advance = [&]() {
+    const int a = s_next[0] < s_next[1] ? (s_next[0] < s_next[2] ? 0 : 2) : (s_next[1] < s_next[2] ? 1 : 2);
+    if (s_next[a] >= s_exit) return false;
+    s_cell = s_next[a];
+    cell[a] += step[a];
+    s_next[a] += s_delta[a];
+    return true;
+  };
   // The voxel at s_min is skipped on request; a voxel entered later (also through the box face) is not.
   if (!(skip_first_voxel && starts_at_s_min) && grid.isValueOn(openvdb::Coord(cell[0], cell[1], cell[2])))
     return s_enter;
+  if (!advance()) return kInf;
+  using LeafT = openvdb::BoolTree::LeafNodeType;
+  constexpr int kLeafMask = static_cast<int>(LeafT::DIM) - 1;
   while (true) {
-    const int a = s_next[0] < s_next[1] ? (s_next[0] < s_next[2] ? 0 : 2) : (s_next[1] < s_next[2] ? 1 : 2);
-    if (s_next[a] >= s_exit) return kInf;
-    const double s_cell = s_next[a];
-    cell[a] += step[a];
-    s_next[a] += s_delta[a];
-    if (grid.isValueOn(openvdb::Coord(cell[0], cell[1], cell[2]))) return s_cell;
+    const openvdb::Coord ijk(cell[0], cell[1], cell[2]);
+    if (const LeafT* leaf = grid.probeConstLeaf(ijk)) {
+      if (leaf->isValueOn(ijk)) return s_cell;
+      if (!advance()) return kInf;
+      continue;
+    }
+    if (grid.isValueOn(ijk)) return s_cell;  // an active tile
+    // No leaf here: every cell of this leaf's box is inactive, so jump to the first cell past the box.
+    // The crossings of axis a out of the box: 8 - (cell & 7) forward, (cell & 7) + 1 backward.
+    double s_leave = kInf;
+    int n_leave[3] = {0, 0, 0}, a_leave = 0;
+    for (int a = 0; a < 3; ++a) {
+      if (step[a] == 0) continue;
+      n_leave[a] = step[a] > 0 ? kLeafMask + 1 - (cell[a] & kLeafMask) : (cell[a] & kLeafMask) + 1;
+      const double s_a = s_next[a] + (n_leave[a] - 1) * s_delta[a];
+      if (s_a < s_leave) s_leave = s_a, a_leave = a;
+    }
+    if (s_leave >= s_exit) return kInf;
+    for (int a = 0; a < 3; ++a) {
+      if (step[a] == 0) continue;
+      int k = a == a_leave ? n_leave[a]
+                           : (s_next[a] <= s_leave ? static_cast<int>(std::floor((s_leave - s_next[a]) / s_delta[a])) + 1 : 0);
+      k = std::min(k, n_leave[a]);  // rounding never carries past this axis's own exit
+      cell[a] += step[a] * k;
+      s_next[a] += k * s_delta[a];
+    }
+    s_cell = s_leave;
   }
 }
 

@@ -17,7 +17,7 @@
 /// too). Because the occluder is static and the ray fixed, "some frame" is the same as "the union
 /// of the true objects over all frames", so each (X, camera) ray is marched once through that
 /// union: a 3D DDA (Amanatides & Woo 1987) over the union's lattice, clipped to the union's
-/// bounding box, and skipped or shortened where a per-camera depth raster of the union
+/// bounding box, jumping over absent leaf nodes, and skipped or shortened where a per-camera depth raster of the union
 /// (object_depth_raster.h) proves that no object lies behind the voxel.
 #pragma once
 
