@@ -4,6 +4,7 @@
 appearance:
   store:                            # AppearanceStoreOptions (appearance_store.h)
     reuse: true                     # reuse saved models under <cache_dir> when they still match
+    skip_outside_volume: true       # likelihood maps only on each camera's footprint of the volume; "background" outside
     background:                     # BackgroundModelOptions (background_model.h)
       variance_floor: 16.0          # level^2 (σ >= 4): sensor noise + JPEG / codec error
       min_frames: 2                 # fewest background frames accepted

@@ -7,6 +7,7 @@ obscura_add_library(appearance
     shadow_model.cc
     color_gmm.cc
     model_file.cc
+    pixel_footprint.cc
     pixel_likelihoods.cc
     foreground_evidence.cc
     evidence_kernels.cc

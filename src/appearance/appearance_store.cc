@@ -6,6 +6,8 @@
 #include <spdlog/spdlog.h>
 
 #include <cmath>
+#include <cstdio>
+#include <utility>
 #include <optional>
 
 #include "obscura/core/error.h"
@@ -47,6 +49,24 @@ std::optional<std::string> BackgroundMismatch(const BackgroundModel& saved,
   return std::nullopt;
 }
 
+// Each model gets its camera's footprint of the scene volume (pixel_footprint.h), if enabled.
+std::vector<BackgroundModel> WithVolumeFootprints(const Scene& scene, const AppearanceStoreOptions& options,
+                                                  std::vector<BackgroundModel> models) {
+  if (!options.skip_outside_volume) return models;
+  std::string shares;
+  for (size_t c = 0; c < models.size(); ++c) {
+    const Camera& cam = scene.cameras[c];
+    PixelFootprint footprint = VolumeFootprint(cam, scene.volume);
+    const double share = static_cast<double>(footprint.PixelCount(models[c].Size())) / models[c].Size().area();
+    char buf[32];
+    std::snprintf(buf, sizeof(buf), "=%.2f", share);
+    shares += " " + cam.name + buf;
+    models[c].SetFootprint(std::move(footprint));
+  }
+  spdlog::info("likelihoods evaluated on the volume's footprint, image share per camera:{}", shares);
+  return models;
+}
+
 }  // namespace
 
 std::vector<BackgroundModel> LearnOrLoadBackgroundModels(const Scene& scene, const fs::path& cache_dir,
@@ -83,7 +103,7 @@ std::vector<BackgroundModel> LearnOrLoadBackgroundModels(const Scene& scene, con
     }
     to_learn.push_back(c);
   }
-  if (to_learn.empty()) return models;
+  if (to_learn.empty()) return WithVolumeFootprints(scene, options, std::move(models));
 
   const int stride = options.background.frame_stride;
   const long frames_per_camera = range.Count() > 0 ? (range.Count() + stride - 1) / stride : 0;
@@ -103,7 +123,7 @@ std::vector<BackgroundModel> LearnOrLoadBackgroundModels(const Scene& scene, con
   progress.Finish();
   spdlog::info("learned {} background model(s) from {} frame(s) each{}", to_learn.size(),
                frames_per_camera, cache_dir.empty() ? "" : ", saved under " + cache_dir.string());
-  return models;
+  return WithVolumeFootprints(scene, options, std::move(models));
 }
 
 std::vector<std::vector<ColorGmm>> LearnOrLoadObjectModels(const Scene& scene, const fs::path& cache_dir,

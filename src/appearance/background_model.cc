@@ -9,6 +9,8 @@
 #include <cstdint>
 #include <cstdio>
 #include <vector>
+#include <stdexcept>
+#include <utility>
 #include <opencv2/core/utility.hpp>
 #include <opencv2/imgcodecs.hpp>
 
@@ -167,7 +169,13 @@ cv::Mat BackgroundModel::LogLikelihood(const cv::Mat& bgr, const cv::Vec3f& gain
       const cv::Vec3b* src = bgr.ptr<cv::Vec3b>(y);
       float* dst = out.ptr<float>(y);
       const float* offset = accept_offset.empty() ? nullptr : accept_offset.ptr<float>(y);
-      for (int x = 0; x < w; ++x) {
+      // Outside the volume's footprint: the model's own peak (pixel_footprint.h).
+      int x_begin = 0, x_end = w;
+      footprint_.Span(y, w, &x_begin, &x_end);
+      const float* peak = log_norm_.ptr<float>(y);
+      std::copy(peak, peak + x_begin, dst);
+      std::copy(peak + x_end, peak + w, dst + x_end);
+      for (int x = x_begin; x < x_end; ++x) {
         float best = log_density(src[x], x, r);
         if (r == 0 || best >= accept_log_likelihood + (offset != nullptr ? offset[x] : 0.0f)) {
           dst[x] = best;
@@ -184,6 +192,14 @@ cv::Mat BackgroundModel::LogLikelihood(const cv::Mat& bgr, const cv::Vec3f& gain
     }
   });
   return out;
+}
+
+void BackgroundModel::SetFootprint(PixelFootprint footprint) {
+  if (!footprint.FitsRows(mean_.rows))
+    throw std::invalid_argument("BackgroundModel::SetFootprint: camera '" + source_.camera_name + "' has " +
+                                std::to_string(mean_.rows) + " image rows, the footprint " +
+                                std::to_string(footprint.x_begin.size()));
+  footprint_ = std::move(footprint);
 }
 
 double BackgroundModel::LogLikelihoodAt(int x, int y, const cv::Vec3b& bgr,

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <numeric>
 #include <opencv2/core/utility.hpp>
+#include <stdexcept>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/ml.hpp>
 
@@ -176,16 +177,28 @@ double ColorGmm::LogDensityUpperBound() const {
   return best + std::log(sum);
 }
 
-cv::Mat ColorGmm::LogLikelihood(const cv::Mat& bgr) const {
+cv::Mat ColorGmm::LogLikelihood(const cv::Mat& bgr) const { return LogLikelihood(bgr, PixelFootprint()); }
+
+cv::Mat ColorGmm::LogLikelihood(const cv::Mat& bgr, const PixelFootprint& footprint) const {
   if (bgr.type() != CV_8UC3) throw InputError("ColorGmm::LogLikelihood: image must be 8-bit BGR");
+  if (!footprint.FitsRows(bgr.rows))
+    throw std::invalid_argument("ColorGmm::LogLikelihood: footprint rows do not match the image");
   if (Empty()) return cv::Mat(bgr.size(), CV_32FC1, cv::Scalar(-INFINITY));
   cv::Mat out(bgr.size(), CV_32FC1);
+  // Row y's pixels outside the footprint: -inf (no object there); returns the span to evaluate.
+  auto span = [&](int y, float* dst, int* begin, int* end) {
+    footprint.Span(y, bgr.cols, begin, end);
+    std::fill(dst, dst + *begin, -INFINITY);
+    std::fill(dst + *end, dst + bgr.cols, -INFINITY);
+  };
   if (lut_.empty()) {
     cv::parallel_for_(cv::Range(0, bgr.rows), [&](const cv::Range& rows) {
       for (int y = rows.start; y < rows.end; ++y) {
         const cv::Vec3b* src = bgr.ptr<cv::Vec3b>(y);
         float* dst = out.ptr<float>(y);
-        for (int x = 0; x < bgr.cols; ++x)
+        int x_begin = 0, x_end = 0;
+        span(y, dst, &x_begin, &x_end);
+        for (int x = x_begin; x < x_end; ++x)
           dst[x] = static_cast<float>(LogDensity(cv::Vec3d(src[x][0], src[x][1], src[x][2])));
       }
     });
@@ -206,7 +219,9 @@ cv::Mat ColorGmm::LogLikelihood(const cv::Mat& bgr) const {
     for (int y = rows.start; y < rows.end; ++y) {
       const cv::Vec3b* src = bgr.ptr<cv::Vec3b>(y);
       float* dst = out.ptr<float>(y);
-      for (int x = 0; x < bgr.cols; ++x) {
+      int x_begin = 0, x_end = 0;
+      span(y, dst, &x_begin, &x_end);
+      for (int x = x_begin; x < x_end; ++x) {
         const int b = src[x][0], g = src[x][1], r = src[x][2];
         const float fb = frac[b], fg = frac[g], fr = frac[r];
         const float* p = lut + cell[b] * sb + cell[g] * sg + cell[r];

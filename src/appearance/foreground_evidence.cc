@@ -36,7 +36,8 @@ cv::Mat ForegroundEvidence(const cv::Mat& bgr, const BackgroundModel& background
   const cv::Vec3f gain =
       compensation != nullptr && compensation->valid ? compensation->gain_bgr : cv::Vec3f(1, 1, 1);
   const cv::Mat log_background = BackgroundLogLikelihood(bgr, background, gain, likelihood);
-  const cv::Mat log_uniform(bgr.size(), CV_32FC1, cv::Scalar(kLogUniformColorDensity));
+  cv::Mat log_uniform(bgr.size(), CV_32FC1, cv::Scalar(kLogUniformColorDensity));
+  background.Footprint().FillOutside(&log_uniform, -INFINITY);  // L_U = 0 outside the volume's footprint
   return EvidenceFromLogLikelihoods(log_background, log_uniform, sensor);
 }
 
@@ -61,12 +62,15 @@ cv::Mat LogForeground(const PixelLikelihoods& likelihoods, double uniform_weight
     std::vector<const float*> src(m);
     std::vector<float> scratch(2 * static_cast<size_t>(size.width));
     for (int y = rows.start; y < rows.end; ++y) {
-      for (int k = 0; k < m; ++k) src[k] = likelihoods.log_objects[k].ptr<float>(y);
-      appearance_internal::MixtureLogForegroundRow(src.data(), m, likelihoods.log_background.ptr<float>(y), log_wu,
-                                                   log_wk, skip_margin, scratch.data(),
-                                                   log_foreground.ptr<float>(y), size.width);
+      int x_begin = 0, x_end = 0;  // the volume's footprint; -inf outside (below)
+      likelihoods.footprint.Span(y, size.width, &x_begin, &x_end);
+      for (int k = 0; k < m; ++k) src[k] = likelihoods.log_objects[k].ptr<float>(y) + x_begin;
+      appearance_internal::MixtureLogForegroundRow(src.data(), m, likelihoods.log_background.ptr<float>(y) + x_begin,
+                                                   log_wu, log_wk, skip_margin, scratch.data(),
+                                                   log_foreground.ptr<float>(y) + x_begin, x_end - x_begin);
     }
   });
+  likelihoods.footprint.FillOutside(&log_foreground, -INFINITY);  // L_1 = 0 outside the volume's footprint
   return log_foreground;
 }
 

@@ -49,9 +49,12 @@ cv::Mat BackgroundLogLikelihood(const cv::Mat& bgr, const BackgroundModel& backg
   const float log_keep = static_cast<float>(std::log1p(-options.shadow.prior));
   const float log_ps = static_cast<float>(std::log(options.shadow.prior));
   cv::parallel_for_(cv::Range(0, bgr.rows), [&](const cv::Range& rows) {
-    for (int y = rows.start; y < rows.end; ++y)  // skipped pixels (sh = -inf): log_keep + g exactly
-      appearance_internal::AddShadowRow(log_shadow.ptr<float>(y), log_keep, log_ps, log_gauss.ptr<float>(y),
-                                        bgr.cols);
+    for (int y = rows.start; y < rows.end; ++y) {  // skipped pixels (sh = -inf): log_keep + g exactly
+      int x_begin = 0, x_end = 0;  // outside the volume's footprint L_∅ stays the Gaussian's peak
+      background.Footprint().Span(y, bgr.cols, &x_begin, &x_end);
+      appearance_internal::AddShadowRow(log_shadow.ptr<float>(y) + x_begin, log_keep, log_ps,
+                                        log_gauss.ptr<float>(y) + x_begin, x_end - x_begin);
+    }
   });
   return log_gauss;
 }
@@ -64,11 +67,12 @@ PixelLikelihoods ComputePixelLikelihoods(const cv::Mat& bgr, const BackgroundMod
   PixelLikelihoods out;
   out.compensation = EstimateColorCompensation(bgr, background, options.compensation);
   // L_∅(I) = N(I; g ⊙ μ_B, Σ_B) (method "Inputs", with the gain of color_compensation.h).
+  out.footprint = background.Footprint();  // maps evaluated there only (pixel_footprint.h)
   out.log_objects.reserve(objects.size());
   cv::Mat max_log_foreground;  // max(log L_U, log L_k) per pixel, only with object models
   for (const ColorGmm* gmm : objects) {
     if (gmm == nullptr) throw std::invalid_argument("ComputePixelLikelihoods: null object model");
-    out.log_objects.push_back(gmm->LogLikelihood(bgr));  // L_k(I) = C_i^k(I)
+    out.log_objects.push_back(gmm->LogLikelihood(bgr, out.footprint));  // L_k(I) = C_i^k(I)
     max_log_foreground = max_log_foreground.empty()
                              ? cv::max(out.log_objects.back(), out.log_uniform)
                              : cv::max(max_log_foreground, out.log_objects.back());

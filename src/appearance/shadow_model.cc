@@ -51,7 +51,12 @@ cv::Mat ShadowLogLikelihood(const cv::Mat& bgr, const BackgroundModel& backgroun
       const cv::Vec3f* v = var.ptr<cv::Vec3f>(y);
       float* dst = out.ptr<float>(y);
       const float* skip = skip_map.empty() ? nullptr : skip_map.ptr<float>(y);
-      for (int x = 0; x < bgr.cols; ++x) {
+      // Outside the volume's footprint the term is not evaluated (-inf, as a skipped pixel).
+      int x_begin = 0, x_end = bgr.cols;
+      background.Footprint().Span(y, bgr.cols, &x_begin, &x_end);
+      std::fill(dst, dst + x_begin, -INFINITY);
+      std::fill(dst + x_end, dst + bgr.cols, -INFINITY);
+      for (int x = x_begin; x < x_end; ++x) {
         if (skip != nullptr && skip[x] >= skip_at_least) {
           dst[x] = -INFINITY;
           continue;

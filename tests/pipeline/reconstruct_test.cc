@@ -11,6 +11,7 @@
 
 #include <opencv2/imgcodecs.hpp>
 
+#include "obscura/appearance/pixel_footprint.h"
 #include "obscura/core/error.h"
 #include "obscura/pipeline/frame_selection.h"
 #include "obscura/volume/dynamic_vdb.h"
@@ -253,6 +254,39 @@ TEST_F(SphereSceneTest, BackgroundSubtractionMatchesMasks) {
     uni += pm[i] >= 0.5f || pb[i] >= 0.5f;
   }
   EXPECT_GE(static_cast<double>(inter) / uni, 0.97);
+}
+
+// Likelihoods evaluated on each camera's footprint of the volume only (the default) give the
+// grid of the whole-image evaluation: the hull reads no pixel outside the footprint.
+TEST_F(SphereSceneTest, BackgroundSubtractionOnTheVolumeFootprintEqualsWholeImage) {
+  const Scene scene = LoadScene(sphere_.scene_file);
+  double min_share = 1.0;
+  for (const Camera& cam : scene.cameras)
+    min_share = std::min(min_share, static_cast<double>(VolumeFootprint(cam, scene.volume).PixelCount(
+                                        {cam.image_width, cam.image_height})) /
+                                        (cam.image_width * cam.image_height));
+  ASSERT_LT(min_share, 0.9);  // some view has pixels to skip
+  ReconstructOptions footprint = QuietOptions(out_.path() / "footprint");
+  footprint.frames = FrameRange{0, 0};
+  footprint.report = false;
+  footprint.use_masks = false;
+  ASSERT_TRUE(footprint.appearance.skip_outside_volume);
+  ReconstructOptions whole = footprint;
+  whole.out_dir = out_.path() / "whole";
+  whole.appearance.skip_outside_volume = false;
+  RunReconstruction(scene, footprint);
+  RunReconstruction(scene, whole);
+  const auto pf = Sample(*ReadFloatGrid(footprint.out_dir / "frames/000000/dynamic.vdb", "p_object_1"), scene.volume);
+  const auto pw = Sample(*ReadFloatGrid(whole.out_dir / "frames/000000/dynamic.vdb", "p_object_1"), scene.volume);
+  ASSERT_EQ(pf.size(), pw.size());
+  size_t occupied = 0;
+  double max_dp = 0;
+  for (size_t i = 0; i < pf.size(); ++i) {
+    occupied += pw[i] >= 0.5f;
+    max_dp = std::max(max_dp, static_cast<double>(std::abs(pf[i] - pw[i])));
+  }
+  EXPECT_GT(occupied, 100u);
+  EXPECT_LE(max_dp, 1e-6);
 }
 
 TEST_F(SphereSceneTest, AdaptiveFusionWritesItsViewMissEstimateToRunJson) {

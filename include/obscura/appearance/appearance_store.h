@@ -26,6 +26,10 @@ struct AppearanceStoreOptions {
   ColorGmmOptions gmm;
   /// false: always learn (and overwrite the cache).
   bool reuse = true;
+  /// Evaluate the likelihood maps only on each camera's footprint of the scene volume
+  /// (pixel_footprint.h): the hull and every consumer of voxel projections read nothing else.
+  /// Outside it the maps say "background" (docs/appearance.md, "Footprint of the volume").
+  bool skip_outside_volume = true;
   bool Check(std::string* error) const;
 };
 
@@ -36,7 +40,8 @@ std::filesystem::path BackgroundModelPath(const std::filesystem::path& cache_dir
 std::filesystem::path ObjectModelPath(const std::filesystem::path& cache_dir, int label,
                                       const std::string& camera);
 
-/// One background model per scene camera (in scene order). Throws InputError if the scene has no
+/// One background model per scene camera (in scene order), each with its camera's footprint of
+/// scene.volume if `skip_outside_volume`. Throws InputError if the scene has no
 /// `background` stream, or on unreadable frames. An empty cache_dir learns without saving.
 std::vector<BackgroundModel> LearnOrLoadBackgroundModels(const Scene& scene,
                                                          const std::filesystem::path& cache_dir,

@@ -30,6 +30,8 @@
 #include <opencv2/core.hpp>
 #include <string>
 
+#include "obscura/appearance/pixel_footprint.h"
+
 namespace obscura {
 
 /// log(1/256^3): the uniform colour density of the unidentified label U (method, "Inputs").
@@ -124,6 +126,13 @@ class BackgroundModel {
   const BackgroundModelSource& Source() const { return source_; }
   const cv::Mat& Mean() const { return mean_; }          // CV_32FC3, BGR
   const cv::Mat& Variance() const { return variance_; }  // CV_32FC3, floored
+
+  /// The pixels where LogLikelihood (and ComputePixelLikelihoods) evaluate the model: the view's
+  /// footprint of the reconstruction volume (pixel_footprint.h; whole image by default). Outside,
+  /// LogLikelihood gives the model's own peak log N(μ; μ, Σ) ("the frame is the background
+  /// there"). Not saved with the model. Throws std::invalid_argument if it has another row count.
+  void SetFootprint(PixelFootprint footprint);
+  const PixelFootprint& Footprint() const { return footprint_; }
   int FramesUsed() const { return frames_used_; }
   double VarianceFloor() const { return variance_floor_; }
 
@@ -133,6 +142,7 @@ class BackgroundModel {
   cv::Mat mean_, variance_;
   cv::Mat inv_variance_;  // CV_32FC3
   cv::Mat log_norm_;      // CV_32FC1: -0.5 Σ_c log(2π σ_c²)
+  PixelFootprint footprint_;
   int frames_used_ = 0;
   double variance_floor_ = 0;
 };

@@ -29,6 +29,7 @@
 #include <string>
 #include <vector>
 
+#include "obscura/appearance/pixel_footprint.h"
 #include "obscura/core/error.h"
 
 namespace obscura {
@@ -109,6 +110,8 @@ class ColorGmm {
   double LogDensityUpperBound() const;
   /// log C of every pixel of an 8UC3 BGR image, CV_32FC1 (table lookup if lut_bins > 0). Row-parallel.
   cv::Mat LogLikelihood(const cv::Mat& bgr) const;
+  /// The same over the pixels of `footprint` only (its rows must match the image); -inf outside.
+  cv::Mat LogLikelihood(const cv::Mat& bgr, const PixelFootprint& footprint) const;
 
   void Save(const std::filesystem::path& path) const;
   /// Throws InputError if unreadable or malformed, or if camera/label differ from the expected

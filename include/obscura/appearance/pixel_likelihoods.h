@@ -9,6 +9,7 @@
 /// map on demand.
 #pragma once
 
+#include <limits>
 #include <opencv2/core.hpp>
 #include <string>
 #include <vector>
@@ -16,6 +17,7 @@
 #include "obscura/appearance/background_model.h"
 #include "obscura/appearance/color_compensation.h"
 #include "obscura/appearance/color_gmm.h"
+#include "obscura/appearance/pixel_footprint.h"
 #include "obscura/appearance/shadow_model.h"
 
 namespace obscura {
@@ -42,10 +44,17 @@ struct PixelLikelihoods {
   double log_uniform = kLogUniformColorDensity;  // log L_U, the same at every pixel
   std::vector<cv::Mat> log_objects;             // log L_k, in the order of the models given
   ColorCompensation compensation;               // the gain applied to μ_B for log L_∅
+  /// The pixels the maps were evaluated at (the background model's footprint of the volume).
+  /// Outside: log L_∅ = the background Gaussian's peak log N(μ; μ, Σ), log L_k = -inf, and
+  /// L_U = 0 (-inf in LogUniformMap): no object of the volume projects there, so the evidence is
+  /// saturated background (docs/appearance.md, "Footprint of the volume").
+  PixelFootprint footprint;
 
-  /// log L_U as a CV_32FC1 map of the frame's size.
+  /// log L_U as a CV_32FC1 map of the frame's size (-inf outside the footprint).
   cv::Mat LogUniformMap() const {
-    return cv::Mat(log_background.size(), CV_32FC1, cv::Scalar(log_uniform));
+    cv::Mat map(log_background.size(), CV_32FC1, cv::Scalar(log_uniform));
+    footprint.FillOutside(&map, -std::numeric_limits<float>::infinity());
+    return map;
   }
 };
 
