@@ -4,7 +4,7 @@
 occluder:
   map:                              # OccluderMapOptions (stored in occluder.ot; a continued run reuses them)
     resolution_m: 0.04              # occluder voxel edge, metres (its own lattice, centre = ijk * resolution_m)
-    max_map_mb: 1024                # budget of a new map: resolution doubled while lattice voxels x 76 B exceed it (0: none; not stored)
+    max_map_mb: 1536                # budget of a new map: resolution doubled while lattice voxels x 112 B exceed it (0: none; not stored)
     model:                          # OccluderModelOptions, eqs. (1)-(9)
       p_occluder_prior: 0.1         # P_o: prior p(O), p(Ô), p(Ǒ); value of unknown space
       p_detect: 0.9                 # P_d: p(S=1 | dynamic first)            (eq. 9)
@@ -21,7 +21,7 @@ occluder:
     batched_tree_insert: true       # chunk into the tree per 16^3 tree block, block rows in parallel (false: voxel by voxel; identical map)
   thresholds:                       # OccluderThresholds: the conservative occluder
     p_threshold: 0.5                # p(O) > this
-    reliability_min: 0.8            # R > this (eq. 12, Sect. 5.1.1); R = sum_i min(1, rho_i / P_d) / max(views that observed X, 4): 3 make X inferable, 1 confirms (docs/occluder.md, "Reliability R")
+    reliability_min: 0.8            # R > this (eq. 12, Sect. 5.1.1); R = sum_i min(1, rho_i / P_d) (1 - min(1, sigma_i / P_d)) / max(views that observed X, 4): 3 make X inferable, 1 confirms; sigma_i = max_t (1 - P_Ĝ) P_Ǧ m, the view saw a person through X (docs/occluder.md, "Reliability R")
   prior:                            # OcclusionPriorOptions, Sect. 3.1.6 (BuildViewOcclusion, FrontOccluderBuffer)
     reliability_min: 0.8            # only reliable voxels act as occluders
     p_occluder_min: 0.5             # reliable voxels below this p(O) are not splatted; p_front = max p(O) of the first layer (one resolution_m deep)

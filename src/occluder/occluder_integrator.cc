@@ -92,10 +92,11 @@ struct OccluderIntegrator::Scratch {
     std::vector<uint8_t> has_evidence;    // per voxel of the chunk (valid in row_any rows)
     std::vector<uint8_t> views_seen;      // per voxel of the chunk: cameras that see it
     std::vector<uint8_t> reliability_q;   // per voxel of the chunk x view
+    std::vector<uint8_t> see_through_q;   // per voxel of the chunk x view
     std::vector<uint8_t> row_any;         // per lattice row of the chunk: has evidence
     size_t Bytes() const {
       return evidence_q.capacity() * sizeof(int64_t) + has_evidence.capacity() +
-             views_seen.capacity() + reliability_q.capacity() + row_any.capacity();
+             views_seen.capacity() + reliability_q.capacity() + see_through_q.capacity() + row_any.capacity();
     }
   };
   Chunk chunks[2];
@@ -512,6 +513,7 @@ OccluderUpdateSummary OccluderIntegrator::IntegrateSparse(const std::vector<cv::
       chunk.views_seen = ch->views_seen.data();
       chunk.reliability_q = ch->reliability_q.data();
       chunk.row_any = ch->row_any.data();
+      chunk.see_through_q = ch->see_through_q.data();
       voxels_updated += map->AddEvidenceChunk(chunk, options_.threaded);
       tree_s += Since(t_tree);
       return;
@@ -521,7 +523,8 @@ OccluderUpdateSummary OccluderIntegrator::IntegrateSparse(const std::vector<cv::
       for (long local = local_row * nx; local < (local_row + 1) * nx; ++local) {
         if (!ch->has_evidence[local]) continue;
         map->AddEvidence(IjkOf(first_idx + local), ch->evidence_q[local], ch->views_seen[local],
-                         ch->reliability_q.data() + static_cast<size_t>(local) * n);
+                         ch->reliability_q.data() + static_cast<size_t>(local) * n,
+                         ch->see_through_q.data() + static_cast<size_t>(local) * n);
         ++voxels_updated;
       }
     }
@@ -542,6 +545,7 @@ OccluderUpdateSummary OccluderIntegrator::IntegrateSparse(const std::vector<cv::
     ch.has_evidence.resize(chunk_n);
     ch.views_seen.resize(chunk_n);
     ch.reliability_q.resize(static_cast<size_t>(chunk_n) * n);
+    ch.see_through_q.resize(static_cast<size_t>(chunk_n) * n);
     ch.row_any.assign(static_cast<size_t>(chunk_r1 - chunk_r0), 0);
     ForRange(chunk_r1 - chunk_r0, options_.threaded, [&](long q0, long q1) {
       std::vector<RowProjector> proj(n);
@@ -620,8 +624,12 @@ OccluderUpdateSummary OccluderIntegrator::IntegrateSparse(const std::vector<cv::
             row_has_evidence = true;
             uint8_t* rel = ch.reliability_q.data() + static_cast<size_t>(local) * n;
             std::fill(rel, rel + n, uint8_t{0});
-            for (int c = 0; c < count; ++c)  // eq. (12): per-view (1 - P_Ĝ) P_Ǧ
+            uint8_t* see = ch.see_through_q.data() + static_cast<size_t>(local) * n;
+            std::fill(see, see + n, uint8_t{0});
+            for (int c = 0; c < count; ++c) {  // eq. (12): per-view (1 - P_Ĝ) P_Ǧ, and its seen-through part
               rel[obs_view[c]] = static_cast<uint8_t>(255.0 * ReliabilityTerm(obs[c]) + 0.5);
+              see[obs_view[c]] = static_cast<uint8_t>(255.0 * SeeThroughTerm(obs[c]) + 0.5);
+            }
           }
         }
         if (row_has_evidence) ch.row_any[local_row] = 1;

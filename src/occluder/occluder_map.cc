@@ -43,8 +43,13 @@ OccluderVoxelState StateOf(const OccluderVoxelData& d, double prior_logit, doubl
   s.p_occluder = Sigmoid(prior_logit + s.evidence_log_odds);
   s.views_seen = d.views_seen;
   s.frames_with_evidence = static_cast<int>(d.frames_with_evidence);
-  // Eq. (12) over the views that observed X with something behind it (ReliabilityFromViewMaxima).
-  s.reliability = ReliabilityFromViewMaxima(d.view_reliability_max, OccluderMap::kMaxViews, p_detect);
+  // Eq. (12) over the views that observed X with something behind it, each discounted by how
+  // surely it saw a dynamic object through X (ReliabilityFromViewMaxima with see-through maxima).
+  s.reliability = ReliabilityFromViewMaxima(d.view_reliability_max, d.view_see_through_max,
+                                            OccluderMap::kMaxViews, p_detect);
+  for (int i = 0; i < OccluderMap::kMaxViews; ++i)
+    if (d.view_reliability_max[i] > 0 && d.view_see_through_max[i] > 0.5 * 255.0 * p_detect)
+      ++s.views_seen_through;
   return s;
 }
 
@@ -168,7 +173,7 @@ namespace {
 /// One frame's evidence into one voxel's payload (the single definition of the update), with the
 /// class change of the voxel counted into *tracked when thresholds are given.
 void ApplyEvidence(OccluderVoxelData* d, int64_t evidence_q, int views_seen, const uint8_t* view_reliability_q,
-                   int num_views, const OccluderModelOptions& model, const OccluderThresholds* thresholds,
+                   const uint8_t* view_see_through_q, int num_views, const OccluderModelOptions& model, const OccluderThresholds* thresholds,
                    OccluderVolumeCounts* tracked) {
   const double prior_logit = thresholds ? Logit(model.p_occluder_prior) : 0.0;
   const double p_free = 0.5 * model.p_occluder_prior;
@@ -178,14 +183,22 @@ void ApplyEvidence(OccluderVoxelData* d, int64_t evidence_q, int views_seen, con
   d->views_seen = static_cast<uint8_t>(std::max<int>(d->views_seen, views_seen));
   for (int i = 0; i < num_views; ++i)
     d->view_reliability_max[i] = std::max(d->view_reliability_max[i], view_reliability_q[i]);
+  if (view_see_through_q)
+    for (int i = 0; i < num_views; ++i)
+      d->view_see_through_max[i] = std::max(d->view_see_through_max[i], view_see_through_q[i]);
   if (thresholds) AddClass(*d, prior_logit, model.p_detect, p_free, *thresholds, +1, tracked);
 }
 }  // namespace
 
 void OccluderMap::AddEvidence(const Eigen::Vector3i& ijk, int64_t evidence_q, int views_seen,
                               const uint8_t* view_reliability_q) {
+  AddEvidence(ijk, evidence_q, views_seen, view_reliability_q, nullptr);
+}
+
+void OccluderMap::AddEvidence(const Eigen::Vector3i& ijk, int64_t evidence_q, int views_seen,
+                              const uint8_t* view_reliability_q, const uint8_t* view_see_through_q) {
   OccluderVoxelData& d = tree_->TouchLeaf(KeyOf(ijk))->data();
-  ApplyEvidence(&d, evidence_q, views_seen, view_reliability_q, num_views_, options_.model,
+  ApplyEvidence(&d, evidence_q, views_seen, view_reliability_q, view_see_through_q, num_views_, options_.model,
                 tracked_thresholds_ ? &*tracked_thresholds_ : nullptr, &tracked_);
 }
 
@@ -243,7 +256,9 @@ long OccluderMap::AddEvidenceChunk(const OccluderEvidenceChunk& c, bool threaded
           }
           OccluderOcTreeNode* leaf = tree_->TouchLeafBelow(block, kBlockDepth, key, &created);
           ApplyEvidence(&leaf->data(), c.evidence_q[local], c.views_seen[local],
-                        c.reliability_q + static_cast<size_t>(local) * num_views_, num_views_,
+                        c.reliability_q + static_cast<size_t>(local) * num_views_,
+                        c.see_through_q ? c.see_through_q + static_cast<size_t>(local) * num_views_ : nullptr,
+                        num_views_,
                         options_.model, thresholds, &delta);
           ++updated;
         }
@@ -370,6 +385,8 @@ void OccluderMap::Merge(const OccluderMap& other) {
     d.views_seen = std::max(d.views_seen, src.views_seen);
     for (int i = 0; i < kMaxViews; ++i)
       d.view_reliability_max[i] = std::max(d.view_reliability_max[i], src.view_reliability_max[i]);
+    for (int i = 0; i < kMaxViews; ++i)
+      d.view_see_through_max[i] = std::max(d.view_see_through_max[i], src.view_see_through_max[i]);
     if (tracked_thresholds_) AddClass(d, prior_logit, options_.model.p_detect, p_free, *tracked_thresholds_, +1, &tracked_);
     node->setValue(d);
   });

@@ -9,7 +9,9 @@ namespace obscura {
 namespace {
 
 constexpr char kMagic[16] = {'O', 'B', 'S', 'C', 'U', 'R', 'A', '-', 'O', 'C', 'C', 'L', 'U', 'D', 'E', 'R'};
-constexpr uint32_t kFormatVersion = 1;
+/// 1: payload without see-through maxima (sessions <= 6); 2: with them (written now).
+constexpr uint32_t kFormatVersion = 2;
+constexpr uint32_t kOldestReadableVersion = 1;
 
 template <typename T>
 void WritePod(std::ostream& s, const T& v) {
@@ -102,8 +104,10 @@ std::istream& OccluderOcTree::readData(std::istream& s) {
     read_error = "missing Obscura occluder metadata block";
     return s;
   }
-  if (version != kFormatVersion) {
-    read_error = "unsupported occluder map format version " + std::to_string(version);
+  if (version < kOldestReadableVersion || version > kFormatVersion) {
+    read_error = "unsupported occluder map format version " + std::to_string(version) +
+                 " (this build reads versions " + std::to_string(kOldestReadableVersion) + " ... " +
+                 std::to_string(kFormatVersion) + ")";
     return s;
   }
   OccluderMapOptions& o = metadata.options;
@@ -131,7 +135,8 @@ std::istream& OccluderOcTree::readData(std::istream& s) {
   }
   root = new OccluderOcTreeNode();
   tree_size = 1;
-  if (!ReadNodes(root, 0, s)) {
+  const size_t payload_bytes = version == 1 ? kOccluderVoxelDataV1Bytes : sizeof(OccluderVoxelData);
+  if (!ReadNodes(root, 0, payload_bytes, s)) {
     if (read_error.empty()) read_error = "truncated or corrupt node data";
     return s;
   }
@@ -141,9 +146,11 @@ std::istream& OccluderOcTree::readData(std::istream& s) {
   return s;
 }
 
-bool OccluderOcTree::ReadNodes(OccluderOcTreeNode* node, unsigned depth, std::istream& s) {
-  OccluderVoxelData data;
-  if (!ReadPod(s, &data)) return false;
+bool OccluderOcTree::ReadNodes(OccluderOcTreeNode* node, unsigned depth, size_t payload_bytes,
+                               std::istream& s) {
+  OccluderVoxelData data;  // fields past payload_bytes (older versions) keep their zero default
+  s.read(reinterpret_cast<char*>(&data), static_cast<std::streamsize>(payload_bytes));
+  if (!s) return false;
   node->setValue(data);
   unsigned char children = 0;
   if (!ReadPod(s, &children)) return false;
@@ -153,7 +160,7 @@ bool OccluderOcTree::ReadNodes(OccluderOcTreeNode* node, unsigned depth, std::is
   }
   for (unsigned i = 0; i < 8; ++i)
     if (children & (1u << i))
-      if (!ReadNodes(createNodeChild(node, i), depth + 1, s)) return false;
+      if (!ReadNodes(createNodeChild(node, i), depth + 1, payload_bytes, s)) return false;
   return true;
 }
 

@@ -4,6 +4,8 @@
 ///        factory as "ObscuraOccluderOcTree" so that AbstractOcTree::read opens occluder.ot.
 ///
 /// Node payload (OccluderVoxelData) is a plain struct written raw by OcTreeDataNode::writeData.
+/// Format version 2 (session 7) appends the per-view see-through maxima; version 1 files (48-byte
+/// payload) still load, with every see-through maximum 0 ("never seen through": R as before).
 /// The tree's writeData prefixes the nodes with a metadata block (magic, model options, view
 /// count, frames accumulated) and always writes a root node, because AbstractOcTree::read skips
 /// readData for an empty tree. Inner nodes carry an unused payload; the tree is never pruned, so
@@ -29,11 +31,16 @@ struct OccluderVoxelData {
   uint8_t views_seen = 0;
   uint8_t reserved[3] = {0, 0, 0};
   uint8_t view_reliability_max[OccluderMap::kMaxViews] = {};  // 255 max_t (1 - P_Ĝ) P_Ǧ
+  /// 255 max_t (1 - P_Ĝ) P_Ǧ m: the view saw a dynamic object through X (format version 2;
+  /// 0 for maps of version 1, which did not store it).
+  uint8_t view_see_through_max[OccluderMap::kMaxViews] = {};
   bool operator==(const OccluderVoxelData& rhs) const {
     return std::memcmp(this, &rhs, sizeof(*this)) == 0;
   }
 };
-static_assert(sizeof(OccluderVoxelData) == 16 + OccluderMap::kMaxViews, "packed payload");
+static_assert(sizeof(OccluderVoxelData) == 16 + 2 * OccluderMap::kMaxViews, "packed payload");
+/// Bytes of a node payload in format version 1 (no see-through maxima): the prefix of the struct.
+constexpr size_t kOccluderVoxelDataV1Bytes = 16 + OccluderMap::kMaxViews;
 
 /// The tree node: OctoMap's data node with in-place access to the payload.
 class OccluderOcTreeNode : public octomap::OcTreeDataNode<OccluderVoxelData> {
@@ -125,7 +132,7 @@ class OccluderOcTree : public octomap::OcTreeBaseImpl<OccluderOcTreeNode, octoma
       ForEachLeafRecurs(getNodeChild(node, i), depth + 1, child_key, fn);
     }
   }
-  bool ReadNodes(OccluderOcTreeNode* node, unsigned depth, std::istream& s);
+  bool ReadNodes(OccluderOcTreeNode* node, unsigned depth, size_t payload_bytes, std::istream& s);
 
   octomap::OcTreeKey last_key_;
   OccluderOcTreeNode* path_[17] = {};

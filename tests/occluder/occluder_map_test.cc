@@ -9,7 +9,10 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <cstring>
 #include <fstream>
+#include <functional>
+#include <iterator>
 #include <random>
 
 #include "obscura/core/error.h"
@@ -141,27 +144,33 @@ TEST(OccluderMap, TrackedVolumesEqualAFullCountAfterEveryUpdateAndMerge) {
 }
 
 /// R (eq. 12, ReliabilityFromViewMaxima) straight from its definition, over per-frame lists of
-/// (P_Ĝ, P_Ǧ) per view: each view's best (1 - P_Ĝ) P_Ǧ (at the map's 1/255 quantum) scaled by P_d
-/// and capped at 1, averaged over the views that ever observed X with something behind it, with
-/// at least kReliabilityMinViews in the denominator.
+/// (P_Ĝ, P_Ǧ, m) per view: each view's best (1 - P_Ĝ) P_Ǧ (at the map's 1/255 quantum) scaled by
+/// P_d and capped at 1, times 1 - its best see-through (1 - P_Ĝ) P_Ǧ m scaled and capped the same
+/// way, averaged over the views that ever observed X with something behind it, with at least
+/// kReliabilityMinViews in the denominator.
 double BruteForceReliability(const std::vector<std::vector<ViewObservation>>& frames, int views,
                              double p_detect) {
   double sum = 0;
   int observing = 0;
   for (int i = 0; i < views; ++i) {
-    double best = 0;
-    for (const auto& f : frames) best = std::max(best, std::round(255.0 * ReliabilityTerm(f[i])) / 255.0);
+    double best = 0, best_see = 0;
+    for (const auto& f : frames) {
+      best = std::max(best, std::round(255.0 * (1.0 - f[i].p_front) * f[i].p_back) / 255.0);
+      best_see = std::max(best_see, std::round(255.0 * (1.0 - f[i].p_front) * f[i].p_back *
+                                               f[i].foreground_share) / 255.0);
+    }
     if (best == 0) continue;
     ++observing;
-    sum += std::min(1.0, best / p_detect);
+    sum += std::min(1.0, best / p_detect) * (1.0 - std::min(1.0, best_see / p_detect));
   }
   return sum / std::max(observing, kReliabilityMinViews);
 }
 
 TEST(OccluderMap, ReliabilityEqualsABruteForceOverRandomObservationsAcrossMergeAndReload) {
   // Random viewing lines for 40 voxels over 12 frames of a 9-camera rig; views that never have a
-  // dynamic object behind X (P_Ǧ = 0) are common, as on plaza. The map built in two halves,
-  // saved, reloaded and merged must give the brute-force R for every voxel.
+  // dynamic object behind X (P_Ǧ = 0) are common, as on plaza, and a view sees through X
+  // (foreground share m > 0) in a few frames. The map built in two halves, saved, reloaded and
+  // merged must give the brute-force R (with the see-through discount) for every voxel.
   const int kViews = 9, kVoxels = 40, kFrames = 12;
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> u01(0.0, 1.0);
@@ -175,27 +184,34 @@ TEST(OccluderMap, ReliabilityEqualsABruteForceOverRandomObservationsAcrossMergeA
     map.BeginFrame(f);
     for (int x = 0; x < kVoxels; ++x) {
       std::vector<ViewObservation> views(kViews);
-      std::vector<uint8_t> q(kViews);
+      std::vector<uint8_t> q(kViews), see(kViews);
       for (int i = 0; i < kViews; ++i) {
-        if (u01(rng) < observe_p[x]) views[i] = {u01(rng) < 0.5 ? 0.0 : u01(rng), options.model.p_detect * u01(rng), 0.5};
+        const double m = u01(rng) < 0.05 ? u01(rng) : 0.0;  // rarely seen through
+        if (u01(rng) < observe_p[x]) views[i] = {u01(rng) < 0.5 ? 0.0 : u01(rng), options.model.p_detect * u01(rng), m};
         q[i] = static_cast<uint8_t>(255.0 * ReliabilityTerm(views[i]) + 0.5);
+        see[i] = static_cast<uint8_t>(255.0 * SeeThroughTerm(views[i]) + 0.5);
       }
       obs[x].push_back(views);
-      map.AddEvidence(Eigen::Vector3i(x, 0, 0), 0, kViews, q.data());
+      map.AddEvidence(Eigen::Vector3i(x, 0, 0), 0, kViews, q.data(), see.data());
     }
   }
   first.Save(TestDir() / "reliability_first.ot");
   OccluderMap map = OccluderMap::Load(TestDir() / "reliability_first.ot");
   map.Merge(second);
-  int reliable = 0, floor_limited = 0;
+  int reliable = 0, floor_limited = 0, seen_through = 0;
   for (int x = 0; x < kVoxels; ++x) {
     const double expected = BruteForceReliability(obs[x], kViews, options.model.p_detect);
     EXPECT_NEAR(map.Reliability(Eigen::Vector3i(x, 0, 0)), expected, 1e-12) << "voxel " << x;
     reliable += expected > 0.8;
     floor_limited += expected > 0 && expected <= 2.0 / 3.0 + 1e-12;
+    std::vector<std::vector<ViewObservation>> opaque = obs[x];  // the same without see-through
+    for (auto& f : opaque)
+      for (auto& v : f) v.foreground_share = 0;
+    seen_through += expected < BruteForceReliability(opaque, kViews, options.model.p_detect) - 1e-3;
   }
   EXPECT_GT(reliable, 0);        // the random set covers both sides of the 0.8 threshold
   EXPECT_GT(floor_limited, 0);
+  EXPECT_GT(seen_through, 0);    // and voxels whose R the see-through maxima lower
 }
 
 TEST(OccluderMap, ReliabilityNeedsFourFullyCorroboratedViewsAndIgnoresViewsThatNeverObserved) {
@@ -219,6 +235,14 @@ TEST(OccluderMap, ReliabilityNeedsFourFullyCorroboratedViewsAndIgnoresViewsThatN
   EXPECT_NEAR(map.Reliability({2, 0, 0}), (4.0 + (full / 2) / (255.0 * pd)) / 5.0, 1e-12);
   EXPECT_GT(map.Reliability({2, 0, 0}), 0.8);
   EXPECT_EQ(map.Reliability({3, 0, 0}), 0.0);  // no evidence at all
+  // One of the four views of voxel 0 sees the person through it in a later frame (m = 1): its
+  // contribution goes, n_obs stays 4, R = 3/4 (not reliable); the state counts that view.
+  map.BeginFrame(1);
+  const uint8_t see_one[9] = {0, full, 0, 0, 0, 0, 0, 0, 0};
+  map.AddEvidence({0, 0, 0}, 0, 9, four, see_one);
+  EXPECT_NEAR(map.Reliability({0, 0, 0}), 3.0 / 4.0, 1e-12);
+  EXPECT_EQ(map.Find({0, 0, 0})->views_seen_through, 1);
+  EXPECT_EQ(map.Find({1, 0, 0})->views_seen_through, 0);
 }
 
 TEST(OccluderMap, ChunkInsertionEqualsVoxelByVoxelOnAnUnalignedLattice) {
@@ -283,15 +307,18 @@ TEST(OccluderMap, TheMemoryBudgetCoarsensTheResolutionByPowersOfTwo) {
   VolumeSpec courtyard;  // 40 x 40 x 4 m
   courtyard.min_m = Eigen::Vector3d(-20, -20, 0);
   courtyard.max_m = Eigen::Vector3d(20, 20, 4);
-  // 4 cm: 1001 x 1001 x 101 lattice voxels x 76 B = 7.3 GiB; 8 cm: 501 x 501 x 51 -> 0.91 GiB.
-  EXPECT_DOUBLE_EQ(BudgetedResolution(courtyard, 0.04, 1024), 0.08);
-  EXPECT_DOUBLE_EQ(BudgetedResolution(courtyard, 0.04, 8192), 0.04);
+  // 4 cm: 1001 x 1001 x 101 lattice voxels x 112 B = 10.7 GiB; 8 cm: 501 x 501 x 51 -> 1.34 GiB,
+  // within the default budget (1536 MiB), not within the session-6 one (1024 MiB).
+  const double default_mb = OccluderMapOptions{}.max_map_mb;
+  EXPECT_DOUBLE_EQ(BudgetedResolution(courtyard, 0.04, default_mb), 0.08);
+  EXPECT_DOUBLE_EQ(BudgetedResolution(courtyard, 0.04, 1024), 0.16);
+  EXPECT_DOUBLE_EQ(BudgetedResolution(courtyard, 0.04, 16384), 0.04);
   EXPECT_DOUBLE_EQ(BudgetedResolution(courtyard, 0.04, 0), 0.04);  // no budget
-  EXPECT_DOUBLE_EQ(BudgetedResolution(courtyard, 0.04, 200), 0.16);  // 251 x 251 x 26 -> 119 MiB
-  VolumeSpec plaza;  // 6 x 6 x 2.2 m: 151 x 151 x 56 x 76 B = 92 MiB, fits
+  EXPECT_DOUBLE_EQ(BudgetedResolution(courtyard, 0.04, 200), 0.16);  // 251 x 251 x 26 -> 175 MiB
+  VolumeSpec plaza;  // 6 x 6 x 2.2 m: 151 x 151 x 56 x 112 B = 136 MiB, fits
   plaza.min_m = Eigen::Vector3d(-3, -3, 0);
   plaza.max_m = Eigen::Vector3d(3, 3, 2.2);
-  EXPECT_DOUBLE_EQ(BudgetedResolution(plaza, 0.04, 1024), 0.04);
+  EXPECT_DOUBLE_EQ(BudgetedResolution(plaza, 0.04, default_mb), 0.04);
   // The chosen lattice fits the budget and the next finer one does not.
   for (double mb : {10.0, 100.0, 1000.0}) {
     VolumeSpec l = courtyard;
@@ -350,6 +377,83 @@ TEST(OccluderMap, LoadRejectsForeignAndCorruptFiles) {
   fs::copy_file(dir / "full.ot", dir / "cut.ot", fs::copy_options::overwrite_existing);
   fs::resize_file(dir / "cut.ot", size / 2);
   EXPECT_THROW(OccluderMap::Load(dir / "cut.ot"), InputError);
+}
+
+/// Rewrites an occluder.ot of format version 2 as version `version`: for version 1 every node
+/// payload loses its see-through maxima (the 48-byte layout of sessions <= 6); other versions
+/// only get the number patched. Parses the file layout of occluder_octree.cc: OctoMap's text
+/// header up to "data\n", the metadata block (magic, version, 6 doubles, 2 int32, uint64 frame
+/// count, frames), then the nodes depth first (payload, child mask byte).
+std::string RewriteAsVersion(const std::string& v2, uint32_t version) {
+  const size_t data = v2.find("data\n");
+  EXPECT_NE(data, std::string::npos);
+  size_t pos = data + 5;
+  const size_t version_at = pos + 16;
+  uint64_t num_frames = 0;
+  const size_t frames_count_at = version_at + 4 + 6 * sizeof(double) + 2 * sizeof(int32_t);
+  std::memcpy(&num_frames, v2.data() + frames_count_at, sizeof(num_frames));
+  pos = frames_count_at + sizeof(num_frames) + num_frames * sizeof(int32_t);
+  std::string out = v2.substr(0, pos);
+  std::memcpy(&out[version_at], &version, sizeof(version));
+  if (version != 1) return out + v2.substr(pos);
+  std::function<void(int)> copy_node = [&](int depth) {
+    out.append(v2, pos, kOccluderVoxelDataV1Bytes);
+    pos += sizeof(OccluderVoxelData);
+    const unsigned char children = static_cast<unsigned char>(v2[pos]);
+    out.push_back(v2[pos++]);
+    for (int i = 0; i < 8; ++i)
+      if (children & (1u << i)) copy_node(depth + 1);
+  };
+  copy_node(0);
+  EXPECT_EQ(pos, v2.size());
+  return out;
+}
+
+TEST(OccluderMap, MapsOfFormatVersionOneLoadWithoutSeeThroughAndUnknownVersionsAreRejected) {
+  const fs::path dir = TestDir();
+  OccluderMap map = NewMap();
+  RunFrames({0, 1, 2, 3, 4, 5}, &map);
+  map.Save(dir / "v2.ot");
+  std::string v2;
+  {
+    std::ifstream in(dir / "v2.ot", std::ios::binary);
+    v2.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
+  { std::ofstream(dir / "v1.ot", std::ios::binary) << RewriteAsVersion(v2, 1); }
+  { std::ofstream(dir / "v99.ot", std::ios::binary) << RewriteAsVersion(v2, 99); }
+  const OccluderMap v1 = OccluderMap::Load(dir / "v1.ot");
+  EXPECT_EQ(v1.frames(), map.frames());
+  // The old map is the new one with every see-through maximum unknown (0): the same log-odds and
+  // opportunities, and R without the see-through discount (>= the new R everywhere).
+  long voxels = 0, discounted = 0;
+  const double pd = map.options().model.p_detect;
+  map.tree().ForEachLeaf([&](const octomap::OcTreeKey& key, const OccluderVoxelData& d) {
+    if (d.frames_with_evidence == 0) return;
+    const OccluderOcTreeNode* node = v1.tree().search(key);
+    ASSERT_NE(node, nullptr);
+    OccluderVoxelData expected = d;
+    std::fill(std::begin(expected.view_see_through_max), std::end(expected.view_see_through_max), uint8_t{0});
+    EXPECT_TRUE(node->getValue() == expected);
+    const double r_old = ReliabilityFromViewMaxima(d.view_reliability_max, OccluderMap::kMaxViews, pd);
+    const double r_new = ReliabilityFromViewMaxima(d.view_reliability_max, d.view_see_through_max,
+                                                   OccluderMap::kMaxViews, pd);
+    EXPECT_LE(r_new, r_old + 1e-12);
+    discounted += r_new < r_old - 1e-9;
+    ++voxels;
+  });
+  EXPECT_EQ(v1.NumVoxels(), voxels);
+  EXPECT_GT(discounted, 0);  // the pillar walk has seen-through views
+  try {
+    OccluderMap::Load(dir / "v99.ot");
+    ADD_FAILURE() << "version 99 loaded";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("version 99"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("v99.ot"), std::string::npos) << e.what();
+  }
+  // A version-1 map continues and merges like any other (see-through maxima start at 0).
+  OccluderMap continued = OccluderMap::Load(dir / "v1.ot");
+  RunFrames({6, 7}, &continued);
+  EXPECT_EQ(continued.frames().size(), 8u);
 }
 
 TEST(OccluderMap, EmptyMapRoundTripsWithItsMetadata) {

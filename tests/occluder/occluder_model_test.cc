@@ -189,5 +189,46 @@ TEST(Reliability, ACueSeenByTheInferableMinimumOfViewsNeedsAConfirmingView) {
   EXPECT_LT(ReliabilityFromViewMaxima(three_weak, 5, pd), 0.8);
 }
 
+TEST(Reliability, AViewThatSawThePersonThroughXNoLongerConfirmsIt) {
+  // Five views observed X fully corroborated with a person behind it (ρ = P_d). A static
+  // occluder is never seen through; a view whose pixel showed the person (m = 1) through X did see
+  // X free, and its σ = (1 - P_Ĝ) P_Ǧ m = P_d removes its contribution; m = 1/2 halves it.
+  const double pd = 0.9;
+  const uint8_t full = static_cast<uint8_t>(255.0 * pd + 0.5);
+  const ViewObservation seen_through{0.0, pd, 1.0}, half{0.0, pd, 0.5}, hidden{0.0, pd, 0.0};
+  EXPECT_NEAR(SeeThroughTerm(seen_through), pd, 1e-12);
+  EXPECT_NEAR(SeeThroughTerm(half), pd / 2, 1e-12);
+  EXPECT_EQ(SeeThroughTerm(hidden), 0.0);
+  EXPECT_EQ(SeeThroughTerm({1.0, pd, 1.0}), 0.0);  // something in front: X was not observed
+  const uint8_t rho[5] = {full, full, full, full, full};
+  const uint8_t none[5] = {0, 0, 0, 0, 0};
+  const uint8_t one[5] = {full, 0, 0, 0, 0};
+  const uint8_t one_half[5] = {static_cast<uint8_t>(255.0 * pd / 2 + 0.5), 0, 0, 0, 0};
+  EXPECT_DOUBLE_EQ(ReliabilityFromViewMaxima(rho, none, 5, pd), ReliabilityFromViewMaxima(rho, 5, pd));
+  EXPECT_DOUBLE_EQ(ReliabilityFromViewMaxima(rho, nullptr, 5, pd), 1.0);
+  EXPECT_NEAR(ReliabilityFromViewMaxima(rho, one, 5, pd), 4.0 / 5.0, 1e-12);  // n_obs stays 5
+  EXPECT_LE(ReliabilityFromViewMaxima(rho, one, 5, pd), 0.8);                   // not reliable
+  EXPECT_NEAR(ReliabilityFromViewMaxima(rho, one_half, 5, pd), (4.0 + 0.5) / 5.0, 3e-3);
+  // Brute force over random maxima: each view's term is min(1, ρ/P_d) (1 - min(1, σ/P_d)),
+  // averaged over the views with ρ > 0, at least 4 of them; never above the form without σ.
+  std::mt19937 rng(3);
+  std::uniform_int_distribution<int> q(0, 255);
+  for (int trial = 0; trial < 200; ++trial) {
+    uint8_t r[9], sig[9];
+    double sum = 0;
+    int n = 0;
+    for (int i = 0; i < 9; ++i) {
+      r[i] = static_cast<uint8_t>(trial % 3 == 0 && i % 2 ? 0 : q(rng));
+      sig[i] = static_cast<uint8_t>(std::min<int>(r[i], q(rng) / 4));
+      if (r[i] == 0) continue;
+      ++n;
+      sum += std::min(1.0, r[i] / (255.0 * pd)) * (1.0 - std::min(1.0, sig[i] / (255.0 * pd)));
+    }
+    const double expected = sum / std::max(n, kReliabilityMinViews);
+    EXPECT_NEAR(ReliabilityFromViewMaxima(r, sig, 9, pd), expected, 1e-12);
+    EXPECT_LE(ReliabilityFromViewMaxima(r, sig, 9, pd), ReliabilityFromViewMaxima(r, 9, pd) + 1e-12);
+  }
+}
+
 }  // namespace
 }  // namespace obscura

@@ -9,9 +9,10 @@
 /// Without corroboration (the literal eq. 11 inputs) the pillar recovered from the probabilistic
 /// hull is dilated by about one voxel: rays through the hull's overestimate (the >= 5-of-8 region)
 /// that end on background give positive evidence in front. Corroborated viewing-line modes remove
-/// most of it; what remains are free voxels hugging the pillar that only tangent rays can carve
-/// (docs/occluder.md, "Known limits"). With the exact dynamic occupancy the strict precision is
-/// the model's own.
+/// most of it; what remained (session 6) were free voxels hugging the pillar that only tangent
+/// rays carve. Those rays saw the person through them: the map keeps that per view (see-through
+/// maxima, session 7) and R discounts such views (docs/occluder.md, "Reliability R"). With the
+/// exact dynamic occupancy the strict precision is the model's own.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -70,8 +71,10 @@ struct RecoveryScore {
   double precision_strict = 0, precision_one_voxel = 0, recall = 0;
 };
 
+/// Precision / recall of the voxels with p(O) > 0.5 and R > reliability_min (the reliable
+/// occluder at the paper's 0.8; reliability_min < 0: the raw occupied map).
 RecoveryScore ScoreReliableOccluder(const PillarWalk& walk, const OccluderIntegrator& lattice,
-                                    const OccluderMap& map) {
+                                    const OccluderMap& map, double reliability_min = 0.8) {
   const testing::PillarScene& scene = walk.scene;
   const double res = scene.volume.voxel_size_m;
   long strict_ok = 0, tolerant_ok = 0, found = 0;
@@ -80,7 +83,8 @@ RecoveryScore ScoreReliableOccluder(const PillarWalk& walk, const OccluderIntegr
     const Eigen::Vector3i ijk = lattice.IjkOf(idx);
     const Eigen::Vector3d x = ijk.cast<double>() * res;
     const auto state = map.Find(ijk);
-    const bool reliable_occluder = state && state->p_occluder > 0.5 && state->reliability > 0.8;
+    const bool reliable_occluder =
+        state && state->p_occluder > 0.5 && (reliability_min < 0 || state->reliability > reliability_min);
     if (reliable_occluder) {
       ++score.predicted;
       strict_ok += scene.InsidePillar(x, res * std::sqrt(2.0) / 2);  // the cell overlaps the pillar
@@ -117,12 +121,12 @@ TEST(OccluderScene, ReliableOccluderFromTheProbabilisticHullRecoversTheRevealedP
               "%.3f within one voxel; recall %.3f of %ld revealed pillar voxels\n",
               s.predicted, s.precision_strict, s.precision_one_voxel, s.recall, s.revealed);
   EXPECT_GT(s.revealed, 3000);
-  EXPECT_GE(s.recall, 0.7);  // measured 0.901 (session 6, reliability floor 4)
-  // Measured 0.878 strict / 0.915 within one voxel with corroborated viewing-line modes
-  // (docs/occluder.md, "Corroboration", "Known limits": the rest is a hug of the pillar seen by
-  // all 8 views); the literal form gives 0.701 / 0.734 (test below).
-  EXPECT_GE(s.precision_one_voxel, 0.9);
-  EXPECT_GE(s.precision_strict, 0.86);
+  EXPECT_GE(s.recall, 0.7);  // measured 0.896 (session 7; 0.901 without the see-through discount)
+  // Measured 0.995 strict / 0.996 within one voxel with corroborated viewing-line modes and the
+  // see-through discount of R (session 7; 0.878 / 0.915 without it: a hug of the pillar seen by all
+  // 8 views, which tangent rays saw the person through; docs/occluder.md, "Reliability R").
+  EXPECT_GE(s.precision_one_voxel, 0.95);
+  EXPECT_GE(s.precision_strict, 0.95);
 }
 
 TEST(OccluderScene, WithoutCorroborationTheHullSurplusDilatesThePillar) {
@@ -137,12 +141,25 @@ TEST(OccluderScene, WithoutCorroborationTheHullSurplusDilatesThePillar) {
   const OccluderMap map = AccumulateWalk(walk, walk.hull, &integrator);
   const RecoveryScore lit = ScoreReliableOccluder(walk, Lattice(), map);
   const RecoveryScore cor = ScoreReliableOccluder(walk, Lattice(), HullMap());
+  const RecoveryScore lit_raw = ScoreReliableOccluder(walk, Lattice(), map, -1);
+  const RecoveryScore cor_raw = ScoreReliableOccluder(walk, Lattice(), HullMap(), -1);
   std::printf("[occluder scene, probabilistic hull, literal eq. 11 inputs] %ld reliable voxels: "
               "precision %.3f strict, %.3f within one voxel; recall %.3f\n",
               lit.predicted, lit.precision_strict, lit.precision_one_voxel, lit.recall);
-  EXPECT_LT(lit.precision_strict, cor.precision_strict - 0.08);  // measured 0.735 vs 0.884
+  std::printf("[occluder scene, raw map p > 0.5] literal: %ld voxels, precision %.3f strict, recall %.3f; "
+              "corroborated: %ld voxels, precision %.3f strict, recall %.3f\n",
+              lit_raw.predicted, lit_raw.precision_strict, lit_raw.recall, cor_raw.predicted,
+              cor_raw.precision_strict, cor_raw.recall);
+  // The shell is in the accumulated p(O) of the literal map. Session 7: the see-through discount
+  // of R (a view that saw the person through a shell voxel no longer confirms it) removes most of
+  // it from the *reliable* literal map too (0.701 -> 0.983 strict), so the comparison is on the
+  // raw map, where only corroboration acts, and the reliable literal map must not beat the
+  // corroborated one.
+  EXPECT_LT(lit_raw.precision_strict, cor_raw.precision_strict - 0.08);
+  EXPECT_GT(lit_raw.predicted, cor_raw.predicted);
+  EXPECT_LE(lit.precision_strict, cor.precision_strict);
   EXPECT_GT(lit.predicted, cor.predicted);
-  EXPECT_GE(cor.recall, lit.recall - 0.06);  // measured 0.907 vs 0.874
+  EXPECT_GE(cor.recall, lit.recall - 0.06);  // measured 0.896 vs 0.947 (session 7)
 }
 
 TEST(OccluderScene, ReliableOccluderFromTheExactDynamicShapeIsPrecise) {
@@ -151,9 +168,9 @@ TEST(OccluderScene, ReliableOccluderFromTheExactDynamicShapeIsPrecise) {
   std::printf("[occluder scene, exact dynamic shape] %ld reliable voxels: precision %.3f strict, "
               "%.3f within one voxel; recall %.3f of %ld revealed pillar voxels\n",
               s.predicted, s.precision_strict, s.precision_one_voxel, s.recall, s.revealed);
-  EXPECT_GE(s.recall, 0.7);               // measured 0.958 (session 6)
-  EXPECT_GE(s.precision_strict, 0.87);     // measured 0.904
-  EXPECT_GE(s.precision_one_voxel, 0.9);   // measured 0.929
+  EXPECT_GE(s.recall, 0.7);               // measured 0.952 (session 7; 0.958 without see-through)
+  EXPECT_GE(s.precision_strict, 0.95);     // measured 0.998 (0.904 without see-through)
+  EXPECT_GE(s.precision_one_voxel, 0.95);  // measured 0.998 (0.929)
 }
 
 // Expected person volume Σ_X p(X) v over voxels within 0.5 m of the person's axis, m^3.

@@ -9,8 +9,9 @@
 /// frame ranges), each frame's evidence is rounded to a fixed-point quantum of 2^-32 nats and
 /// summed in 64-bit integers: integer addition is associative, float addition is not. There is no
 /// clamping at all (OctoMap's default -2 ... 3.5 would make the sum order-dependent). Per view the
-/// node keeps max_t (1 - P_Ĝ) P_Ǧ quantized to 1/255 (a max of monotone-quantized values equals
-/// the quantized max, so this is exact too); R follows from them (ReliabilityFromViewMaxima).
+/// node keeps max_t (1 - P_Ĝ) P_Ǧ and the see-through max_t (1 - P_Ĝ) P_Ǧ m, quantized to 1/255
+/// (a max of monotone-quantized values equals the quantized max, so this is exact too); R follows
+/// from them (ReliabilityFromViewMaxima).
 /// A voxel exists in the tree only once it received evidence; unknown space has the prior P_o.
 /// Voxels seen by fewer than `min_views` cameras never receive evidence (not inferable).
 ///
@@ -44,7 +45,9 @@ struct OccluderMapOptions {
   /// voxel of the volume holding a leaf (OccluderMap::kBytesPerVoxel each), exceeds it, the
   /// resolution is coarsened by powers of two until it fits (BudgetedResolution; a warning says
   /// so). Not stored in the map: a continued or resumed map keeps its own resolution.
-  double max_map_mb = 1024;
+  /// 1536 MiB (session 7; 1024 before the see-through maxima made a voxel 112 B instead of 76 B)
+  /// keeps the resolutions of session 6: plaza 4 cm, courtyard 8 cm (1.37 GiB worst case).
+  double max_map_mb = 1536;
   bool Check(std::string* error) const;
 };
 
@@ -60,6 +63,7 @@ struct OccluderVoxelState {
   double reliability = 0;        ///< R of eq. (12), in [0, 1] (ReliabilityFromViewMaxima)
   int views_seen = 0;            ///< cameras that see the voxel
   int frames_with_evidence = 0;
+  int views_seen_through = 0;    ///< observing views whose see-through maximum is > P_d / 2
 };
 
 /// Thresholds that define the conservative occluder: p(O) > p_threshold and R > reliability_min.
@@ -106,6 +110,8 @@ struct OccluderEvidenceChunk {
   const uint8_t* views_seen = nullptr;     ///< per voxel
   const uint8_t* reliability_q = nullptr;  ///< per voxel x num_views(): round(255 (1 - P_Ĝ) P_Ǧ)
   const uint8_t* row_any = nullptr;        ///< per row: some voxel of the row has evidence
+  /// per voxel x num_views(): round(255 (1 - P_Ĝ) P_Ǧ m) (SeeThroughTerm); nullptr: all 0
+  const uint8_t* see_through_q = nullptr;
 };
 
 nlohmann::json ToJson(const OccluderMapInfo& info);
@@ -119,11 +125,12 @@ class OccluderMap {
   static constexpr int kMaxViews = 32;
   /// Fixed-point quantum of the accumulated log-odds (nats).
   static constexpr double kLogOddsQuantum = 1.0 / 4294967296.0;  // 2^-32
-  /// Heap bytes of one voxel of a dense map (what the budget max_map_mb counts): the leaf node
-  /// (8-byte child pointer + 48-byte payload, one 64-byte malloc chunk), an eighth of its parent's
-  /// child array (8 pointers, one 80-byte chunk) and the inner nodes above (~1/7 of a leaf's
-  /// share again). Measured on plaza: 86.3 MB for 1.23 M voxels (73.6 B, tests check <= this).
-  static constexpr double kBytesPerVoxel = 76.0;
+  /// Bytes of one voxel of a dense map (what the budget max_map_mb counts): the leaf node
+  /// (8-byte child pointer + 80-byte payload since format version 2, which added the 32 per-view
+  /// see-through maxima), an eighth of its parent's child array (8 pointers) and the inner nodes
+  /// above (~1/7 of a leaf's share again). Format version 1 (48-byte payload) was 76 B, measured
+  /// 73.6 B on plaza; version 2 measures 109.8 B on a dense block (tests check <= this).
+  static constexpr double kBytesPerVoxel = 112.0;
 
   /// A new, empty map for a rig of `num_views` cameras (1 ... kMaxViews). Throws InputError on
   /// invalid options.
@@ -154,6 +161,10 @@ class OccluderMap {
   /// round(255 (1 - P_Ĝ) P_Ǧ). Consecutive calls on nearby voxels share the tree path.
   void AddEvidence(const Eigen::Vector3i& ijk, int64_t evidence_q, int views_seen,
                    const uint8_t* view_reliability_q);
+  /// The same with the per-view see-through terms view_see_through_q: num_views() values
+  /// round(255 (1 - P_Ĝ) P_Ǧ m) (SeeThroughTerm; nullptr: all 0), kept as per-view maxima.
+  void AddEvidence(const Eigen::Vector3i& ijk, int64_t evidence_q, int views_seen,
+                   const uint8_t* view_reliability_q, const uint8_t* view_see_through_q);
   /// The same for every voxel of `chunk` with has_evidence (at most once each): the map ends up
   /// exactly as with AddEvidence voxel by voxel (tested). The tree is descended once per 16^3-voxel
   /// tree block (a depth-12 node), and the blocks of different (y, z) block rows are filled in

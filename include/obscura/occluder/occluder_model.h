@@ -136,6 +136,19 @@ inline double ReliabilityTerm(const ViewObservation& view) {
   return (1.0 - view.p_front) * view.p_back;
 }
 
+/// The per-view "see-through" term: (1 - P_Ĝ) P_Ǧ m, "X unobstructed, a dynamic object behind X,
+/// and the pixel shows foreground": view i saw the object *through* X at this frame. In eq. (11)
+/// with X̂ empty, X̌ dynamic and X empty of occluder, the first non-empty component is X̌ and the
+/// pixel is explained by E(0, 1) (P_d, eq. 9); with O = 1 it is explained by E(1, 0) (P_fa,
+/// eq. 8). (1 - P_Ĝ) P_Ǧ is the probability that the line reaches the object past an empty X̂
+/// (the opportunity, eq. 12's term) and m = L_1 / (L_0 + L_1) the probability, under a flat
+/// silhouette prior, that the pixel shows it: the product is the probability that the view saw
+/// the object through X. A static occluder is never seen through, so, like the opportunity, the
+/// map keeps the per-view maximum over frames (docs/occluder.md, "Reliability R").
+inline double SeeThroughTerm(const ViewObservation& view) {
+  return (1.0 - view.p_front) * view.p_back * std::clamp(view.foreground_share, 0.0, 1.0);
+}
+
 /// The fewest views that make a voxel inferable at all (OccluderIntegratorOptions::min_views
 /// default): with fewer, eq. (10) is not evaluated.
 constexpr int kInferableMinViews = 3;
@@ -171,6 +184,33 @@ inline double ReliabilityFromViewMaxima(const uint8_t* view_max_q, int num_views
     if (view_max_q[i] == 0) continue;
     ++observing;
     sum += std::min(1.0, view_max_q[i] / (255.0 * p_detect));
+  }
+  return sum / std::max(observing, kReliabilityMinViews);
+}
+
+/// R with the see-through maxima σ_i = max_t (1 - P_Ĝ) P_Ǧ m (SeeThroughTerm), the form the map
+/// uses (format version 2):
+///
+///     R = Σ_i min(1, ρ_i / P_d) (1 - min(1, σ_i / P_d)) / max(n_obs, kReliabilityMinViews).
+///
+/// A view's best opportunity to observe the occlusion at X counts only as far as the view never
+/// saw a dynamic object through X: a static occluder is never seen through, so a view that did
+/// (σ_i ≈ P_d, the largest a corroborated line carries) says that X was free on its line in that
+/// frame, and it no longer confirms X. σ_i is scaled by P_d like ρ_i; n_obs (views with ρ_i > 0)
+/// and the floor are unchanged, so a seen-through view still counts in the denominator. σ_i <= ρ_i
+/// per frame (m <= 1). With every σ_i = 0 (maps of format version 1) this is the form above.
+/// `view_see_through_q` holds round(255 σ_i) (nullptr: all 0).
+inline double ReliabilityFromViewMaxima(const uint8_t* view_max_q, const uint8_t* view_see_through_q,
+                                        int num_views, double p_detect) {
+  if (view_see_through_q == nullptr) return ReliabilityFromViewMaxima(view_max_q, num_views, p_detect);
+  double sum = 0;
+  int observing = 0;
+  for (int i = 0; i < num_views; ++i) {
+    if (view_max_q[i] == 0) continue;
+    ++observing;
+    const double opportunity = std::min(1.0, view_max_q[i] / (255.0 * p_detect));
+    const double seen_through = std::min(1.0, view_see_through_q[i] / (255.0 * p_detect));
+    sum += opportunity * (1.0 - seen_through);
   }
   return sum / std::max(observing, kReliabilityMinViews);
 }
