@@ -8,6 +8,7 @@
 #include <opencv2/core/utility.hpp>
 #include <opencv2/imgproc.hpp>
 #include <sstream>
+#include <stdexcept>
 
 namespace obscura {
 
@@ -38,16 +39,34 @@ bool ViewMissEstimationOptions::Check(std::string* error) const {
 
 namespace {
 constexpr float kNotSeen = 1e30f;  // marks a view that does not see the sample voxel
+/// A view hidden from a voxel with probability h >= this does not count as seeing it (the rule of
+/// pipeline/unoccluded_views.h, kHiddenViewMinPFront).
+constexpr double kHiddenMinProbability = 0.5;
+}  // namespace
+
+double KnownOcclusionMaps::HiddenProbability(const Camera& camera, const Eigen::Vector3d& p_in_world, int u,
+                                             int v) const {
+  if (Empty() || u < 0 || v < 0 || u >= front_depth_m.cols || v >= front_depth_m.rows) return 0.0;
+  const double depth = camera.PointInCamera(p_in_world).z();
+  if (!(depth > front_depth_m.at<float>(v, u))) return 0.0;
+  return std::clamp(static_cast<double>(p_front.at<float>(v, u)), 0.0, 1.0);
 }
 
 ViewMissEstimate EstimateViewMiss(const std::vector<Camera>& cameras, const VolumeSpec& volume,
                                   const std::vector<std::vector<cv::Mat>>& evidence,
                                   const SilhouetteSensorOptions& sensor,
-                                  const ViewMissEstimationOptions& options) {
+                                  const ViewMissEstimationOptions& options,
+                                  const std::vector<KnownOcclusionMaps>& known) {
   const int n = static_cast<int>(cameras.size());
   const double c = std::log(sensor.p_detect / (1.0 - sensor.p_detect));
   const double prior_logit = std::log(sensor.p_object_prior / (1.0 - sensor.p_object_prior)) + c;
+  bool any_known = false;
+  for (const KnownOcclusionMaps& k : known) any_known = any_known || !k.Empty();
+  if (any_known && static_cast<int>(known.size()) != n)
+    throw std::invalid_argument("EstimateViewMiss: " + std::to_string(known.size()) + " known-occlusion entries for " +
+                                std::to_string(n) + " views");
   ViewMissEstimate out;
+  for (const KnownOcclusionMaps& k : known) out.known_occluder_views += k.Empty() ? 0 : 1;
   out.p_view_miss.assign(n, options.initial_p_view_miss);
   out.support.assign(n, 0.0);
   // Sample voxels: keep those that at least half of the views seeing them call foreground
@@ -56,6 +75,7 @@ ViewMissEstimate EstimateViewMiss(const std::vector<Camera>& cameras, const Volu
   std::vector<float> rows;  // n values per kept voxel: E_i, or kNotSeen
   std::vector<int> cells;   // n values per kept voxel: the image cell of its projection in view i
   std::vector<int> pixels;  // n values per kept voxel: v * width + u of its projection in view i
+  std::vector<float> hidden;  // n values per kept voxel (only with `known`): h, hidden by a known occluder
   std::vector<Eigen::Vector3f> centers;
   std::vector<int> sample_frame;
   const double h = options.SpacingFor(volume);
@@ -64,7 +84,7 @@ ViewMissEstimate EstimateViewMiss(const std::vector<Camera>& cameras, const Volu
   std::vector<cv::Size> grid(n);
   for (int i = 0; i < n; ++i)
     grid[i] = cv::Size((cameras[i].image_width + cs - 1) / cs, (cameras[i].image_height + cs - 1) / cs);
-  std::vector<float> e(n);
+  std::vector<float> e(n), hid(n, 0.0f);
   std::vector<int> cell(n), pixel(n);
   for (size_t f = 0; f < evidence.size(); ++f) {
     const auto& frame = evidence[f];
@@ -77,6 +97,7 @@ ViewMissEstimate EstimateViewMiss(const std::vector<Camera>& cameras, const Volu
           for (int i = 0; i < n; ++i) {
             e[i] = kNotSeen;
             cell[i] = 0;
+            hid[i] = 0.0f;
             Eigen::Vector2d px;
             if (!cameras[i].Project(p, &px)) continue;
             const int u = static_cast<int>(std::floor(px.x() + 0.5)), v = static_cast<int>(std::floor(px.y() + 0.5));
@@ -85,10 +106,15 @@ ViewMissEstimate EstimateViewMiss(const std::vector<Camera>& cameras, const Volu
             e[i] = std::clamp(m.at<float>(v, u), static_cast<float>(-c), static_cast<float>(c));
             pixel[i] = v * m.cols + u;
             cell[i] = std::min(v / cs, grid[i].height - 1) * grid[i].width + std::min(u / cs, grid[i].width - 1);
+            if (any_known) {
+              hid[i] = static_cast<float>(known[i].HiddenProbability(cameras[i], p, u, v));
+              if (hid[i] >= kHiddenMinProbability) continue;  // a hidden view does not see p
+            }
             ++seen;
             fg += e[i] > 0;
           }
           if (seen >= 2 && 2 * fg >= seen) {
+            if (any_known) hidden.insert(hidden.end(), hid.begin(), hid.end());
             rows.insert(rows.end(), e.begin(), e.end());
             cells.insert(cells.end(), cell.begin(), cell.end());
             pixels.insert(pixels.end(), pixel.begin(), pixel.end());
@@ -116,7 +142,9 @@ ViewMissEstimate EstimateViewMiss(const std::vector<Camera>& cameras, const Volu
       double logit = prior_logit;  // E-step: the robust fusion of the hull, per-view, per-cell ε
       for (int i = 0; i < n; ++i) {
         eps[i] = reinterpret_cast<const double*>(cell_eps[i].data)[cells[base + i]];
-        term[i] = rows[base + i] != kNotSeen ? std::log(eps[i] + (1.0 - eps[i]) * exp_ec[base + i]) : 0.0;
+        const double h = any_known ? hidden[base + i] : 0.0;  // the hull's term behind a known occluder
+        term[i] = rows[base + i] != kNotSeen ? std::log(h + (1.0 - h) * (eps[i] + (1.0 - eps[i]) * exp_ec[base + i]))
+                                             : 0.0;
         logit += term[i];
       }
       for (int i = 0; i < n; ++i) {
@@ -125,9 +153,13 @@ ViewMissEstimate EstimateViewMiss(const std::vector<Camera>& cameras, const Volu
         // its own fused posterior would drop exactly the voxels it misses (the estimate then
         // collapses towards consistent fusion whatever the data).
         const double p = 1.0 / (1.0 + std::exp(-(logit - term[i])));
-        const double r = eps[i] / (eps[i] + (1.0 - eps[i]) * exp_e[base + i]);  // missing component
-        reinterpret_cast<double*>(cell_num[i].data)[cells[base + i]] += p * r;
-        reinterpret_cast<double*>(cell_den[i].data)[cells[base + i]] += p;
+        // Components hidden (h), missing ((1 - h) ε) and seen ((1 - h)(1 - ε) e^E), in units of 𝒫_∅:
+        // ε is the miss rate among the unhidden ones (M-step: Σ p r_miss / Σ p (1 - r_hid)).
+        const double h = any_known ? hidden[base + i] : 0.0;
+        const double d = h + (1.0 - h) * (eps[i] + (1.0 - eps[i]) * exp_e[base + i]);
+        const double r_miss = (1.0 - h) * eps[i] / d, r_unhidden = 1.0 - h / d;
+        reinterpret_cast<double*>(cell_num[i].data)[cells[base + i]] += p * r_miss;
+        reinterpret_cast<double*>(cell_den[i].data)[cells[base + i]] += p * r_unhidden;
       }
     }
     double moved = 0.0;
@@ -168,7 +200,8 @@ ViewMissEstimate EstimateViewMiss(const std::vector<Camera>& cameras, const Volu
         if (rows[base + i] == kNotSeen) continue;
         const double ep = std::clamp(lambda * reinterpret_cast<const double*>(cell_eps[i].data)[cells[base + i]],
                                      options.min_p_view_miss, options.max_p_view_miss);
-        logit += std::log(ep + (1.0 - ep) * exp_ec[base + i]);
+        const double h = any_known ? hidden[base + i] : 0.0;
+        logit += std::log(h + (1.0 - h) * (ep + (1.0 - ep) * exp_ec[base + i]));
       }
       occupied[s_i][x] = logit > 0;
     }
@@ -208,6 +241,7 @@ ViewMissEstimate EstimateViewMiss(const std::vector<Camera>& cameras, const Volu
         for (long x = frame_begin[f]; x < frame_begin[f + 1]; ++x) {
           const size_t k = static_cast<size_t>(x) * n + i;
           if (!occupied[s_i][x] || rows[k] == kNotSeen) continue;
+          if (any_known && hidden[k] >= kHiddenMinProbability) continue;  // explains no pixel of view i
           const int u = pixels[k] % m.cols, v = pixels[k] / m.cols, r = half[k];
           cv::rectangle(painted, cv::Point(u - r, v - r), cv::Point(u + r, v + r), cv::Scalar(255), cv::FILLED);
         }

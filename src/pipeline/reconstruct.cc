@@ -256,7 +256,22 @@ ReconstructSummary RunReconstruction(const Scene& scene, const ReconstructOption
 
   // Background models (once): learned from the background frames or loaded from the cache.
   const auto t_models = Clock::now();
-  ViewEvidence evidence(scene, use_masks, options.models_dir, options.evidence, options.appearance, multi_object);
+  // Adaptive fusion with the occluder prior: the view-miss estimate counts only the misses that the
+  // map the run starts from does not explain (view_miss_estimation.h, `known`). That map is
+  // --occluder-map's, or none for a new map; on --resume it is reloaded, not the checkpoint's, so the
+  // resumed run estimates the same ε.
+  std::vector<ViewOcclusion> known_occlusion;
+  if (occluder && options.occluder.use_prior && !use_masks && options.evidence.estimate_view_miss &&
+      options.evidence.sensor.fusion == ViewFusion::kRobust) {
+    double occlusion_s = 0;
+    if (!resumed) known_occlusion = occluder->Occlusion(&occlusion_s);
+    else if (!options.occluder.continue_from.empty())
+      known_occlusion = BuildViewOcclusion(OccluderMap::Load(options.occluder.continue_from), scene.cameras,
+                                           options.occluder.prior);
+  }
+  ViewEvidence evidence(scene, use_masks, options.models_dir, options.evidence, options.appearance, multi_object,
+                        known_occlusion);
+  known_occlusion.clear();
   std::unique_ptr<MultiObjectStage> mo_stage;
   if (multi_object) {
     // One appearance store configuration for the evidence and the stage, so both reuse the same
@@ -677,7 +692,8 @@ ReconstructSummary RunReconstruction(const Scene& scene, const ReconstructOption
                        {"support", vm->support.at(c)}});
     j["view_miss"] = {{"scale", vm->scale},           {"scale_scores", vm->scale_scores},
                       {"iterations", vm->iterations}, {"sample_voxels", vm->sample_voxels},
-                      {"cell_size_px", vm->cell_size_px}, {"views", views}};
+                      {"cell_size_px", vm->cell_size_px}, {"known_occluder_views", vm->known_occluder_views},
+                      {"views", views}};
   } else {
     j["view_miss"] = nullptr;
   }

@@ -17,7 +17,7 @@ namespace fs = std::filesystem;
 
 ViewEvidence::ViewEvidence(const Scene& scene, bool use_masks, const fs::path& models_dir,
                            const ForegroundEvidenceOptions& evidence, const AppearanceStoreOptions& appearance,
-                           bool need_background)
+                           bool need_background, const std::vector<ViewOcclusion>& known_occlusion)
     : use_masks_(use_masks), options_(evidence) {
   const size_t n = scene.cameras.size();
   gains_.resize(n);
@@ -32,10 +32,10 @@ ViewEvidence::ViewEvidence(const Scene& scene, bool use_masks, const fs::path& m
   for (size_t c = 0; c < n; ++c)
     for (const auto& object : objects_) per_view_[c].push_back(&object.at(c));
   if (!use_masks_ && options_.estimate_view_miss && options_.sensor.fusion == ViewFusion::kRobust)
-    EstimateViewMissFromScene(scene);
+    EstimateViewMissFromScene(scene, known_occlusion);
 }
 
-void ViewEvidence::EstimateViewMissFromScene(const Scene& scene) {
+void ViewEvidence::EstimateViewMissFromScene(const Scene& scene, const std::vector<ViewOcclusion>& known_occlusion) {
   // Sample frames evenly over the scene's frame_range (not the run's range, so that split runs
   // and --resume use the same ε), independent-form evidence of every view (view_miss_estimation.h).
   const int n_views = static_cast<int>(scene.cameras.size());
@@ -53,7 +53,15 @@ void ViewEvidence::EstimateViewMissFromScene(const Scene& scene) {
       evidence[s][c] = ComputeForegroundEvidence(frames.Read(c, f), backgrounds_.at(c), independent,
                                                  per_view_.at(c)).evidence;
   }
-  view_miss_ = EstimateViewMiss(scene.cameras, scene.volume, evidence, options_.sensor, options_.view_miss);
+  // Misses that the known occluders explain are not misses of the view (view_miss_estimation.h).
+  std::vector<KnownOcclusionMaps> known;
+  int known_views = 0;
+  for (const ViewOcclusion& o : known_occlusion) {
+    known.push_back({o.front_depth_m, o.p_front});
+    known_views += o.Empty() ? 0 : 1;
+  }
+  if (known_views == 0) known.clear();
+  view_miss_ = EstimateViewMiss(scene.cameras, scene.volume, evidence, options_.sensor, options_.view_miss, known);
   view_miss_pixels_.resize(n_views);
   std::string per_view;
   for (int c = 0; c < n_views; ++c) {
@@ -63,9 +71,9 @@ void ViewEvidence::EstimateViewMissFromScene(const Scene& scene) {
   }
   std::string scores;
   for (double v : view_miss_->scale_scores) scores += " " + std::to_string(v).substr(0, 5);
-  spdlog::info("view miss estimate from {} frames ({} sample voxels, {} EM iterations): scale {} (reprojection IoU per "
-               "scale:{}), eps per view:{}",
-               k, view_miss_->sample_voxels, view_miss_->iterations, view_miss_->scale, scores, per_view);
+  spdlog::info("view miss estimate from {} frames ({} sample voxels, {} EM iterations, known occluders in {} views): "
+               "scale {} (reprojection IoU per scale:{}), eps per view:{}",
+               k, view_miss_->sample_voxels, view_miss_->iterations, known_views, view_miss_->scale, scores, per_view);
 }
 
 cv::Mat ViewEvidence::IndependentEvidence(int camera_index, const cv::Mat& evidence) const {

@@ -24,6 +24,7 @@
 #include "obscura/appearance/foreground_evidence.h"
 #include "obscura/appearance/view_miss_estimation.h"
 #include "obscura/core/scene.h"
+#include "obscura/volume/view_occlusion.h"
 
 namespace obscura::pipeline_internal {
 
@@ -40,9 +41,13 @@ class ViewEvidence {
   /// use_masks: evidence from the scene's masks; else background (and object) models are loaded
   /// from / learned into models_dir.
   /// need_background: load the background models also on the masks path (for log L_∅).
+  /// known_occlusion (empty, or one entry per camera): what the known occluder map hides from each
+  /// view (the occluder-aware hull's input). The view-miss estimate then counts only the misses the
+  /// map does not explain (EstimateViewMiss, `known`), so that ε and the map do not both forgive the
+  /// same miss.
   ViewEvidence(const Scene& scene, bool use_masks, const std::filesystem::path& models_dir,
                const ForegroundEvidenceOptions& evidence, const AppearanceStoreOptions& appearance,
-               bool need_background = false);
+               bool need_background = false, const std::vector<ViewOcclusion>& known_occlusion = {});
 
   bool UsesMasks() const { return use_masks_; }
   /// `input` is the 8UC1 mask (masks path) or the 8UC3 BGR frame (background path). Thread-safe.
@@ -73,7 +78,7 @@ class ViewEvidence {
   std::optional<ViewMissEstimate> view_miss_;
   std::vector<cv::Mat> view_miss_pixels_;  // [camera] per-pixel ε (CV_32FC1)
   void CountGain(int camera_index, const ColorCompensation& compensation);
-  void EstimateViewMissFromScene(const Scene& scene);
+  void EstimateViewMissFromScene(const Scene& scene, const std::vector<ViewOcclusion>& known_occlusion);
   std::mutex mutex_;
 };
 

@@ -166,6 +166,127 @@ TEST(ViewMissEstimation, PerRegionRatesKeepPeopleBehindAnOccluderOnly) {
   EXPECT_EQ(kept, behind);
 }
 
+// Known occluder maps (view_occlusion.h form) covering `region` of a view: an occluder at camera
+// depth `depth_m` with p(Ô) = p; nothing elsewhere.
+KnownOcclusionMaps KnownOccluder(const Camera& cam, const cv::Rect& region, double depth_m, double p) {
+  KnownOcclusionMaps k;
+  k.front_depth_m = cv::Mat(cam.image_height, cam.image_width, CV_32FC1, cv::Scalar(INFINITY));
+  k.p_front = cv::Mat(cam.image_height, cam.image_width, CV_32FC1, cv::Scalar(0));
+  k.front_depth_m(region).setTo(depth_m);
+  k.p_front(region).setTo(p);
+  return k;
+}
+
+TEST(ViewMissEstimation, HiddenProbabilityIsThatOfTheFrontOccluderBehindItOnly) {
+  const auto scene = MakeSphereScene();
+  const Camera& cam = scene.cameras[0];  // at +3 m on x, looking at the origin
+  const KnownOcclusionMaps k = KnownOccluder(cam, cv::Rect(0, 0, 160, 120), 2.0, 0.9);
+  Eigen::Vector2d px;
+  const Eigen::Vector3d behind(0, 0, 0), in_front(1.5, 0, 0);  // depths 3 m and 1.5 m
+  ASSERT_TRUE(cam.Project(behind, &px));
+  EXPECT_NEAR(k.HiddenProbability(cam, behind, 80, 60), 0.9, 1e-6);
+  EXPECT_EQ(k.HiddenProbability(cam, in_front, 80, 60), 0.0);
+  EXPECT_EQ(k.HiddenProbability(cam, behind, 200, 60), 0.0);  // outside the image
+  EXPECT_EQ(KnownOcclusionMaps{}.HiddenProbability(cam, behind, 80, 60), 0.0);
+}
+
+// One person moving through the volume; view 0 loses it in the left half of its image behind an
+// occluder that the map knows (at 1.5 m from the camera, in front of the whole volume), view 2 in
+// the left half of its image behind an occluder that the map does not know. With the known maps
+// only view 2's ε rises there; view 0's miss is explained and leaves its ε as low as in its clear
+// half. Without them (the control) both rise. The person behind both occluders is kept.
+TEST(ViewMissEstimation, AKnownOccluderExplainsItsMissesAndAnUnknownOneRaisesEpsilon) {
+  const auto scene = MakeSphereScene();
+  const int n = static_cast<int>(scene.cameras.size()), frames = 30;
+  const double radius = 0.12;
+  const cv::Rect left(0, 0, 80, 120);  // the volume spans u = 42..118 in every view
+  const int known_view = 0, unknown_view = 2;
+  std::vector<std::vector<cv::Mat>> evidence(frames, std::vector<cv::Mat>(n));
+  std::vector<Eigen::Vector3d> centres;
+  for (int f = 0; f < frames; ++f) {
+    const Eigen::Vector3d centre(0.4 * std::sin(1.7 * f), 0.4 * std::cos(1.1 * f), 0.4 * std::sin(0.8 * f + 1));
+    centres.push_back(centre);
+    for (int i = 0; i < n; ++i) {
+      evidence[f][i] = SphereEvidence(scene.cameras[i], {centre}, radius);
+      if (i == known_view || i == unknown_view) evidence[f][i](left).setTo(-std::log(9.0f));
+    }
+  }
+  std::vector<KnownOcclusionMaps> known(n);
+  known[known_view] = KnownOccluder(scene.cameras[known_view], left, 1.5, 0.98);
+  SilhouetteSensorOptions sensor;
+  sensor.fusion = ViewFusion::kRobust;
+  ViewMissEstimationOptions options;
+  options.cell_size_px = 40;
+  const ViewMissEstimate with = EstimateViewMiss(scene.cameras, scene.volume, evidence, sensor, options, known);
+  const ViewMissEstimate without = EstimateViewMiss(scene.cameras, scene.volume, evidence, sensor, options);
+  EXPECT_EQ(with.known_occluder_views, 1);
+  EXPECT_EQ(without.known_occluder_views, 0);
+  const cv::Size size(160, 120);
+  auto eps_at = [&](const ViewMissEstimate& est, int view, int u) {
+    return ViewMissPixelMap(est.p_view_miss_cells[view], est.cell_size_px, size).at<float>(60, u);
+  };
+  // Control: the voxel model alone blames both views behind their occluders alike.
+  EXPECT_GT(eps_at(without, known_view, 66), eps_at(without, known_view, 94) + 0.2);
+  EXPECT_GT(eps_at(without, unknown_view, 66), eps_at(without, unknown_view, 94) + 0.2);
+  EXPECT_GT(without.p_view_miss_em[known_view], 0.3);
+  // With the map: the unknown occluder still raises view 2's ε there, the known one no longer view
+  // 0's (its overall EM rate falls to the floor; behind the occluder only the 2 % of cases in which
+  // the occluder might not hide the person count, so the cell stays near its prior).
+  EXPECT_GT(eps_at(with, unknown_view, 66), 0.5);
+  EXPECT_GT(eps_at(with, unknown_view, 66), eps_at(with, unknown_view, 94) + 0.2);
+  EXPECT_GT(with.p_view_miss_em[unknown_view], 0.3);
+  EXPECT_LT(eps_at(with, known_view, 66), 0.3);
+  EXPECT_LT(eps_at(with, known_view, 66), eps_at(with, unknown_view, 66) - 0.3);
+  EXPECT_LT(with.p_view_miss_em[known_view], 0.05);
+  // The person is kept in every frame with the hull's view term behind the known occluder,
+  // log(h + (1 - h)(ε + (1 - ε) e^{E - c})).
+  std::vector<cv::Mat> eps(n);
+  for (int i = 0; i < n; ++i) eps[i] = ViewMissPixelMap(with.p_view_miss_cells[i], with.cell_size_px, size);
+  int behind_both = 0;
+  for (int f = 0; f < frames; ++f) {
+    double logit = std::log(9.0);
+    bool hidden_in_both = true;
+    for (int i = 0; i < n; ++i) {
+      Eigen::Vector2d px;
+      ASSERT_TRUE(scene.cameras[i].Project(centres[f], &px));
+      const int u = static_cast<int>(std::floor(px.x() + 0.5)), v = static_cast<int>(std::floor(px.y() + 0.5));
+      const double r = RobustEvidenceWithViewMiss(evidence[f][i], eps[i], 0.9).at<float>(v, u);
+      const double h = known[i].HiddenProbability(scene.cameras[i], centres[f], u, v);
+      logit += std::log(h + (1 - h) * std::exp(r));
+      if ((i == known_view || i == unknown_view) && px.x() >= 68) hidden_in_both = false;
+    }
+    behind_both += hidden_in_both;
+    EXPECT_GT(logit, 0.0) << "frame " << f;
+  }
+  EXPECT_GT(behind_both, 0);
+}
+
+// A known map that hides nothing (p(Ô) = 0 everywhere) gives exactly the estimate without one.
+TEST(ViewMissEstimation, AKnownMapThatHidesNothingChangesNothing) {
+  const auto scene = MakeSphereScene();
+  const int n = static_cast<int>(scene.cameras.size()), frames = 8;
+  std::vector<std::vector<cv::Mat>> evidence(frames, std::vector<cv::Mat>(n));
+  for (int f = 0; f < frames; ++f)
+    for (int i = 0; i < n; ++i) {
+      const Eigen::Vector3d centre(0.3 * std::sin(1.7 * f), 0.3 * std::cos(1.1 * f), 0.2 * std::sin(0.8 * f));
+      evidence[f][i] = SphereEvidence(scene.cameras[i], {centre}, 0.15);
+      if (i == 1 && f % 3 == 0) evidence[f][i].setTo(-std::log(9.0f));  // view 1 misses some frames
+    }
+  std::vector<KnownOcclusionMaps> known;
+  for (const Camera& cam : scene.cameras) known.push_back(KnownOccluder(cam, cv::Rect(0, 0, 160, 120), 0.5, 0.0));
+  SilhouetteSensorOptions sensor;
+  sensor.fusion = ViewFusion::kRobust;
+  const ViewMissEstimate a = EstimateViewMiss(scene.cameras, scene.volume, evidence, sensor, {}, known);
+  const ViewMissEstimate b = EstimateViewMiss(scene.cameras, scene.volume, evidence, sensor, {});
+  EXPECT_EQ(a.sample_voxels, b.sample_voxels);
+  EXPECT_EQ(a.iterations, b.iterations);
+  EXPECT_EQ(a.scale, b.scale);
+  for (int i = 0; i < n; ++i) {
+    EXPECT_DOUBLE_EQ(a.p_view_miss_em[i], b.p_view_miss_em[i]) << i;
+    EXPECT_EQ(cv::norm(a.p_view_miss_cells[i], b.p_view_miss_cells[i], cv::NORM_INF), 0.0) << i;
+  }
+}
+
 TEST(ViewMissEstimation, ConstantMapEqualsRobustFusionEvidence) {
   cv::Mat log_bg(4, 50, CV_32FC1), log_fg(4, 50, CV_32FC1, cv::Scalar(-16.6));
   for (int x = 0; x < 50; ++x)

@@ -72,14 +72,43 @@ struct ViewMissEstimate {
   std::vector<double> support;       // Σ_x p(x) over the voxels view i sees
   int iterations = 0;
   long sample_voxels = 0;            // voxels kept for EM (candidates), over all frames
+  int known_occluder_views = 0;      // views with a non-empty KnownOcclusionMaps entry (0: none known)
+};
+
+/// What known static occluders hide from one view, an optional input of EstimateViewMiss: the maps
+/// the occluder-aware hull gets (volume/view_occlusion.h ViewOcclusion, made by the occluder
+/// module's BuildViewOcclusion from the reliable map). front_depth_m: CV_32FC1, image size, camera
+/// depth (m, along the optical axis) of the nearest reliable occluder covering the pixel, +inf where
+/// none; p_front: its p(Ô). A point of depth z > front_depth_m at its nearest pixel is hidden from the
+/// view with probability h = p_front. Empty maps: nothing known is hidden from the view.
+struct KnownOcclusionMaps {
+  cv::Mat front_depth_m;
+  cv::Mat p_front;
+  bool Empty() const { return front_depth_m.empty(); }
+  /// h of the world point `p_in_world` at pixel (u, v) of `camera` (0 when not behind the front).
+  double HiddenProbability(const Camera& camera, const Eigen::Vector3d& p_in_world, int u, int v) const;
 };
 
 /// `evidence[f][i]`: independent-form evidence map (CV_32FC1, log 𝒫_1 − log 𝒫_∅, i.e. made with
 /// ViewFusion::kIndependent) of view i in sample frame f. `sensor` gives P_d and p(G).
+///
+/// `known` (empty, or one entry per view): the misses that known occluders explain do not count as
+/// misses of the view. Where view i is hidden with probability h (KnownOcclusionMaps), its
+/// observation of an object voxel is modelled as in the occluder-aware hull (Sect. 3.1.6 with the
+/// outlier form, view_occlusion.h):
+///   P(I_i | G = 1) = h 𝒫_∅ + (1 − h) [ε_i 𝒫_∅ + (1 − ε_i) 𝒫_1],
+/// three components (hidden, missing, seen), of which ε_i weighs only the unhidden two. E-step:
+/// r_hid = h / D, r_miss = (1 − h) ε_i / D, D = h + (1 − h)(ε_i + (1 − ε_i) e^{E_i}); M-step:
+/// ε_i = Σ p_-i r_miss / Σ p_-i (1 − r_hid), the miss rate of the view where it is not known to be
+/// hidden. The fused posterior (leave-one-out weights, the λ check) uses the hull's view term
+/// log(h + (1 − h)(ε + (1 − ε) e^{E − c})); a sample voxel counts as seen by the views with h < 1/2
+/// only (pipeline/unoccluded_views.h), and the λ check paints a voxel into those views only (a hidden
+/// voxel explains no pixel of the view). h = 0 everywhere gives the estimate without `known`.
 ViewMissEstimate EstimateViewMiss(const std::vector<Camera>& cameras, const VolumeSpec& volume,
                                   const std::vector<std::vector<cv::Mat>>& evidence,
                                   const SilhouetteSensorOptions& sensor,
-                                  const ViewMissEstimationOptions& options = {});
+                                  const ViewMissEstimationOptions& options = {},
+                                  const std::vector<KnownOcclusionMaps>& known = {});
 
 /// The per-pixel ε map (CV_32FC1, image size) of one view: the cell map resized bilinearly (cell
 /// centres at (k + 1/2) cell_size_px).
