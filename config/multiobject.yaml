@@ -1,7 +1,7 @@
 # Defaults of obscura::multiobject::MultiObjectOptions (include/obscura/multiobject/*.h), 1:1.
 # See docs/multiobject.md for the meaning of each value and why it has this default.
 multiobject:
-  p_active: 0.55          # voxels where the single-label hull p >= this are evaluated (majority of views)
+  p_active: 0.55          # voxels where the caller's single-label hull p >= this are evaluated (majority of views); MO labels no voxel outside them
   decided_empty_p: 0.99   # voxels with p(∅) >= this after coarse / a refinement pass are final ∅ and dropped; 1 = off
   p_min_stored: 0.01      # output grids: smaller posteriors are background (0)
   discover: true          # create labels from U (Sect. 4.3)

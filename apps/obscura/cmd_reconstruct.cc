@@ -95,7 +95,7 @@ void SetupReconstruct(CLI::App& root) {
                   "View fusion rule: auto, independent (eq. 24 as printed), consistent, robust "
                   "(fixed p_view_miss) or adaptive (robust with the miss probability estimated per "
                   "view and image region from the sequence) (auto: consistent with masks, adaptive "
-                  "with background subtraction, independent with --multi-object; docs/reconstruct.md)")
+                  "with background subtraction, also with --multi-object; docs/reconstruct.md)")
       ->capture_default_str();
   cmd->add_option("--p-detect", a->p_detect, "Silhouette sensor P_d, in (0.5, 1)")->capture_default_str();
   cmd->add_option("--prior", a->prior, "Voxel prior p(G = 1), in (0, 1)")->capture_default_str();
@@ -136,13 +136,10 @@ void SetupReconstruct(CLI::App& root) {
     // auto: the rule that measured best for the evidence source (docs/reconstruct.md, "Fusion
     // rule"): given masks are trusted (consistent = their visual hull); background subtraction
     // misses people in some views, how often depends on the view and the image region
-    // (adaptive: robust fusion with ε estimated from the data); the multi-object stage's
-    // active-set threshold is calibrated for the symmetric per-view sensor (independent).
+    // (adaptive: robust fusion with ε estimated from the data). The multi-object stage labels only
+    // voxels of this hull, so it gets the same rule (docs/multiobject.md, "Session 7: where the ghost voxels are").
     const bool masks_used = !a->no_masks && scene.masks.has_value();
-    std::string fusion = a->fusion != "auto" ? a->fusion
-                         : a->multi_object   ? "independent"
-                         : masks_used        ? "consistent"
-                                             : "adaptive";
+    std::string fusion = a->fusion != "auto" ? a->fusion : masks_used ? "consistent" : "adaptive";
     o.evidence.estimate_view_miss = fusion == "adaptive";
     if (fusion == "adaptive") fusion = "robust";
     if (!obscura::ParseViewFusion(fusion, &o.evidence.sensor.fusion))

@@ -425,5 +425,65 @@ TEST(MultiObjectTracker, RejectsMismatchedInputs) {
   EXPECT_THROW(tracker.AddObject(1, {}), InputError);
 }
 
+
+// Issue 6, the cluster-s1 ghost (docs/multiobject.md, "Ghosts on cluster-s1"): the labels can only
+// remove voxels from the caller's active set, never add any, so a ghost voxel of the multi-object
+// output is always a voxel the caller's hull kept (with background subtraction, 83 % of them were
+// floor shadows that the independent-fusion hull keeps and the adaptive one rejects). With
+// coarse-to-fine blocks, a settled labelled block gives its posterior to its voxels: only to its
+// active ones. Here the active set is the three people's cylinders (grown by a voxel) with one
+// horizontal layer removed through all of them, so every block at that layer is half active.
+TEST(MultiObjectTracker, LabelsOnlyVoxelsOfTheCallersActiveSetEvenInsideSettledBlocks) {
+  const Rig rig = SmallRig();
+  MultiObjectOptions options = FastOptions();
+  options.discover = false;
+  ASSERT_TRUE(options.blocks.enabled);
+  MultiObjectTracker tracker(rig.cameras, rig.volume, options);
+  const cv::Vec3b colours[3] = {{40, 40, 200}, {200, 60, 30}, {30, 160, 60}};
+  std::vector<AnalyticPerson> persons;
+  for (int k = 0; k < 3; ++k) {
+    AnalyticPerson p = Walker(-0.5 + 0.5 * k, 0.15 * (k % 2));
+    p.label = k + 1;
+    p.bgr = colours[k];
+    persons.push_back(p);
+    std::vector<ColorGmm> models;
+    for (const Camera& c : rig.cameras) models.push_back(UniformColorModel(p.bgr, 8.0, p.label, c.name));
+    tracker.AddObject(p.label, models);
+  }
+  const double s = rig.volume.voxel_size_m;
+  const int removed_k = 17;  // z = 0.85 m; blocks pair layers (16, 17)
+  ActiveVoxels active;
+  active.voxel_size_m = s;
+  for (int k = 0; k <= 36; ++k)
+    for (int j = -32; j <= 32; ++j)
+      for (int i = -32; i <= 32; ++i) {
+        const Eigen::Vector3d x(i * s, j * s, k * s);
+        bool near = false;
+        for (const AnalyticPerson& p : persons)
+          near |= x.z() <= p.height_m + s && (x.head<2>() - p.center_xy_m).norm() <= p.radius_m + s;
+        if (near && k != removed_k) active.ijk.emplace_back(i, j, k);
+      }
+  MultiObjectFrameResult r;
+  for (int f = 0; f < 2; ++f) {
+    MultiObjectFrameInput in = Frame(rig, persons, f);
+    in.active = &active;
+    r = tracker.ProcessFrame(in);
+  }
+  ASSERT_LT(r.fine_voxels, r.active.size()) << "some blocks must settle for the check to mean anything";
+  std::map<int64_t, int> given;
+  for (const Eigen::Vector3i& c : active.ijk) given[VoxelKey(c)] = 1;
+  long labelled_next_to_layer = 0;
+  for (size_t v = 0; v < r.active.size(); ++v) {
+    const Eigen::Vector3i c = r.active.ijk[v];
+    EXPECT_TRUE(given.count(VoxelKey(c))) << "voxel " << c.transpose() << " is not in the given active set";
+    labelled_next_to_layer += Argmax(r.refined, v) != 0 && (c.z() == removed_k - 1 || c.z() == removed_k + 1);
+  }
+  ASSERT_GT(labelled_next_to_layer, 50) << "the layers around the removed one must be labelled";
+  openvdb::initialize();
+  const DynamicFrameGrids g = BuildMultiObjectGrids(r, 0.01);
+  long in_removed_layer = 0;
+  for (auto it = g.label->cbeginValueOn(); it; ++it) in_removed_layer += it.getCoord().z() == removed_k;
+  EXPECT_EQ(in_removed_layer, 0);
+}
 }  // namespace
 }  // namespace obscura::multiobject
