@@ -55,10 +55,8 @@ ObjectDepthRaster::ObjectDepthRaster(const Camera& camera, const openvdb::BoolGr
   };
   for (auto leaf = objects.tree().cbeginLeaf(); leaf && !behind_camera; ++leaf) {
     openvdb::CoordBBox box;
-    {
-      leaf->evalActiveBoundingBox(box, /*visitVoxels=*/true);
-      if (!box.empty()) add_box(box);
-    }
+    leaf->evalActiveBoundingBox(box, /*visitVoxels=*/true);
+    if (!box.empty()) add_box(box);
   }
   auto tile = objects.cbeginValueOn();
   tile.setMaxDepth(openvdb::BoolGrid::ValueOnCIter::LEAF_DEPTH - 1);  // tiles only: leaves are done above

@@ -15,7 +15,8 @@
 /// u(X) lies in the cube's projection (the convex hull of its eight corners' normalised
 /// coordinates, contained in their bounding rectangle), and there the ray's depth z = s z(X) is at
 /// most the cube's largest corner depth. So a raster over normalised coordinates that keeps, per
-/// cell, the largest corner depth of every cube whose rectangle touches the cell gives
+/// cell, the largest corner depth of every cube (or of a box containing cubes) whose rectangle
+/// touches the cell gives
 /// s_max = z_max(cell of u(X)) / z(X). Lens distortion does not enter: the marches are straight
 /// lines in the world. A camera that has an object cube reaching its z <= 0 half-space keeps no
 /// raster (every bound is +infinity).
@@ -32,8 +33,9 @@ namespace obscura::eval {
 
 class ObjectDepthRaster {
  public:
-  /// Rasterises the cubes of the active voxels of `objects` (lattice `voxel_size_m`, voxel c covers
-  /// [c - 1/2, c + 1/2) h per axis) for `camera`, on at most `max_cells_per_axis`² cells.
+  /// Rasterises `objects` (lattice `voxel_size_m`, voxel c covers [c - 1/2, c + 1/2) h per axis) for
+  /// `camera`, on `max_cells_per_axis`² cells: one box per leaf node (its active voxels' bounding
+  /// box) and per active tile, which contains those voxels' cubes, so the bound stays conservative.
   ObjectDepthRaster(const Camera& camera, const openvdb::BoolGrid& objects, double voxel_size_m,
                     int max_cells_per_axis = 1024);
 
