@@ -165,10 +165,9 @@ TEST(MultiObjectTracker, AbsentKnownLabelHasNoVoxelsInTheOutputGrids) {
   EXPECT_GT(moved, 0u) << "the scene must give the absent label stray voxels, else this checks nothing";
 }
 
-/// Three known people in a row (the middle one occluded by the others in some views), two frames.
-std::vector<MultiObjectFrameResult> RunThreeKnownPeople(const MultiObjectOptions& options) {
-  const Rig rig = SmallRig();
-  MultiObjectTracker tracker(rig.cameras, rig.volume, options);
+/// Three known people in a row (the middle one occluded by the others in some views), added to
+/// `tracker` with their colour models.
+std::vector<AnalyticPerson> AddThreeKnownPeople(const Rig& rig, MultiObjectTracker* tracker) {
   const cv::Vec3b colours[3] = {{40, 40, 200}, {200, 60, 30}, {30, 160, 60}};
   std::vector<AnalyticPerson> persons;
   for (int k = 0; k < 3; ++k) {
@@ -178,8 +177,16 @@ std::vector<MultiObjectFrameResult> RunThreeKnownPeople(const MultiObjectOptions
     persons.push_back(p);
     std::vector<ColorGmm> models;
     for (const Camera& c : rig.cameras) models.push_back(UniformColorModel(p.bgr, 8.0, p.label, c.name));
-    tracker.AddObject(p.label, models);
+    tracker->AddObject(p.label, models);
   }
+  return persons;
+}
+
+/// The three people of AddThreeKnownPeople, two frames.
+std::vector<MultiObjectFrameResult> RunThreeKnownPeople(const MultiObjectOptions& options) {
+  const Rig rig = SmallRig();
+  MultiObjectTracker tracker(rig.cameras, rig.volume, options);
+  const std::vector<AnalyticPerson> persons = AddThreeKnownPeople(rig, &tracker);
   std::vector<MultiObjectFrameResult> out;
   for (int f = 0; f < 2; ++f) out.push_back(tracker.ProcessFrame(Frame(rig, persons, f)));
   return out;
@@ -439,17 +446,7 @@ TEST(MultiObjectTracker, LabelsOnlyVoxelsOfTheCallersActiveSetEvenInsideSettledB
   options.discover = false;
   ASSERT_TRUE(options.blocks.enabled);
   MultiObjectTracker tracker(rig.cameras, rig.volume, options);
-  const cv::Vec3b colours[3] = {{40, 40, 200}, {200, 60, 30}, {30, 160, 60}};
-  std::vector<AnalyticPerson> persons;
-  for (int k = 0; k < 3; ++k) {
-    AnalyticPerson p = Walker(-0.5 + 0.5 * k, 0.15 * (k % 2));
-    p.label = k + 1;
-    p.bgr = colours[k];
-    persons.push_back(p);
-    std::vector<ColorGmm> models;
-    for (const Camera& c : rig.cameras) models.push_back(UniformColorModel(p.bgr, 8.0, p.label, c.name));
-    tracker.AddObject(p.label, models);
-  }
+  const std::vector<AnalyticPerson> persons = AddThreeKnownPeople(rig, &tracker);
   const double s = rig.volume.voxel_size_m;
   const int removed_k = 17;  // z = 0.85 m; blocks pair layers (16, 17)
   ActiveVoxels active;

@@ -43,6 +43,12 @@ std::vector<float> Sample(const openvdb::FloatGrid& grid, const VolumeSpec& volu
   return out;
 }
 
+/// Runs `options` on `scene` and samples frame 0's p_object_1 (Sample).
+std::vector<float> RunAndSampleFrame0(const Scene& scene, const ReconstructOptions& options) {
+  RunReconstruction(scene, options);
+  return Sample(*ReadFloatGrid(options.out_dir / "frames/000000/dynamic.vdb", "p_object_1"), scene.volume);
+}
+
 class SphereSceneTest : public ::testing::Test {
  protected:
   void SetUp() override { sphere_ = testing::WriteSphereScene(data_.path()); }
@@ -151,10 +157,8 @@ TEST_F(SphereSceneTest, SparseEqualsDense) {
   ReconstructOptions dense = sparse;
   dense.out_dir = out_.path() / "dense";
   dense.hull.dense = true;
-  RunReconstruction(scene, sparse);
-  RunReconstruction(scene, dense);
-  const auto ps = Sample(*ReadFloatGrid(sparse.out_dir / "frames/000000/dynamic.vdb", "p_object_1"), scene.volume);
-  const auto pd = Sample(*ReadFloatGrid(dense.out_dir / "frames/000000/dynamic.vdb", "p_object_1"), scene.volume);
+  const auto ps = RunAndSampleFrame0(scene, sparse);
+  const auto pd = RunAndSampleFrame0(scene, dense);
   ASSERT_EQ(ps.size(), pd.size());
   size_t inter = 0, uni = 0;
   double max_dp = 0;
@@ -274,10 +278,8 @@ TEST_F(SphereSceneTest, BackgroundSubtractionOnTheVolumeFootprintEqualsWholeImag
   ReconstructOptions whole = footprint;
   whole.out_dir = out_.path() / "whole";
   whole.appearance.skip_outside_volume = false;
-  RunReconstruction(scene, footprint);
-  RunReconstruction(scene, whole);
-  const auto pf = Sample(*ReadFloatGrid(footprint.out_dir / "frames/000000/dynamic.vdb", "p_object_1"), scene.volume);
-  const auto pw = Sample(*ReadFloatGrid(whole.out_dir / "frames/000000/dynamic.vdb", "p_object_1"), scene.volume);
+  const auto pf = RunAndSampleFrame0(scene, footprint);
+  const auto pw = RunAndSampleFrame0(scene, whole);
   ASSERT_EQ(pf.size(), pw.size());
   size_t occupied = 0;
   double max_dp = 0;
