@@ -216,9 +216,11 @@ TEST(OcclusionAwareInference, PersonBehindThePillarKeepsItsVolume) {
     std::printf("[occlusion-aware, offset %.2f] expected person volume: unoccluded %.4f m^3, "
                 "without reasoning %.4f (%.1f%%), with reasoning %.4f (%.1f%%)\n", offset, v_clear,
                 v_without, 100 * v_without / v_clear, v_with, 100 * v_with / v_clear);
-    // Measured: without 83 % / 80 %, with 120 % / 118 % of the unoccluded volume. The overshoot is
-    // the soft hull's: the silenced view no longer carves the region it cannot see, so there the
-    // hull is the majority of 7 views instead of 8 (an oracle pillar map gives 116 % / 105 %).
+    // Measured: without 83 % / 80 %, with 118 % / 106 % of the unoccluded volume (120 % / 118 % before
+    // the see-through discount of session 7). The overshoot is the soft hull's: the silenced view no
+    // longer carves the region it cannot see, so there the hull is the majority of 7 views instead of
+    // 8 (an oracle pillar map gives 116 % / 105 %). The pipeline's occlusion-aware hull adds the p(O)
+    // factor at the voxel and the hidden-view rule (OcclusionAwareHull test below: within 5 %).
     EXPECT_LT(v_without, 0.9 * v_clear) << "the pillar should cut the hull without reasoning";
     EXPECT_GE(v_with, 0.95 * v_clear) << "the hidden part should be kept";
     EXPECT_LE(v_with, 1.25 * v_clear);
