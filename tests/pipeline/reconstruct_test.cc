@@ -43,10 +43,40 @@ std::vector<float> Sample(const openvdb::FloatGrid& grid, const VolumeSpec& volu
   return out;
 }
 
-/// Runs `options` on `scene` and samples frame 0's p_object_1 (Sample).
+/// Frame 0's p_object_1 of the run written by `options`, sampled on `scene`'s lattice (Sample).
+std::vector<float> SampleFrame0(const Scene& scene, const ReconstructOptions& options) {
+  return Sample(*ReadFloatGrid(options.out_dir / "frames/000000/dynamic.vdb", "p_object_1"), scene.volume);
+}
+
+/// Runs `options` on `scene` and samples frame 0's p_object_1.
 std::vector<float> RunAndSampleFrame0(const Scene& scene, const ReconstructOptions& options) {
   RunReconstruction(scene, options);
-  return Sample(*ReadFloatGrid(options.out_dir / "frames/000000/dynamic.vdb", "p_object_1"), scene.volume);
+  return SampleFrame0(scene, options);
+}
+
+/// QuietOptions for frame 0 only, without a report.
+ReconstructOptions FrameZeroOptions(const fs::path& out) {
+  ReconstructOptions o = QuietOptions(out);
+  o.frames = FrameRange{0, 0};
+  o.report = false;
+  return o;
+}
+
+/// Two sampled posteriors compared voxel by voxel: the p >= 0.5 sets and the largest |dp|.
+struct SampledComparison {
+  size_t intersection = 0, union_voxels = 0, occupied_b = 0;
+  double max_dp = 0;
+};
+
+SampledComparison Compare(const std::vector<float>& a, const std::vector<float>& b) {
+  SampledComparison c;
+  for (size_t i = 0; i < a.size(); ++i) {
+    c.intersection += a[i] >= 0.5f && b[i] >= 0.5f;
+    c.union_voxels += a[i] >= 0.5f || b[i] >= 0.5f;
+    c.occupied_b += b[i] >= 0.5f;
+    c.max_dp = std::max(c.max_dp, static_cast<double>(std::abs(a[i] - b[i])));
+  }
+  return c;
 }
 
 class SphereSceneTest : public ::testing::Test {
@@ -151,25 +181,17 @@ TEST_F(SphereSceneTest, MasksGivenConsistentFusionPosteriorSetIsStrictVisualHull
 
 TEST_F(SphereSceneTest, SparseEqualsDense) {
   const Scene scene = LoadScene(sphere_.scene_file);
-  ReconstructOptions sparse = QuietOptions(out_.path() / "sparse");
-  sparse.frames = FrameRange{0, 0};
-  sparse.report = false;
+  ReconstructOptions sparse = FrameZeroOptions(out_.path() / "sparse");
   ReconstructOptions dense = sparse;
   dense.out_dir = out_.path() / "dense";
   dense.hull.dense = true;
   const auto ps = RunAndSampleFrame0(scene, sparse);
   const auto pd = RunAndSampleFrame0(scene, dense);
   ASSERT_EQ(ps.size(), pd.size());
-  size_t inter = 0, uni = 0;
-  double max_dp = 0;
-  for (size_t i = 0; i < ps.size(); ++i) {
-    inter += ps[i] >= 0.5f && pd[i] >= 0.5f;
-    uni += ps[i] >= 0.5f || pd[i] >= 0.5f;
-    max_dp = std::max(max_dp, static_cast<double>(std::abs(ps[i] - pd[i])));
-  }
-  ASSERT_GT(uni, 0u);
-  EXPECT_GE(static_cast<double>(inter) / uni, 0.99);
-  EXPECT_LE(max_dp, 0.05);
+  const SampledComparison c = Compare(ps, pd);
+  ASSERT_GT(c.union_voxels, 0u);
+  EXPECT_GE(static_cast<double>(c.intersection) / c.union_voxels, 0.99);
+  EXPECT_LE(c.max_dp, 0.05);
 }
 
 TEST_F(SphereSceneTest, RunJsonHasContractKeysAndOutputsAreComplete) {
@@ -240,9 +262,7 @@ TEST_F(SphereSceneTest, ReportReprojectionCoversEveryMask) {
 
 TEST_F(SphereSceneTest, BackgroundSubtractionMatchesMasks) {
   const Scene scene = LoadScene(sphere_.scene_file);
-  ReconstructOptions by_masks = QuietOptions(out_.path() / "masks");
-  by_masks.frames = FrameRange{0, 0};
-  by_masks.report = false;
+  ReconstructOptions by_masks = FrameZeroOptions(out_.path() / "masks");
   ReconstructOptions by_background = by_masks;
   by_background.out_dir = out_.path() / "background";
   by_background.use_masks = false;
@@ -250,14 +270,8 @@ TEST_F(SphereSceneTest, BackgroundSubtractionMatchesMasks) {
   const ReconstructSummary s = RunReconstruction(scene, by_background);
   EXPECT_EQ(s.evidence_source, "background");
   EXPECT_TRUE(fs::exists(out_.path() / "background/models"));
-  const auto pm = Sample(*ReadFloatGrid(by_masks.out_dir / "frames/000000/dynamic.vdb", "p_object_1"), scene.volume);
-  const auto pb = Sample(*ReadFloatGrid(by_background.out_dir / "frames/000000/dynamic.vdb", "p_object_1"), scene.volume);
-  size_t inter = 0, uni = 0;
-  for (size_t i = 0; i < pm.size(); ++i) {
-    inter += pm[i] >= 0.5f && pb[i] >= 0.5f;
-    uni += pm[i] >= 0.5f || pb[i] >= 0.5f;
-  }
-  EXPECT_GE(static_cast<double>(inter) / uni, 0.97);
+  const SampledComparison c = Compare(SampleFrame0(scene, by_masks), SampleFrame0(scene, by_background));
+  EXPECT_GE(static_cast<double>(c.intersection) / c.union_voxels, 0.97);
 }
 
 // Likelihoods evaluated on each camera's footprint of the volume only (the default) give the
@@ -270,9 +284,7 @@ TEST_F(SphereSceneTest, BackgroundSubtractionOnTheVolumeFootprintEqualsWholeImag
                                         {cam.image_width, cam.image_height})) /
                                         (cam.image_width * cam.image_height));
   ASSERT_LT(min_share, 0.9);  // some view has pixels to skip
-  ReconstructOptions footprint = QuietOptions(out_.path() / "footprint");
-  footprint.frames = FrameRange{0, 0};
-  footprint.report = false;
+  ReconstructOptions footprint = FrameZeroOptions(out_.path() / "footprint");
   footprint.use_masks = false;
   ASSERT_TRUE(footprint.appearance.skip_outside_volume);
   ReconstructOptions whole = footprint;
@@ -281,14 +293,9 @@ TEST_F(SphereSceneTest, BackgroundSubtractionOnTheVolumeFootprintEqualsWholeImag
   const auto pf = RunAndSampleFrame0(scene, footprint);
   const auto pw = RunAndSampleFrame0(scene, whole);
   ASSERT_EQ(pf.size(), pw.size());
-  size_t occupied = 0;
-  double max_dp = 0;
-  for (size_t i = 0; i < pf.size(); ++i) {
-    occupied += pw[i] >= 0.5f;
-    max_dp = std::max(max_dp, static_cast<double>(std::abs(pf[i] - pw[i])));
-  }
-  EXPECT_GT(occupied, 100u);
-  EXPECT_LE(max_dp, 1e-6);
+  const SampledComparison c = Compare(pf, pw);
+  EXPECT_GT(c.occupied_b, 100u);
+  EXPECT_LE(c.max_dp, 1e-6);
 }
 
 TEST_F(SphereSceneTest, AdaptiveFusionWritesItsViewMissEstimateToRunJson) {
