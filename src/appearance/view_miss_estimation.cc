@@ -39,9 +39,12 @@ bool ViewMissEstimationOptions::Check(std::string* error) const {
 
 namespace {
 constexpr float kNotSeen = 1e30f;  // marks a view that does not see the sample voxel
-/// A view hidden from a voxel with probability h >= this does not count as seeing it (the rule of
-/// pipeline/unoccluded_views.h, kHiddenViewMinPFront).
-constexpr double kHiddenMinProbability = 0.5;
+
+/// One view's term of the robust hull at a voxel: hidden by a known occluder with probability h,
+/// else missing with probability ε, else seen (e^{E - c}; exp_ec).
+double HullViewTerm(double h, double eps, double exp_ec) {
+  return std::log(h + (1.0 - h) * (eps + (1.0 - eps) * exp_ec));
+}
 }  // namespace
 
 double KnownOcclusionMaps::HiddenProbability(const Camera& camera, const Eigen::Vector3d& p_in_world, int u,
@@ -108,7 +111,7 @@ ViewMissEstimate EstimateViewMiss(const std::vector<Camera>& cameras, const Volu
             cell[i] = std::min(v / cs, grid[i].height - 1) * grid[i].width + std::min(u / cs, grid[i].width - 1);
             if (any_known) {
               hid[i] = static_cast<float>(known[i].HiddenProbability(cameras[i], p, u, v));
-              if (hid[i] >= kHiddenMinProbability) continue;  // a hidden view does not see p
+              if (hid[i] >= kHiddenViewMinPFront) continue;  // a hidden view does not see p
             }
             ++seen;
             fg += e[i] > 0;
@@ -143,8 +146,7 @@ ViewMissEstimate EstimateViewMiss(const std::vector<Camera>& cameras, const Volu
       for (int i = 0; i < n; ++i) {
         eps[i] = reinterpret_cast<const double*>(cell_eps[i].data)[cells[base + i]];
         const double h = any_known ? hidden[base + i] : 0.0;  // the hull's term behind a known occluder
-        term[i] = rows[base + i] != kNotSeen ? std::log(h + (1.0 - h) * (eps[i] + (1.0 - eps[i]) * exp_ec[base + i]))
-                                             : 0.0;
+        term[i] = rows[base + i] != kNotSeen ? HullViewTerm(h, eps[i], exp_ec[base + i]) : 0.0;
         logit += term[i];
       }
       for (int i = 0; i < n; ++i) {
@@ -201,7 +203,7 @@ ViewMissEstimate EstimateViewMiss(const std::vector<Camera>& cameras, const Volu
         const double ep = std::clamp(lambda * reinterpret_cast<const double*>(cell_eps[i].data)[cells[base + i]],
                                      options.min_p_view_miss, options.max_p_view_miss);
         const double h = any_known ? hidden[base + i] : 0.0;
-        logit += std::log(h + (1.0 - h) * (ep + (1.0 - ep) * exp_ec[base + i]));
+        logit += HullViewTerm(h, ep, exp_ec[base + i]);
       }
       occupied[s_i][x] = logit > 0;
     }
@@ -241,7 +243,7 @@ ViewMissEstimate EstimateViewMiss(const std::vector<Camera>& cameras, const Volu
         for (long x = frame_begin[f]; x < frame_begin[f + 1]; ++x) {
           const size_t k = static_cast<size_t>(x) * n + i;
           if (!occupied[s_i][x] || rows[k] == kNotSeen) continue;
-          if (any_known && hidden[k] >= kHiddenMinProbability) continue;  // explains no pixel of view i
+          if (any_known && hidden[k] >= kHiddenViewMinPFront) continue;  // explains no pixel of view i
           const int u = pixels[k] % m.cols, v = pixels[k] / m.cols, r = half[k];
           cv::rectangle(painted, cv::Point(u - r, v - r), cv::Point(u + r, v + r), cv::Scalar(255), cv::FILLED);
         }

@@ -19,14 +19,15 @@
 
 #include <vector>
 
+#include "obscura/appearance/view_miss_estimation.h"
 #include "obscura/core/camera.h"
 #include "obscura/volume/view_occlusion.h"
 
 namespace obscura {
 
-/// A view is hidden at X when X lies behind the front occluder of its pixel (camera depth greater
-/// than front_depth_m) and that occluder's p(Ô) is at least this.
-constexpr float kHiddenViewMinPFront = 0.5f;
+// A view is hidden at X when X lies behind the front occluder of its pixel (camera depth greater
+// than front_depth_m) and that occluder's p(Ô) is at least kHiddenViewMinPFront
+// (appearance/view_miss_estimation.h: the view-miss estimate uses the same rule).
 
 /// Clears (to background 0, inactive) every stored voxel of `p_object` seen unoccluded by fewer
 /// than `min_views` views: in front of the camera, inside its image, and not hidden by

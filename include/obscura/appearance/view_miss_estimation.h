@@ -81,6 +81,10 @@ struct ViewMissEstimate {
 /// depth (m, along the optical axis) of the nearest reliable occluder covering the pixel, +inf where
 /// none; p_front: its p(Ô). A point of depth z > front_depth_m at its nearest pixel is hidden from the
 /// view with probability h = p_front. Empty maps: nothing known is hidden from the view.
+/// A view counts as not seeing a point that a known occluder hides with probability h >= this (also
+/// the hull's min_views rule, pipeline/unoccluded_views.h).
+inline constexpr float kHiddenViewMinPFront = 0.5f;
+
 struct KnownOcclusionMaps {
   cv::Mat front_depth_m;
   cv::Mat p_front;
