@@ -383,10 +383,10 @@ void OccluderMap::Merge(const OccluderMap& other) {
     d.log_odds_q += src.log_odds_q;
     d.frames_with_evidence += src.frames_with_evidence;
     d.views_seen = std::max(d.views_seen, src.views_seen);
-    for (int i = 0; i < kMaxViews; ++i)
+    for (int i = 0; i < kMaxViews; ++i) {
       d.view_reliability_max[i] = std::max(d.view_reliability_max[i], src.view_reliability_max[i]);
-    for (int i = 0; i < kMaxViews; ++i)
       d.view_see_through_max[i] = std::max(d.view_see_through_max[i], src.view_see_through_max[i]);
+    }
     if (tracked_thresholds_) AddClass(d, prior_logit, options_.model.p_detect, p_free, *tracked_thresholds_, +1, &tracked_);
     node->setValue(d);
   });
