@@ -7,7 +7,8 @@
 ///        beyond the map's own new voxels).
 ///
 /// Run: bench_occluder --benchmark_filter=Plaza/ (timing, 10 frames; PlazaNoCull: the same
-///      without frustum culling; Courtyard / CourtyardNoCull: 40 x 40 x 4 m, 10^8 voxels) or
+///      without frustum culling; Courtyard / CourtyardNoCull: 40 x 40 x 4 m, 10^8 voxels;
+///      Courtyard8cm: the same rig at 8 cm, as the map budget gives courtyard-s1) or
 ///      bench_occluder --benchmark_filter=PlazaMemory$ (1000 frames, several minutes;
 ///      PlazaMemoryShort: 200 frames). The memory modes print RSS every 100 frames on stderr.
 #include <benchmark/benchmark.h>
@@ -154,11 +155,13 @@ const Plaza& SharedCourtyard() {
   return courtyard;
 }
 
-void RunPlazaWith(benchmark::State& state, bool cull_frusta, const Plaza& plaza = SharedPlaza()) {
+void RunPlazaWith(benchmark::State& state, bool cull_frusta, const Plaza& plaza = SharedPlaza(),
+                  double resolution_m = 0.04) {
   obscura::OccluderIntegratorOptions integrator_options;
   integrator_options.cull_frusta = cull_frusta;
-  obscura::OccluderIntegrator integrator(plaza.cameras, plaza.volume, 0.04, integrator_options);
+  obscura::OccluderIntegrator integrator(plaza.cameras, plaza.volume, resolution_m, integrator_options);
   obscura::OccluderMapOptions options;
+  options.resolution_m = resolution_m;
   obscura::OccluderMap map(options, static_cast<int>(plaza.cameras.size()));
   long frame = 0;
   double rss_100 = 0, updated = 0, visited = 0, pool = 0, buffers = 0, evidence = 0, tree = 0;
@@ -202,10 +205,14 @@ void RunPlazaNoCull(benchmark::State& state) { RunPlazaWith(state, false); }
 /// Courtyard-sized (10^8 lattice voxels): the culling's case. 3 frames each.
 void RunCourtyard(benchmark::State& state) { RunPlazaWith(state, true, SharedCourtyard()); }
 void RunCourtyardNoCull(benchmark::State& state) { RunPlazaWith(state, false, SharedCourtyard()); }
+/// The courtyard rig at 8 cm (1.28e7 lattice voxels), the resolution the pipeline's map budget
+/// gives courtyard-s1 (docs/occluder.md, "Memory budget"). 6 frames, one per people configuration.
+void RunCourtyard8cm(benchmark::State& state) { RunPlazaWith(state, true, SharedCourtyard(), 0.08); }
 
 BENCHMARK(RunPlaza)->Name("OccluderUpdate/Plaza")->Iterations(10)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(RunPlazaNoCull)->Name("OccluderUpdate/PlazaNoCull")->Iterations(10)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(RunCourtyard)->Name("OccluderUpdate/Courtyard")->Iterations(3)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(RunCourtyard8cm)->Name("OccluderUpdate/Courtyard8cm")->Iterations(6)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(RunCourtyardNoCull)->Name("OccluderUpdate/CourtyardNoCull")->Iterations(3)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(RunPlaza)->Name("OccluderUpdate/PlazaMemoryShort")->Iterations(200)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(RunPlaza)->Name("OccluderUpdate/PlazaMemory")->Iterations(1000)->Unit(benchmark::kMillisecond)->UseRealTime();

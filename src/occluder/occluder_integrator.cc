@@ -535,6 +535,8 @@ OccluderUpdateSummary OccluderIntegrator::IntegrateSparse(const std::vector<cv::
   // Chunks of whole lattice rows: evidence in parallel into the chunk's buffers, then added to the
   // tree (AddEvidenceChunk; identical maps for any chunk size).
   long chunk_number = 0;
+  std::vector<long> group_rows;     // the chunk's rows, grouped by culling block row (below)
+  std::vector<size_t> group_begin;  // each group's first entry in group_rows, then the end
   for (long chunk_r0 = 0; chunk_r0 < rows && any_dynamic; chunk_r0 += rows_per_chunk, ++chunk_number) {
     const auto t_chunk = Clock::now();
     const long chunk_r1 = std::min(rows, chunk_r0 + rows_per_chunk);
@@ -547,92 +549,128 @@ OccluderUpdateSummary OccluderIntegrator::IntegrateSparse(const std::vector<cv::
     ch.reliability_q.resize(static_cast<size_t>(chunk_n) * n);
     ch.see_through_q.resize(static_cast<size_t>(chunk_n) * n);
     ch.row_any.assign(static_cast<size_t>(chunk_r1 - chunk_r0), 0);
-    ForRange(chunk_r1 - chunk_r0, options_.threaded, [&](long q0, long q1) {
+    // Tiles: the chunk's rows grouped by culling block row (k / B, j / B), at most B x B rows.
+    // A group is traversed block by block along x, and within a block row by row, so the voxels
+    // visited in a row of time are one culling block (its part in this chunk): their pixels lie in
+    // a small window of each view's share map and depth buffer, which stays in cache, instead of
+    // a whole lattice row's line across every image (a cache miss per voxel and view). Each
+    // voxel's arithmetic is unchanged and written to its own slot: the map is identical.
+    group_rows.clear();
+    group_begin.clear();
+    {
+      const long ny = dims_.y(), k_first = chunk_r0 / ny, k_last = (chunk_r1 - 1) / ny;
+      for (long kb = k_first / B; kb <= k_last / B; ++kb)
+        for (long jb = 0; jb < blocks_.y(); ++jb) {
+          const size_t begin = group_rows.size();
+          for (long k = std::max(kb * B, k_first); k <= std::min(kb * B + B - 1, k_last); ++k)
+            for (long j = jb * B; j < std::min(jb * B + B, ny); ++j) {
+              const long r = k * ny + j;
+              if (r >= chunk_r0 && r < chunk_r1) group_rows.push_back(r);
+            }
+          if (group_rows.size() > begin) group_begin.push_back(begin);
+        }
+      group_begin.push_back(group_rows.size());
+    }
+    ForRange(static_cast<long>(group_begin.size()) - 1, options_.threaded, [&](long g0, long g1) {
       std::vector<RowProjector> proj(n);
+      std::vector<size_t> next(static_cast<size_t>(B) * B);  // per row of the group: sparse-list cursor
+      std::vector<uint8_t> any_evidence(static_cast<size_t>(B) * B);
       std::vector<ViewObservation> obs(n);
       std::vector<int> obs_view(n);
+      std::vector<const float*> share_of_view(n);  // m per pixel (validated continuous CV_32FC1)
+      for (int v = 0; v < n; ++v) share_of_view[v] = shares[v].ptr<float>();
       long task_visited = 0;
-      // P_G at X from the sorted sparse list (indices ascend within this task).
-      size_t next = static_cast<size_t>(
-          std::lower_bound(s.sparse_index.begin(), s.sparse_index.end(), (chunk_r0 + q0) * nx) -
-          s.sparse_index.begin());
-      for (long r = chunk_r0 + q0; r < chunk_r0 + q1; ++r) {
-        const long j_off = r % dims_.y(), k_off = r / dims_.y();
-        // Culling blocks of this row: block (ib, j_off / B, k_off / B) holds voxels ib*B ... .
-        const long block_row = ((k_off / B) * blocks_.y() + j_off / B) * blocks_.x();
+      for (long g = g0; g < g1; ++g) {
+        const long* rows_of_group = group_rows.data() + group_begin[g];
+        const long group_size = static_cast<long>(group_begin[g + 1] - group_begin[g]);
+        const long r_first = rows_of_group[0];
+        // Culling blocks of these rows: block (ib, j_off / B, k_off / B) holds voxels ib*B ... .
+        const long block_row =
+            ((r_first / dims_.y() / B) * blocks_.y() + (r_first % dims_.y()) / B) * blocks_.x();
         if (cull) {
           bool any_block = false;
           for (long ib = 0; ib < blocks_.x() && !any_block; ++ib)
             any_block = s.block_views[block_row + ib] != 0 || s.block_dynamic[block_row + ib] != 0;
           if (!any_block) continue;
         }
-        const long local_row = r - chunk_r0;
-        uint8_t* row_flags = ch.has_evidence.data() + local_row * nx;
-        std::fill(row_flags, row_flags + nx, uint8_t{0});
-        const Eigen::Vector3d start =
-            Eigen::Vector3i(index_min_.x(), index_min_.y() + static_cast<int>(j_off),
-                            index_min_.z() + static_cast<int>(k_off)).cast<double>() * res;
-        for (int v = 0; v < n; ++v) proj[v].Start(cameras_[v], start, res);
-        bool row_has_evidence = false;
+        for (long q = 0; q < group_size; ++q) {
+          const long r = rows_of_group[q];
+          uint8_t* row_flags = ch.has_evidence.data() + (r - chunk_r0) * nx;
+          std::fill(row_flags, row_flags + nx, uint8_t{0});
+          // P_G at X from the sorted sparse list (indices ascend along the row).
+          next[q] = static_cast<size_t>(
+              std::lower_bound(s.sparse_index.begin(), s.sparse_index.end(), r * nx) - s.sparse_index.begin());
+          any_evidence[q] = 0;
+        }
         for (long ib = 0; ib < blocks_.x(); ++ib) {
           const uint32_t views = cull ? s.block_views[block_row + ib] : all_views;
           if (cull && views == 0 && s.block_dynamic[block_row + ib] == 0) continue;
           const int di_end = static_cast<int>(std::min<long>(nx, (ib + 1) * B));
-          for (int di = static_cast<int>(ib * B); di < di_end; ++di) {
-            const long idx = r * nx + di;
-            while (next < s.sparse_index.size() && s.sparse_index[next] < idx) ++next;
-            const float p_here =
-                next < s.sparse_index.size() && s.sparse_index[next] == idx ? s.sparse_p[next] : 0.0f;
-            if (cull && !(p_here > 0.0f)) {
-              // Cheap exact pre-test: a covered pixel in one of the block's candidate views.
-              bool covered = false;
-              for (uint32_t m = views; m != 0 && !covered; m &= m - 1) {
-                const int v = __builtin_ctz(m);
+          for (long q = 0; q < group_size; ++q) {
+            const long r = rows_of_group[q];
+            const long j_off = r % dims_.y(), k_off = r / dims_.y();
+            const Eigen::Vector3d start =
+                Eigen::Vector3i(index_min_.x(), index_min_.y() + static_cast<int>(j_off),
+                                index_min_.z() + static_cast<int>(k_off)).cast<double>() * res;
+            for (int v = 0; v < n; ++v) proj[v].Start(cameras_[v], start, res);
+            size_t& cursor = next[q];
+            for (int di = static_cast<int>(ib * B); di < di_end; ++di) {
+              const long idx = r * nx + di;
+              while (cursor < s.sparse_index.size() && s.sparse_index[cursor] < idx) ++cursor;
+              const float p_here =
+                  cursor < s.sparse_index.size() && s.sparse_index[cursor] == idx ? s.sparse_p[cursor] : 0.0f;
+              if (cull && !(p_here > 0.0f)) {
+                // Cheap exact pre-test: a covered pixel in one of the block's candidate views.
+                bool covered = false;
+                for (uint32_t m = views; m != 0 && !covered; m &= m - 1) {
+                  const int v = __builtin_ctz(m);
+                  int pix;
+                  float depth;
+                  covered = proj[v].Pixel(di, &pix, &depth) && !s.buffers[v].Empty(pix);
+                }
+                if (!covered) continue;
+              }
+              ++task_visited;
+              bool dynamic_on_line = p_here > 0.0f;
+              int count = 0;
+              for (int v = 0; v < n; ++v) {
                 int pix;
                 float depth;
-                covered = proj[v].Pixel(di, &pix, &depth) && !s.buffers[v].Empty(pix);
+                if (!proj[v].Pixel(di, &pix, &depth)) continue;
+                ViewObservation& o = obs[count];
+                obs_view[count++] = v;
+                const ViewDepthBuffer& buf = s.buffers[v];
+                if (buf.Empty(pix)) {
+                  o.p_front = o.p_back = 0.0;
+                } else {
+                  o.p_front = buf.MaxInFront(pix, depth - exclusion);  // P_Ĝ
+                  o.p_back = buf.MaxBehind(pix, depth + exclusion);    // P_Ǧ
+                  dynamic_on_line = dynamic_on_line || o.p_front > 0 || o.p_back > 0;
+                }
+                o.foreground_share = static_cast<double>(share_of_view[v][pix]);
               }
-              if (!covered) continue;
-            }
-            ++task_visited;
-            bool dynamic_on_line = p_here > 0.0f;
-            int count = 0;
-            for (int v = 0; v < n; ++v) {
-              int pix;
-              float depth;
-              if (!proj[v].Pixel(di, &pix, &depth)) continue;
-              ViewObservation& o = obs[count];
-              obs_view[count++] = v;
-              const ViewDepthBuffer& buf = s.buffers[v];
-              if (buf.Empty(pix)) {
-                o.p_front = o.p_back = 0.0;
-              } else {
-                o.p_front = buf.MaxInFront(pix, depth - exclusion);  // P_Ĝ
-                o.p_back = buf.MaxBehind(pix, depth + exclusion);    // P_Ǧ
-                dynamic_on_line = dynamic_on_line || o.p_front > 0 || o.p_back > 0;
+              // Not inferable (count = the cameras that see X), or eq. (10) says nothing about O.
+              if (count < options_.min_views || !dynamic_on_line) continue;
+              // Eq. (10): log F_t(1) - log F_t(0), views that do not see X omitted.
+              const double e = FrameEvidence(model, p_here, obs.data(), count);
+              const long local = idx - first_idx;
+              ch.evidence_q[local] = OccluderMap::QuantizeLogOdds(e);
+              ch.has_evidence[local] = 1;
+              ch.views_seen[local] = static_cast<uint8_t>(count);
+              any_evidence[q] = 1;
+              uint8_t* rel = ch.reliability_q.data() + static_cast<size_t>(local) * n;
+              std::fill(rel, rel + n, uint8_t{0});
+              uint8_t* see = ch.see_through_q.data() + static_cast<size_t>(local) * n;
+              std::fill(see, see + n, uint8_t{0});
+              for (int c = 0; c < count; ++c) {  // eq. (12): per-view (1 - P_Ĝ) P_Ǧ, and its seen-through part
+                rel[obs_view[c]] = static_cast<uint8_t>(255.0 * ReliabilityTerm(obs[c]) + 0.5);
+                see[obs_view[c]] = static_cast<uint8_t>(255.0 * SeeThroughTerm(obs[c]) + 0.5);
               }
-              o.foreground_share = static_cast<double>(shares[v].ptr<float>()[pix]);
-            }
-            // Not inferable (count = the cameras that see X), or eq. (10) says nothing about O.
-            if (count < options_.min_views || !dynamic_on_line) continue;
-            // Eq. (10): log F_t(1) - log F_t(0), views that do not see X omitted.
-            const double e = FrameEvidence(model, p_here, obs.data(), count);
-            const long local = idx - first_idx;
-            ch.evidence_q[local] = OccluderMap::QuantizeLogOdds(e);
-            ch.has_evidence[local] = 1;
-            ch.views_seen[local] = static_cast<uint8_t>(count);
-            row_has_evidence = true;
-            uint8_t* rel = ch.reliability_q.data() + static_cast<size_t>(local) * n;
-            std::fill(rel, rel + n, uint8_t{0});
-            uint8_t* see = ch.see_through_q.data() + static_cast<size_t>(local) * n;
-            std::fill(see, see + n, uint8_t{0});
-            for (int c = 0; c < count; ++c) {  // eq. (12): per-view (1 - P_Ĝ) P_Ǧ, and its seen-through part
-              rel[obs_view[c]] = static_cast<uint8_t>(255.0 * ReliabilityTerm(obs[c]) + 0.5);
-              see[obs_view[c]] = static_cast<uint8_t>(255.0 * SeeThroughTerm(obs[c]) + 0.5);
             }
           }
         }
-        if (row_has_evidence) ch.row_any[local_row] = 1;
+        for (long q = 0; q < group_size; ++q)
+          if (any_evidence[q]) ch.row_any[rows_of_group[q] - chunk_r0] = 1;
       }
       visited += task_visited;
     });

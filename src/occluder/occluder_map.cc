@@ -57,13 +57,18 @@ OccluderVoxelState StateOf(const OccluderVoxelData& d, double prior_logit, doubl
 void AddClass(const OccluderVoxelData& d, double prior_logit, double p_detect, double p_free,
               const OccluderThresholds& t, long sign, OccluderVolumeCounts* c) {
   if (d.frames_with_evidence == 0) return;
-  const OccluderVoxelState s = StateOf(d, prior_logit, p_detect);
+  // StateOf's p(O) and R with the same arithmetic, but only what the classes need: R (eq. 12, a
+  // pass over the views) only for occupied voxels, and no see-through count. Twice per voxel
+  // update on the tracked path, so this is the larger part of the tree stage.
+  const double p_occluder = Sigmoid(prior_logit + OccluderMap::DequantizeLogOdds(d.log_odds_q));
   c->voxels += sign;
-  if (s.p_occluder > t.p_threshold) {
+  if (p_occluder > t.p_threshold) {
     c->occupied += sign;
-    if (s.reliability > t.reliability_min) c->reliable += sign;
+    if (ReliabilityFromViewMaxima(d.view_reliability_max, d.view_see_through_max, OccluderMap::kMaxViews,
+                                  p_detect) > t.reliability_min)
+      c->reliable += sign;
   }
-  if (s.p_occluder < p_free) c->free += sign;
+  if (p_occluder < p_free) c->free += sign;
 }
 
 bool SameModel(const OccluderMapOptions& a, const OccluderMapOptions& b) {
@@ -172,10 +177,10 @@ int64_t OccluderMap::QuantizeLogOdds(double log_odds) {
 namespace {
 /// One frame's evidence into one voxel's payload (the single definition of the update), with the
 /// class change of the voxel counted into *tracked when thresholds are given.
+/// `prior_logit` = Logit(model.p_occluder_prior), computed once by the caller.
 void ApplyEvidence(OccluderVoxelData* d, int64_t evidence_q, int views_seen, const uint8_t* view_reliability_q,
-                   const uint8_t* view_see_through_q, int num_views, const OccluderModelOptions& model, const OccluderThresholds* thresholds,
-                   OccluderVolumeCounts* tracked) {
-  const double prior_logit = thresholds ? Logit(model.p_occluder_prior) : 0.0;
+                   const uint8_t* view_see_through_q, int num_views, const OccluderModelOptions& model,
+                   double prior_logit, const OccluderThresholds* thresholds, OccluderVolumeCounts* tracked) {
   const double p_free = 0.5 * model.p_occluder_prior;
   if (thresholds) AddClass(*d, prior_logit, model.p_detect, p_free, *thresholds, -1, tracked);
   d->log_odds_q += evidence_q;
@@ -199,7 +204,8 @@ void OccluderMap::AddEvidence(const Eigen::Vector3i& ijk, int64_t evidence_q, in
                               const uint8_t* view_reliability_q, const uint8_t* view_see_through_q) {
   OccluderVoxelData& d = tree_->TouchLeaf(KeyOf(ijk))->data();
   ApplyEvidence(&d, evidence_q, views_seen, view_reliability_q, view_see_through_q, num_views_, options_.model,
-                tracked_thresholds_ ? &*tracked_thresholds_ : nullptr, &tracked_);
+                Logit(options_.model.p_occluder_prior), tracked_thresholds_ ? &*tracked_thresholds_ : nullptr,
+                &tracked_);
 }
 
 long OccluderMap::AddEvidenceChunk(const OccluderEvidenceChunk& c, bool threaded) {
@@ -228,6 +234,7 @@ long OccluderMap::AddEvidenceChunk(const OccluderEvidenceChunk& c, bool threaded
   const int kx_block0 = (c.index_min.x() + kKeyOffset) >> kBlockShift;
   const size_t x_blocks = static_cast<size_t>(((c.index_min.x() + nx - 1 + kKeyOffset) >> kBlockShift) - kx_block0 + 1);
   const OccluderThresholds* thresholds = tracked_thresholds_ ? &*tracked_thresholds_ : nullptr;
+  const double prior_logit = Logit(options_.model.p_occluder_prior);
   std::mutex top_mutex;  // the nodes above the tree blocks are shared between groups
   std::atomic<long> created_total{0}, updated_total{0};
   std::mutex tracked_mutex;
@@ -259,7 +266,7 @@ long OccluderMap::AddEvidenceChunk(const OccluderEvidenceChunk& c, bool threaded
                         c.reliability_q + static_cast<size_t>(local) * num_views_,
                         c.see_through_q ? c.see_through_q + static_cast<size_t>(local) * num_views_ : nullptr,
                         num_views_,
-                        options_.model, thresholds, &delta);
+                        options_.model, prior_logit, thresholds, &delta);
           ++updated;
         }
       }

@@ -120,6 +120,22 @@ TEST(OccluderMap, MergeOfDisjointFrameSetsEqualsOneRun) {
   EXPECT_EQ(even.frames(), Range(0, kLast));
 }
 
+/// The volume classes straight from the public per-voxel state (ForEachVoxel / StateOf), not
+/// from the counting code that the tracker shares with CountVolumes.
+OccluderVolumeCounts CountFromVoxelStates(const OccluderMap& map, const OccluderThresholds& t) {
+  OccluderVolumeCounts c;
+  const double p_free = 0.5 * map.options().model.p_occluder_prior;
+  map.ForEachVoxel([&](const Eigen::Vector3i&, const OccluderVoxelState& s) {
+    ++c.voxels;
+    if (s.p_occluder > t.p_threshold) {
+      ++c.occupied;
+      if (s.reliability > t.reliability_min) ++c.reliable;
+    }
+    if (s.p_occluder < p_free) ++c.free;
+  });
+  return c;
+}
+
 TEST(OccluderMap, TrackedVolumesEqualAFullCountAfterEveryUpdateAndMerge) {
   // The per-frame volume series of reconstruct reads the tracked counts instead of walking the
   // tree; they must equal a walk at every step, also across a merge and with a stricter
@@ -131,12 +147,15 @@ TEST(OccluderMap, TrackedVolumesEqualAFullCountAfterEveryUpdateAndMerge) {
     for (int f = 0; f <= kLast; f += 2) {
       RunFrames({f}, &map);
       EXPECT_EQ(*map.TrackedVolumes(), map.CountVolumes(t)) << "frame " << f;
+      EXPECT_EQ(*map.TrackedVolumes(), CountFromVoxelStates(map, t)) << "frame " << f;
     }
     for (int f = 1; f <= kLast; f += 2) RunFrames({f}, &odd);
     map.Merge(odd);
     const OccluderVolumeCounts c = map.CountVolumes(t);
     EXPECT_EQ(*map.TrackedVolumes(), c);
+    EXPECT_EQ(c, CountFromVoxelStates(map, t));
     EXPECT_GT(c.occupied, 0);
+    EXPECT_GT(c.reliable, 0);  // the reliability branch of the classes is exercised
     EXPECT_GT(c.free, 0);
     EXPECT_EQ(c.voxels, map.NumVoxels());
   }
