@@ -8,6 +8,8 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <cstring>
+#include <type_traits>
 
 namespace obscura::multiobject {
 
@@ -47,11 +49,21 @@ std::vector<DominantBuffer> BuildDominantBuffers(const std::vector<Camera>& came
                                                  const VoxelProjections& projections,
                                                  const LabelDistributions& coarse,
                                                  const DominantBufferOptions& options) {
+  std::vector<DominantBuffer> buffers;
+  BuildDominantBuffersInto(cameras, active, projections, coarse, options, &buffers);
+  return buffers;
+}
+
+void BuildDominantBuffersInto(const std::vector<Camera>& cameras, const ActiveVoxels& active,
+                              const VoxelProjections& projections, const LabelDistributions& coarse,
+                              const DominantBufferOptions& options, std::vector<DominantBuffer>* out) {
+  static_assert(std::is_trivially_copyable_v<DominantVoxel>, "zeroed with memset");
   const int n = static_cast<int>(cameras.size());
   const int L = coarse.num_labels;
   const float p_min = static_cast<float>(options.p_min);
   const float p_cap = static_cast<float>(options.p_cap);
-  std::vector<DominantBuffer> buffers(n);
+  std::vector<DominantBuffer>& buffers = *out;
+  buffers.resize(n);
   // The labels each voxel splats (p >= p_min), listed once for all views: most voxels carry one or
   // two labels, so the per-pixel loop touches only those.
   const size_t V = active.size();
@@ -67,7 +79,14 @@ std::vector<DominantBuffer> BuildDominantBuffers(const std::vector<Camera>& came
     }
   });
   tbb::parallel_for(0, n, [&](int i) {
-    DominantBuffer b = EmptyBuffer(cameras[i], projections.roi[i], L);
+    // The view's storage is reused from the previous build (passes of one frame share the roi):
+    // no fresh allocation, one memset (all-zero bits = DominantVoxel{}).
+    DominantBuffer& b = buffers[i];
+    b.roi = projections.roi[i];
+    b.image_width = cameras[i].image_width;
+    b.num_labels = L;
+    b.entries.resize(static_cast<size_t>(b.roi.area()) * (L - 1));
+    if (!b.entries.empty()) std::memset(static_cast<void*>(b.entries.data()), 0, b.entries.size() * sizeof(DominantVoxel));
     const cv::Rect roi = b.roi;
     for (size_t v = 0; v < V; ++v) {
       const int c = count[v];
@@ -85,9 +104,7 @@ std::vector<DominantBuffer> BuildDominantBuffers(const std::vector<Camera>& came
           for (int j = 0; j < c; ++j) Offer(row + (ks[j] - 1), std::min(p[ks[j]], p_cap), depth);
       }
     }
-    buffers[i] = std::move(b);
   });
-  return buffers;
 }
 
 DominantBuffer BuildDominantBufferBruteForce(const Camera& camera, int view,

@@ -130,6 +130,7 @@ MultiObjectFrameResult MultiObjectTracker::ProcessFrame(const MultiObjectFrameIn
   // Object colour log-likelihood maps, inside each view's region of interest only.
   std::vector<std::vector<cv::Mat>> log_objects(n);  // [view][object]
   auto compute_object_maps = [&](size_t first_object) {
+    const auto tm = Clock::now();
     for (int i = 0; i < n; ++i) {
       const cv::Rect roi = term_roi[i];
       log_objects[i].resize(first_object);
@@ -139,6 +140,7 @@ MultiObjectFrameResult MultiObjectTracker::ProcessFrame(const MultiObjectFrameIn
         log_objects[i].push_back(map);
       }
     }
+    r.timing.color_maps_s += Since(tm);
   };
   std::vector<MixedPixelTerms> terms(n);
   std::vector<DominantBuffer> buffers;
@@ -189,8 +191,9 @@ MultiObjectFrameResult MultiObjectTracker::ProcessFrame(const MultiObjectFrameIn
     const RefinedInferenceOptions& refined = options_.refined;
     for (int pass = 0; pass < refined.passes; ++pass) {
       const auto tb = Clock::now();
-      buffers = BuildDominantBuffers(cameras_, act, pj, pass == 0 ? coarse : post, options_.dominant);
+      BuildDominantBuffersInto(cameras_, act, pj, pass == 0 ? coarse : post, options_.dominant, &buffers);
       *buffer_s += Since(tb);
+      r.timing.splat_s += Since(tb);
       post = ComputeRefinedPosteriors(pj, terms, buffers, priors, refined, act.voxel_size_m);
       r.refined_evaluations += act.size();
       if (pass + 1 < refined.passes) {
@@ -293,8 +296,9 @@ MultiObjectFrameResult MultiObjectTracker::ProcessFrame(const MultiObjectFrameIn
       const LabelDistributions fine_priors = ComputeLabelPriors(fine_active, states, options_.prior);
       for (int pass = 0; pass < options_.blocks.fine_passes; ++pass) {
         const auto tb = Clock::now();
-        buffers = BuildDominantBuffers(cameras_, r.active, proj, r.refined, options_.dominant);
+        BuildDominantBuffersInto(cameras_, r.active, proj, r.refined, options_.dominant, &buffers);
         buffer_s += Since(tb);
+        r.timing.splat_s += Since(tb);
         const LabelDistributions post = ComputeRefinedPosteriors(fine_proj, terms, buffers, fine_priors,
                                                                  options_.refined, r.active.voxel_size_m);
         r.refined_evaluations += fine.size();

@@ -100,6 +100,20 @@ void ViewTerms(const DominantVoxel* dominant, int L, float depth_m, const float*
     for (int l = 0; l < L; ++l) f[l] = T[l];
     return;
   }
+  if (ne == 1) {
+    // One dominant voxel k on the line: the walks below in closed form, with
+    // the same operations in the same order (bit-identical; tested against the general walk).
+    const double p = e[0].p, tk = T[e[0].k];
+    const double front_acc = p * tk, front_trans = 1.0 - p;
+    f[0] = front_acc + front_trans * T[0];  // eqs. (17), (18), (23)
+    if (e[0].depth < depth_m) {             // k in front of X: every l != k sees through it (eq. 15)
+      for (int l = 1; l < L; ++l) f[l] = front_acc + front_trans * T[l];
+      f[e[0].k] = T[e[0].k];  // label k itself skipped
+    } else {
+      for (int l = 1; l < L; ++l) f[l] = T[l];  // k behind X: the view sees X
+    }
+    return;
+  }
   // G = ∅: walk the whole line, front and back of X, ending in 𝒫_∅ (eqs. 17, 18, 23).
   double acc = 0, trans = 1;
   int front = 0;  // entries in front of X: e[0 .. front)

@@ -62,13 +62,16 @@ void AddTiming(multiobject::MultiObjectTiming& sum, const multiobject::MultiObje
   sum.discovery_s += t.discovery_s;
   sum.localization_s += t.localization_s;
   sum.total_s += t.total_s;
+  sum.color_maps_s += t.color_maps_s;
+  sum.splat_s += t.splat_s;
 }
 
 nlohmann::json TimingJson(const multiobject::MultiObjectTiming& t) {
   return {{"hull_s", t.hull_s},         {"likelihoods_s", t.likelihoods_s},
           {"coarse_s", t.coarse_s},     {"buffers_s", t.buffers_s},
           {"refined_s", t.refined_s},   {"discovery_s", t.discovery_s},
-          {"localization_s", t.localization_s}, {"total_s", t.total_s}};
+          {"localization_s", t.localization_s}, {"total_s", t.total_s},
+          {"color_maps_s", t.color_maps_s},     {"splat_s", t.splat_s}};
 }
 
 }  // namespace

@@ -6,6 +6,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+#include <random>
+
 #include "multiobject/two_person_fixture.h"
 #include "obscura/multiobject/coarse_inference.h"
 #include "obscura/multiobject/dominant_voxels.h"
@@ -170,6 +174,64 @@ TEST(RefinedInference, OccludedViewIsUninformativeAndVisibleViewDecides) {
   AccumulateViewTerms(d, 4, 1.0f, T, 0.8, 0.05, 0.01, front);  // X in front of object 1
   EXPECT_NEAR(std::exp(front[2]), 0.02, 1e-6);                // X of label 2 would be seen
   EXPECT_NEAR(std::exp(front[0]), 0.8 * 1.0 + 0.2 * 0.01, 1e-6);  // empty X: object 1 behind is seen
+}
+
+/// Eqs. (15)-(23) for one view written out directly (the reference of ViewTerms): the dominant
+/// voxels kept (p >= p_min, outside the exclusion band), sorted by depth; ∅ walks all of them, a
+/// label l walks those in front of X without l itself, then X's own term.
+std::vector<double> ReferenceViewTerms(const std::vector<DominantVoxel>& d, float depth, const std::vector<float>& T,
+                                       double p_max, double excl, double p_min) {
+  const int L = static_cast<int>(T.size());
+  std::vector<std::pair<float, int>> line;  // (depth, label)
+  for (int k = 1; k < L; ++k)
+    if (d[k - 1].p >= p_min && d[k - 1].p > 0.f && std::abs(d[k - 1].depth_m - depth) > excl)
+      line.emplace_back(d[k - 1].depth_m, k);
+  std::stable_sort(line.begin(), line.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  auto walk = [&](int skip, bool front_only, int own) {
+    double acc = 0, trans = 1;
+    for (const auto& [z, k] : line) {
+      if (front_only && !(z < depth)) break;
+      if (k == skip) continue;
+      const double p = std::min<double>(d[k - 1].p, p_max);
+      acc += trans * p * T[k];
+      trans *= 1.0 - p;
+    }
+    return acc + trans * T[own];
+  };
+  std::vector<double> f(L);
+  f[0] = walk(-1, false, 0);
+  for (int l = 1; l < L; ++l) f[l] = walk(l, true, l);
+  return f;
+}
+
+TEST(RefinedInference, ViewTermsEqualTheWalkWrittenOutForZeroToFourDominantVoxels) {
+  // Random lines with 0..4 dominant voxels of 5 labels (+ U), in front of and behind X, some
+  // inside the exclusion band or below p_min: the fast paths (none, one) and the general walk
+  // give the reference's terms to rounding.
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<float> u01(0.f, 1.f);
+  const int L = 7;
+  int cases_by_count[5] = {0, 0, 0, 0, 0};
+  for (int trial = 0; trial < 4000; ++trial) {
+    std::vector<float> T(L);
+    for (float& t : T) t = 0.02f + u01(rng);
+    const float depth = 4.f;
+    std::vector<DominantVoxel> d(L - 1);
+    const int count = trial % 5;
+    for (int j = 0; j < count; ++j) {
+      const int k = 1 + static_cast<int>(u01(rng) * (L - 1)) % (L - 1);
+      d[k - 1].p = trial % 13 == 0 ? 0.005f : u01(rng);
+      d[k - 1].depth_m = depth + (u01(rng) - 0.5f) * 2.f;  // front or behind, sometimes within 0.05
+    }
+    int kept = 0;
+    for (const DominantVoxel& e : d) kept += e.p >= 0.01f && e.p > 0.f && std::abs(e.depth_m - depth) > 0.05f;
+    ++cases_by_count[std::min(kept, 4)];
+    double f[L];
+    ViewTerms(d.data(), L, depth, T.data(), 0.95, 0.05, 0.01, f);
+    const std::vector<double> ref = ReferenceViewTerms(d, depth, T, 0.95, 0.05, 0.01);
+    for (int l = 0; l < L; ++l) ASSERT_NEAR(f[l], ref[l], 1e-12 * ref[l]) << "trial " << trial << " label " << l;
+  }
+  for (int c = 0; c <= 2; ++c) EXPECT_GT(cases_by_count[c], 200) << c << " dominant voxels";
 }
 
 }  // namespace

@@ -57,6 +57,12 @@ std::vector<DominantBuffer> BuildDominantBuffers(const std::vector<Camera>& came
                                                  const LabelDistributions& coarse,
                                                  const DominantBufferOptions& options);
 
+/// The same, into *buffers, reusing their storage (a frame's passes share each view's roi, so no
+/// allocation after the first pass). Identical result.
+void BuildDominantBuffersInto(const std::vector<Camera>& cameras, const ActiveVoxels& active,
+                              const VoxelProjections& projections, const LabelDistributions& coarse,
+                              const DominantBufferOptions& options, std::vector<DominantBuffer>* buffers);
+
 /// The same buffer of view `view`, computed pixel by pixel over all voxels (oracle, O(P · V)).
 DominantBuffer BuildDominantBufferBruteForce(const Camera& camera, int view,
                                              const ActiveVoxels& active,

@@ -115,6 +115,9 @@ struct OccluderUpdateContext {
 struct MultiObjectTiming {
   double hull_s = 0, likelihoods_s = 0, coarse_s = 0, buffers_s = 0, refined_s = 0,
          discovery_s = 0, localization_s = 0, total_s = 0;
+  /// Parts of the above (profile): the objects' colour maps (of likelihoods_s), the splats of the
+  /// dominant buffers (of buffers_s; the rest is the decided voxels' compaction).
+  double color_maps_s = 0, splat_s = 0;
 };
 
 struct MultiObjectFrameResult {

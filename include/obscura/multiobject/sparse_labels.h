@@ -13,6 +13,8 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <opencv2/core.hpp>
 #include <vector>
@@ -81,8 +83,23 @@ struct Footprint {
   int u0 = 0, u1 = -1, v0 = 0, v1 = -1;
   bool Contains(int u, int v) const { return u >= u0 && u <= u1 && v >= v0 && v <= v1; }
 };
-Footprint VoxelFootprint(const Camera& camera, const Eigen::Vector2f& uv, float depth_m,
-                         double voxel_size_m);
+/// Inline: it is evaluated per voxel, view and splat (the buffers' inner loop).
+inline Footprint VoxelFootprint(const Camera& camera, const Eigen::Vector2f& uv, float depth_m,
+                                double voxel_size_m) {
+  Footprint f;
+  const double ru = camera.K(0, 0) * voxel_size_m / (2.0 * depth_m);
+  const double rv = camera.K(1, 1) * voxel_size_m / (2.0 * depth_m);
+  const int nu = static_cast<int>(std::lround(uv.x())), nv = static_cast<int>(std::lround(uv.y()));
+  f.u0 = std::min(nu, static_cast<int>(std::ceil(uv.x() - ru)));
+  f.u1 = std::max(nu, static_cast<int>(std::floor(uv.x() + ru)));
+  f.v0 = std::min(nv, static_cast<int>(std::ceil(uv.y() - rv)));
+  f.v1 = std::max(nv, static_cast<int>(std::floor(uv.y() + rv)));
+  f.u0 = std::max(f.u0, 0);
+  f.v0 = std::max(f.v0, 0);
+  f.u1 = std::min(f.u1, camera.image_width - 1);
+  f.v1 = std::min(f.v1, camera.image_height - 1);
+  return f;
+}
 
 /// Projects every active voxel into every camera (TBB over voxels).
 VoxelProjections ProjectVoxels(const std::vector<Camera>& cameras, const ActiveVoxels& active);
