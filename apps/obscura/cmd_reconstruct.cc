@@ -57,6 +57,7 @@ struct ReconstructArgs {
   double prior = 0.5;
   double coarsest = 0;
   int in_flight = 2;
+  int view_miss_frames = 12;
   int report_frames = 3;
   bool no_occluder = false;
   bool no_occluder_prior = false;
@@ -78,6 +79,7 @@ void SetupReconstruct(CLI::App& root) {
   a->prior = defaults.evidence.sensor.p_object_prior;
   a->coarsest = defaults.hull.coarsest_voxel_size_m;
   a->in_flight = defaults.max_frames_in_flight;
+  a->view_miss_frames = defaults.evidence.view_miss_sample_frames;
   a->report_frames = defaults.report_frames;
   a->occluder_every = defaults.occluder.every;
   a->occluder_resolution = defaults.occluder.map.resolution_m;
@@ -96,6 +98,10 @@ void SetupReconstruct(CLI::App& root) {
                   "(fixed p_view_miss) or adaptive (robust with the miss probability estimated per "
                   "view and image region from the sequence) (auto: consistent with masks, adaptive "
                   "with background subtraction, also with --multi-object; docs/reconstruct.md)")
+      ->capture_default_str();
+  cmd->add_option("--view-miss-frames", a->view_miss_frames,
+                  "Adaptive fusion: frames of the scene's frame_range (evenly spaced) that the per-view "
+                  "miss estimate learns from (>= 1; more frames cover more image regions, ~1 s each)")
       ->capture_default_str();
   cmd->add_option("--p-detect", a->p_detect, "Silhouette sensor P_d, in (0.5, 1)")->capture_default_str();
   cmd->add_option("--prior", a->prior, "Voxel prior p(G = 1), in (0, 1)")->capture_default_str();
@@ -133,6 +139,7 @@ void SetupReconstruct(CLI::App& root) {
     o.use_masks = !a->no_masks;
     o.report = !a->no_report;
     o.evidence.sensor.p_detect = a->p_detect;
+    o.evidence.view_miss_sample_frames = a->view_miss_frames;
     // auto: the rule that measured best for the evidence source (docs/reconstruct.md, "Fusion
     // rule"): given masks are trusted (consistent = their visual hull); background subtraction
     // misses people in some views, how often depends on the view and the image region

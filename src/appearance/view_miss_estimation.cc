@@ -45,6 +45,46 @@ constexpr float kNotSeen = 1e30f;  // marks a view that does not see the sample 
 double HullViewTerm(double h, double eps, double exp_ec) {
   return std::log(h + (1.0 - h) * (eps + (1.0 - eps) * exp_ec));
 }
+
+/// The Beta prior mean of every image cell from its neighbourhood (hierarchical shrinkage): the
+/// cells' sums are pooled 2 x 2 into ever coarser cells up to the whole view, whose rate has the
+/// prior `view_eps`; going back down, each cell's rate is its own sums shrunk towards its parent's
+/// rate with `a` prior voxels. Returns, per finest cell, its parent's rate: a cell with little
+/// support takes the rate of the image region around it (an occluder covers a region of the view)
+/// instead of the view's overall rate. With no support anywhere every entry is view_eps.
+cv::Mat CellPriorFromCoarserCells(const cv::Mat& num, const cv::Mat& den, double view_eps, double a, double lo,
+                                  double hi) {
+  std::vector<cv::Mat> nums = {num}, dens = {den};
+  while (nums.back().rows > 1 || nums.back().cols > 1) {
+    const cv::Mat& n0 = nums.back();
+    const cv::Mat& d0 = dens.back();
+    cv::Mat n1((n0.rows + 1) / 2, (n0.cols + 1) / 2, CV_64FC1, cv::Scalar(0.0)), d1 = n1.clone();
+    for (int y = 0; y < n0.rows; ++y)
+      for (int x = 0; x < n0.cols; ++x) {
+        n1.at<double>(y / 2, x / 2) += n0.at<double>(y, x);
+        d1.at<double>(y / 2, x / 2) += d0.at<double>(y, x);
+      }
+    nums.push_back(n1);
+    dens.push_back(d1);
+  }
+  // Top-down: the rate of level L's cells, given their parents' (level L + 1) rates.
+  cv::Mat parent(1, 1, CV_64FC1, cv::Scalar(view_eps));
+  for (int level = static_cast<int>(nums.size()) - 1; level >= 1; --level) {
+    const cv::Mat& n = nums[level];
+    const cv::Mat& d = dens[level];
+    cv::Mat rate(n.size(), CV_64FC1);
+    for (int y = 0; y < n.rows; ++y)
+      for (int x = 0; x < n.cols; ++x) {
+        const double prior = level + 1 < static_cast<int>(nums.size()) ? parent.at<double>(y / 2, x / 2) : view_eps;
+        rate.at<double>(y, x) = std::clamp((n.at<double>(y, x) + a * prior) / (d.at<double>(y, x) + a), lo, hi);
+      }
+    parent = rate;
+  }
+  cv::Mat out(num.size(), CV_64FC1);
+  for (int y = 0; y < num.rows; ++y)
+    for (int x = 0; x < num.cols; ++x) out.at<double>(y, x) = nums.size() > 1 ? parent.at<double>(y / 2, x / 2) : view_eps;
+  return out;
+}
 }  // namespace
 
 double KnownOcclusionMaps::HiddenProbability(const Camera& camera, const Eigen::Vector3d& p_in_world, int u,
@@ -81,7 +121,16 @@ ViewMissEstimate EstimateViewMiss(const std::vector<Camera>& cameras, const Volu
   std::vector<float> hidden;  // n values per kept voxel (only with `known`): h, hidden by a known occluder
   std::vector<Eigen::Vector3f> centers;
   std::vector<int> sample_frame;
-  const double h = options.SpacingFor(volume);
+  // Sample lattice: spacing sample_spacing_m where the volume is small enough (every point is
+  // visited). Larger volumes (max_sample_points) are scanned at the coarse spacing SpacingFor() and
+  // refined at sample_spacing_m only around what the coarse scan finds (region growing over the
+  // coarse cells), so that people are sampled at a limb's width in any volume: at 15 cm, courtyard's
+  // legs fall between the lattice points, and their misses were never counted.
+  const double coarse = options.SpacingFor(volume);
+  const int refine = coarse > options.sample_spacing_m * (1 + 1e-9)
+                         ? static_cast<int>(std::ceil(coarse / options.sample_spacing_m - 1e-9))
+                         : 1;
+  const double h = coarse / refine;  // spacing of the stored samples
   const int cs = options.cell_size_px;
   const Eigen::Vector3d lo = volume.min_m, hi = volume.max_m;
   std::vector<cv::Size> grid(n);
@@ -89,44 +138,94 @@ ViewMissEstimate EstimateViewMiss(const std::vector<Camera>& cameras, const Volu
     grid[i] = cv::Size((cameras[i].image_width + cs - 1) / cs, (cameras[i].image_height + cs - 1) / cs);
   std::vector<float> e(n), hid(n, 0.0f);
   std::vector<int> cell(n), pixel(n);
+  // Evaluates the sample point p of frame f; keeps it (returns true) when at least half of the
+  // views that see it call it foreground. store = false: the test only.
+  auto visit = [&](const std::vector<cv::Mat>& frame, size_t f, const Eigen::Vector3d& p, bool store) {
+    int seen = 0, fg = 0;
+    for (int i = 0; i < n; ++i) {
+      e[i] = kNotSeen;
+      cell[i] = 0;
+      hid[i] = 0.0f;
+      Eigen::Vector2d px;
+      if (!cameras[i].Project(p, &px)) continue;
+      const int u = static_cast<int>(std::floor(px.x() + 0.5)), v = static_cast<int>(std::floor(px.y() + 0.5));
+      const cv::Mat& m = frame[i];
+      if (u < 0 || v < 0 || u >= m.cols || v >= m.rows) continue;
+      e[i] = std::clamp(m.at<float>(v, u), static_cast<float>(-c), static_cast<float>(c));
+      pixel[i] = v * m.cols + u;
+      cell[i] = std::min(v / cs, grid[i].height - 1) * grid[i].width + std::min(u / cs, grid[i].width - 1);
+      if (any_known) {
+        hid[i] = static_cast<float>(known[i].HiddenProbability(cameras[i], p, u, v));
+        if (hid[i] >= kHiddenViewMinPFront) continue;  // a hidden view does not see p
+      }
+      ++seen;
+      fg += e[i] > 0;
+    }
+    const bool keep = seen >= 2 && 2 * fg >= seen;
+    if (keep && store) {
+      if (any_known) hidden.insert(hidden.end(), hid.begin(), hid.end());
+      rows.insert(rows.end(), e.begin(), e.end());
+      cells.insert(cells.end(), cell.begin(), cell.end());
+      pixels.insert(pixels.end(), pixel.begin(), pixel.end());
+      centers.emplace_back(p.cast<float>());
+      sample_frame.push_back(static_cast<int>(f));
+    }
+    return keep;
+  };
+  // Coarse cells (index space of the coarse lattice).
+  const int nx = std::max(1, static_cast<int>(std::ceil((hi.x() - lo.x()) / coarse - 1e-9)));
+  const int ny = std::max(1, static_cast<int>(std::ceil((hi.y() - lo.y()) / coarse - 1e-9)));
+  const int nz = std::max(1, static_cast<int>(std::ceil((hi.z() - lo.z()) / coarse - 1e-9)));
   for (size_t f = 0; f < evidence.size(); ++f) {
     const auto& frame = evidence[f];
     if (static_cast<int>(frame.size()) != n) continue;
-    for (double z = lo.z() + h / 2; z < hi.z(); z += h)
-      for (double y = lo.y() + h / 2; y < hi.y(); y += h)
-        for (double x = lo.x() + h / 2; x < hi.x(); x += h) {
-          const Eigen::Vector3d p(x, y, z);
-          int seen = 0, fg = 0;
-          for (int i = 0; i < n; ++i) {
-            e[i] = kNotSeen;
-            cell[i] = 0;
-            hid[i] = 0.0f;
-            Eigen::Vector2d px;
-            if (!cameras[i].Project(p, &px)) continue;
-            const int u = static_cast<int>(std::floor(px.x() + 0.5)), v = static_cast<int>(std::floor(px.y() + 0.5));
-            const cv::Mat& m = frame[i];
-            if (u < 0 || v < 0 || u >= m.cols || v >= m.rows) continue;
-            e[i] = std::clamp(m.at<float>(v, u), static_cast<float>(-c), static_cast<float>(c));
-            pixel[i] = v * m.cols + u;
-            cell[i] = std::min(v / cs, grid[i].height - 1) * grid[i].width + std::min(u / cs, grid[i].width - 1);
-            if (any_known) {
-              hid[i] = static_cast<float>(known[i].HiddenProbability(cameras[i], p, u, v));
-              if (hid[i] >= kHiddenViewMinPFront) continue;  // a hidden view does not see p
-            }
-            ++seen;
-            fg += e[i] > 0;
-          }
-          if (seen >= 2 && 2 * fg >= seen) {
-            if (any_known) hidden.insert(hidden.end(), hid.begin(), hid.end());
-            rows.insert(rows.end(), e.begin(), e.end());
-            cells.insert(cells.end(), cell.begin(), cell.end());
-            pixels.insert(pixels.end(), pixel.begin(), pixel.end());
-            centers.emplace_back(p.cast<float>());
-            sample_frame.push_back(static_cast<int>(f));
+    if (refine == 1) {
+      for (double z = lo.z() + h / 2; z < hi.z(); z += h)
+        for (double y = lo.y() + h / 2; y < hi.y(); y += h)
+          for (double x = lo.x() + h / 2; x < hi.x(); x += h) visit(frame, f, Eigen::Vector3d(x, y, z), true);
+      continue;
+    }
+    // Seeds: coarse cells whose centre passes the test; then breadth-first over the 26-neighbours
+    // of every cell whose refinement kept a sample (a person is a connected set of cells). At most
+    // max_sample_points fine points per frame (the cost bound of the coarse scan).
+    std::vector<char> queued(static_cast<size_t>(nx) * ny * nz, 0);
+    std::vector<long> queue;
+    for (int k = 0; k < nz; ++k)
+      for (int j = 0; j < ny; ++j)
+        for (int i = 0; i < nx; ++i) {
+          const Eigen::Vector3d p = lo + coarse * Eigen::Vector3d(i + 0.5, j + 0.5, k + 0.5);
+          if (p.x() < hi.x() && p.y() < hi.y() && p.z() < hi.z() && visit(frame, f, p, false)) {
+            const long id = (static_cast<long>(k) * ny + j) * nx + i;
+            queued[id] = 1;
+            queue.push_back(id);
           }
         }
+    long fine_points = 0;
+    for (size_t q = 0; q < queue.size() && fine_points < options.max_sample_points; ++q) {
+      const long id = queue[q];
+      const int i = static_cast<int>(id % nx), j = static_cast<int>((id / nx) % ny), k = static_cast<int>(id / (static_cast<long>(nx) * ny));
+      bool any = false;
+      for (int c_z = 0; c_z < refine; ++c_z)
+        for (int c_y = 0; c_y < refine; ++c_y)
+          for (int c_x = 0; c_x < refine; ++c_x) {
+            const Eigen::Vector3d p = lo + coarse * Eigen::Vector3d(i, j, k) + h * Eigen::Vector3d(c_x + 0.5, c_y + 0.5, c_z + 0.5);
+            if (p.x() >= hi.x() || p.y() >= hi.y() || p.z() >= hi.z()) continue;
+            ++fine_points;
+            any = visit(frame, f, p, true) || any;
+          }
+      if (!any) continue;
+      for (int dz = -1; dz <= 1; ++dz)
+        for (int dy = -1; dy <= 1; ++dy)
+          for (int dx = -1; dx <= 1; ++dx) {
+            const int a = i + dx, b = j + dy, d = k + dz;
+            if (a < 0 || b < 0 || d < 0 || a >= nx || b >= ny || d >= nz) continue;
+            const long nb = (static_cast<long>(d) * ny + b) * nx + a;
+            if (!queued[nb]) queued[nb] = 1, queue.push_back(nb);
+          }
+    }
   }
   const long count = static_cast<long>(rows.size()) / std::max(n, 1);
+  const bool any_hidden = std::any_of(hidden.begin(), hidden.end(), [](float v) { return v > 0.0f; });
   out.sample_voxels = count;
   std::vector<cv::Mat> cell_eps(n), cell_num(n), cell_den(n);
   for (int i = 0; i < n; ++i) {
@@ -171,9 +270,17 @@ ViewMissEstimate EstimateViewMiss(const std::vector<Camera>& cameras, const Volu
       if (den >= options.min_support_voxels)
         out.p_view_miss[i] = std::clamp(num / den, options.min_p_view_miss, options.max_p_view_miss);
       const double a = options.cell_prior_voxels, g = out.p_view_miss[i];
+      // Where a known occluder hides some sample the flat prior is kept (session 8: with the hierarchical one the
+      // unknown occluder's rate in AKnownOccluderExplainsItsMissesAndAnUnknownOneRaisesEpsilon
+      // fell from 0.67 to 0.17; not yet understood).
+      const cv::Mat prior = options.hierarchical_cell_prior && !any_hidden
+                                ? CellPriorFromCoarserCells(cell_num[i], cell_den[i], g, a, options.min_p_view_miss,
+                                                            options.max_p_view_miss)
+                                : cv::Mat(cell_eps[i].size(), CV_64FC1, cv::Scalar(g));
       for (int k = 0; k < static_cast<int>(cell_eps[i].total()); ++k) {
         double& ce = reinterpret_cast<double*>(cell_eps[i].data)[k];
-        const double next = std::clamp((reinterpret_cast<const double*>(cell_num[i].data)[k] + a * g) /
+        const double next = std::clamp((reinterpret_cast<const double*>(cell_num[i].data)[k] +
+                                        a * reinterpret_cast<const double*>(prior.data)[k]) /
                                            (reinterpret_cast<const double*>(cell_den[i].data)[k] + a),
                                        options.min_p_view_miss, options.max_p_view_miss);
         moved = std::max(moved, std::abs(next - ce));

@@ -127,6 +127,7 @@ nlohmann::json ToJson(const ReconstructOptions& o) {
                      {"min_support_voxels", o.evidence.view_miss.min_support_voxels},
                      {"cell_size_px", o.evidence.view_miss.cell_size_px},
                      {"cell_prior_voxels", o.evidence.view_miss.cell_prior_voxels},
+                     {"hierarchical_cell_prior", o.evidence.view_miss.hierarchical_cell_prior},
                      {"scale_steps", o.evidence.view_miss.scale_steps}}},
                    {"compensation",
                     {{"enabled", color.enabled},

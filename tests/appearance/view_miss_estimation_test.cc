@@ -340,6 +340,53 @@ TEST(ViewMissEstimation, LargeVolumesSampleOnACoarserLatticeWithBoundedPoints) {
   EXPECT_NE(error.find("max_sample_points"), std::string::npos);
 }
 
+// A large volume is scanned on the coarse lattice only to find the people; around them the samples
+// are on the fine one. The per-region scene of PerRegionRatesKeepPeopleBehindAnOccluderOnly with a
+// point budget that makes the coarse spacing 2.5 times the fine one (and a little below the sphere
+// radius, so that a coarse centre lies in every sphere: the seed): the coarse lattice alone keeps
+// 1/15 of the samples. The region-grown set holds the kept points of a full scan at the fine
+// spacing (brute force) but for fragments not connected to a sphere (< 2 %), the rates match the
+// full scan's, and the occluded region's rate is recovered.
+TEST(ViewMissEstimation, LargeVolumesAreRefinedToTheFineLatticeAroundThePeople) {
+  const auto scene = MakeSphereScene();
+  const int n = static_cast<int>(scene.cameras.size()), frames = 30;
+  const double radius = 0.12;
+  std::vector<std::vector<cv::Mat>> evidence(frames, std::vector<cv::Mat>(n));
+  const cv::Rect occluder(0, 0, 80, 120);
+  for (int f = 0; f < frames; ++f) {
+    const Eigen::Vector3d centre(0.4 * std::sin(1.7 * f), 0.4 * std::cos(1.1 * f), 0.4 * std::sin(0.8 * f + 1));
+    for (int i = 0; i < n; ++i) {
+      evidence[f][i] = SphereEvidence(scene.cameras[i], {centre}, radius);
+      if (i == 0) evidence[f][i](occluder).setTo(-std::log(9.0f));
+    }
+  }
+  SilhouetteSensorOptions sensor;
+  sensor.fusion = ViewFusion::kRobust;
+  ViewMissEstimationOptions coarse;
+  coarse.cell_size_px = 40;
+  coarse.sample_spacing_m = 0.04;
+  coarse.max_sample_points = static_cast<long>(scene.volume.VolumeM3() / std::pow(0.1, 3)) + 1;  // 10 cm
+  const double coarse_spacing = coarse.SpacingFor(scene.volume);
+  ASSERT_GT(coarse_spacing, 2 * coarse.sample_spacing_m);
+  ASSERT_LT(coarse_spacing * std::sqrt(3.0) / 2, radius);
+  const int refine = static_cast<int>(std::ceil(coarse_spacing / coarse.sample_spacing_m - 1e-9));
+  ViewMissEstimationOptions fine = coarse;  // the full scan at the refined spacing
+  fine.sample_spacing_m = coarse_spacing / refine;
+  fine.max_sample_points = 100000000;
+  ViewMissEstimationOptions sparse = coarse;  // what the coarse lattice alone would sample
+  sparse.sample_spacing_m = coarse_spacing;
+  const ViewMissEstimate est = EstimateViewMiss(scene.cameras, scene.volume, evidence, sensor, coarse);
+  const ViewMissEstimate full = EstimateViewMiss(scene.cameras, scene.volume, evidence, sensor, fine);
+  const ViewMissEstimate few = EstimateViewMiss(scene.cameras, scene.volume, evidence, sensor, sparse);
+  EXPECT_LE(est.sample_voxels, full.sample_voxels);
+  EXPECT_GE(est.sample_voxels, 0.98 * full.sample_voxels);
+  EXPECT_GT(est.sample_voxels, 10 * few.sample_voxels);
+  for (int i = 0; i < n; ++i) EXPECT_NEAR(est.p_view_miss[i], full.p_view_miss[i], 0.01) << "view " << i;
+  const cv::Mat eps0 = ViewMissPixelMap(est.p_view_miss_cells[0], est.cell_size_px, cv::Size(160, 120));
+  EXPECT_GT(eps0.at<float>(60, 66), 0.5);                          // behind the occluder
+  EXPECT_GT(eps0.at<float>(60, 66), eps0.at<float>(60, 94) + 0.2);  // vs the clear region
+}
+
 TEST(ViewMissEstimation, OptionsCheckNamesTheBadKey) {
   ViewMissEstimationOptions o;
   std::string error;

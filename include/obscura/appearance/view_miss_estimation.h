@@ -31,11 +31,18 @@ struct ViewMissEstimationOptions {
   /// Spacing of the sample-voxel lattice over the scene volume, metres (about a limb's width).
   double sample_spacing_m = 0.04;
   /// Cost bound for large scenes: when the volume holds more sample points than this at
-  /// sample_spacing_m, the spacing grows to (volume / max_sample_points)^(1/3) (the rates are
-  /// per-view statistics; a coarser lattice estimates them from fewer, larger samples). Plaza-sized
-  /// volumes (79 m^3: 1.2 M points at 4 cm) are unaffected; courtyard (6400 m^3) samples at 15 cm.
+  /// sample_spacing_m, it is scanned at the coarse spacing (volume / max_sample_points)^(1/3)
+  /// (SpacingFor) to find the people, and every coarse cell whose centre passes the sample test is
+  /// refined to the fine lattice, growing over the 26-neighbours of each refined cell that kept a
+  /// sample (a person is connected), at most max_sample_points fine points per frame. So people
+  /// are sampled at about sample_spacing_m in any volume (the fine spacing is the coarse one / ceil
+  /// (coarse / sample_spacing_m)). An object narrower than about the coarse spacing can give no
+  /// seed. Plaza-sized volumes (79 m^3: 1.2 M points at 4 cm) are scanned at 4 cm directly;
+  /// courtyard (6400 m^3) is scanned at 15 cm and sampled at 3.7 cm: 2.3 k -> 155 k sample voxels
+  /// over its 10 frames (at 15 cm its legs fell between the lattice points and their misses were
+  /// never counted: foreground IoU 0.313 -> 0.458, docs/reconstruct.md).
   long max_sample_points = 2000000;
-  /// The spacing actually used for `volume` (sample_spacing_m, or larger per max_sample_points).
+  /// The coarse scan's spacing for `volume` (sample_spacing_m, or larger per max_sample_points).
   double SpacingFor(const VolumeSpec& volume) const;
   /// ε_i at the start of EM (the fixed default of robust fusion).
   double initial_p_view_miss = 0.4;
@@ -54,6 +61,10 @@ struct ViewMissEstimationOptions {
   /// Strength of the view's overall ε_i as the prior of a cell (Beta prior, in sample voxels): a
   /// cell with few sample voxels keeps about ε_i, one with many gets its own rate.
   double cell_prior_voxels = 20.0;
+  /// The prior mean of a cell: true, the rate of the 2 x 2-pooled coarser cell around it, itself
+  /// shrunk towards its own parent, up to the whole view (hierarchical shrinkage: an occluder hides
+  /// a region, so a cell with few samples takes its region's rate); false, the view's overall ε.
+  bool hierarchical_cell_prior = true;
   /// The estimated ε map is scaled by λ = k / scale_steps, k = 0..scale_steps, and the λ whose
   /// fused hull reprojects best onto the views' pixel decisions is kept (0: always λ = 1).
   int scale_steps = 4;
