@@ -12,6 +12,7 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <functional>
 #include <limits>
 #include <map>
@@ -76,10 +77,19 @@ class HullEvaluator {
   /// projection), and the others are intersected with the parent's (both bound the same voxels).
   Decision Classify(const Box& box, const double* parent_lo, const double* parent_hi, double* view_lo,
                     double* view_hi, float* tile_value, double* tile_p_lo = nullptr, double* tile_p_hi = nullptr) const {
+    const size_t n = views_.size();
+    // Views whose bounds over this box are already known (from the parent-bound pass below).
+    bool known[kMaxViewsForPruning];
+    const bool parent_pass = parent_lo != nullptr && n <= kMaxViewsForPruning;
+    if (parent_pass && ParentBoundEmpty(box, parent_lo, parent_hi, view_lo, view_hi, known, tile_p_lo, tile_p_hi))
+      return Decision::kEmpty;
     double lo = logit_prior_, hi = logit_prior_;
-    for (size_t v = 0; v < views_.size(); ++v) {
+    for (size_t v = 0; v < n; ++v) {
       double vlo, vhi;
-      if (parent_lo && parent_lo[v] == parent_hi[v]) {
+      if (parent_pass && known[v]) {
+        vlo = view_lo[v];
+        vhi = view_hi[v];
+      } else if (parent_lo && parent_lo[v] == parent_hi[v]) {
         vlo = vhi = parent_lo[v];
       } else {
         views_[v].CellBounds(box.lo, box.hi, &vlo, &vhi);
@@ -126,6 +136,60 @@ class HullEvaluator {
       return Decision::kTile;
     }
     return Decision::kSplit;
+  }
+
+  /// Early empty decision of a child cell from its parent's per-view bounds (eq. 24 bounded above):
+  /// the parent's bounds contain the child's, so logit prior + Σ_{projected v} hi_v +
+  /// Σ_{other v} parent_hi_v bounds the child's posterior from above, far tighter than the views'
+  /// global bounds. Views are projected in decreasing order of the parent's bound width (the views
+  /// whose footprint may narrow most), and the pass stops as soon as that bound is below
+  /// logit(p_min_stored) (true: the cell is empty; the decision is the one the full sum gives,
+  /// with twice the summation margin). Otherwise it returns false and marks the views it
+  /// projected in known[] (their bounds in view_lo / view_hi), and Classify sums every view in view
+  /// order as without this pass, so non-empty decisions and tile values are unchanged bit for bit.
+  /// Only the posterior interval reported for an empty cell (leaf collapse) differs: it is
+  /// [sigmoid(lower bound), sigmoid(upper bound)] of the same mixed parent / child sum, a valid
+  /// interval.
+  bool ParentBoundEmpty(const Box& box, const double* parent_lo, const double* parent_hi, double* view_lo,
+                        double* view_hi, bool* known, double* tile_p_lo, double* tile_p_hi) const {
+    const size_t n = views_.size();
+    double bound_lo = logit_prior_, bound_hi = logit_prior_;
+    uint16_t order[kMaxViewsForPruning];
+    size_t m = 0;
+    for (size_t v = 0; v < n; ++v) {
+      known[v] = false;
+      bound_lo += parent_lo[v];
+      bound_hi += parent_hi[v];
+      if (parent_lo[v] != parent_hi[v]) order[m++] = static_cast<uint16_t>(v);  // uniform: nothing to gain
+    }
+    // Insertion sort by decreasing parent width (n is small; ties keep view order: deterministic).
+    for (size_t a = 1; a < m; ++a) {
+      const uint16_t v = order[a];
+      const double w = parent_hi[v] - parent_lo[v];
+      size_t b = a;
+      for (; b > 0 && parent_hi[order[b - 1]] - parent_lo[order[b - 1]] < w; --b) order[b] = order[b - 1];
+      order[b] = v;
+    }
+    for (size_t a = 0; a < m; ++a) {
+      const size_t v = order[a];
+      double vlo, vhi;
+      views_[v].CellBounds(box.lo, box.hi, &vlo, &vhi);
+      vlo = std::max(vlo, parent_lo[v]);
+      vhi = std::min(vhi, parent_hi[v]);
+      view_lo[v] = vlo;
+      view_hi[v] = vhi;
+      known[v] = true;
+      bound_lo += vlo - parent_lo[v];
+      bound_hi += vhi - parent_hi[v];
+      if (bound_hi + 2.0 * kBoundMargin < logit_min_stored_) {
+        if (tile_p_lo) {
+          *tile_p_lo = Sigmoid(bound_lo - 2.0 * kBoundMargin);
+          *tile_p_hi = Sigmoid(bound_hi + 2.0 * kBoundMargin);
+        }
+        return true;
+      }
+    }
+    return false;
   }
 
   /// Exact eq. (24) at every voxel centre of `box` (inside one leaf): acc[LeafOffset] = logit p.
@@ -231,7 +295,13 @@ struct LeafResult {
 class SparseBuilder {
  public:
   SparseBuilder(const HullEvaluator& eval, const Box& volume, const HullOptions& options, int top_level)
-      : eval_(eval), volume_(volume), options_(options), top_level_(top_level) {}
+      : eval_(eval),
+        volume_(volume),
+        options_(options),
+        top_level_(top_level),
+        // 1e-9 below logit(p_min_stored): far above the rounding of Logit / Sigmoid, so a voxel below
+        // it has Sigmoid < p_min_stored (the stored test itself stays Sigmoid(a) >= p_min_stored).
+        store_below_logit_(Logit(options.p_min_stored) - 1e-9) {}
 
   /// Refines one leaf-aligned 8^3 cell (clipped to the volume), starting at cell size
   /// min(2^top_level, 8). parent_lo / parent_hi: per-view bounds of the enclosing coarser cell, or
@@ -268,18 +338,28 @@ class SparseBuilder {
         for (size_t v = 0; v < n; ++v) l += lo[v];
         dropped_p_lo = Sigmoid(l);
       }
+      // The sigmoid is monotone, so the interval of the exact posteriors is that of the extreme
+      // log-odds, and a voxel whose log-odds lie clearly below logit(p_min_stored) is not stored:
+      // only the stored voxels (and the two extremes) pay for an exp.
+      double acc_min = std::numeric_limits<double>::infinity(), acc_max = -acc_min;
+      bool dropped = false;
       for (int i = b.lo.x(); i <= b.hi.x(); ++i)
         for (int j = b.lo.y(); j <= b.hi.y(); ++j)
           for (int k = b.lo.z(); k <= b.hi.z(); ++k) {
             const int off = LeafOffset(i, j, k);
-            if (acc[off] == -std::numeric_limits<double>::infinity()) {  // dropped: p < p_min_stored
-              widen(dropped_p_lo, options_.p_min_stored);
+            const double a = acc[off];
+            if (a == -std::numeric_limits<double>::infinity()) {  // dropped: p < p_min_stored
+              dropped = true;
               continue;
             }
-            const double p = Sigmoid(acc[off]);  // eq. (24): p = sigmoid(logit prior + Σ_i E_i)
-            widen(p, p);
+            acc_min = std::min(acc_min, a);
+            acc_max = std::max(acc_max, a);
+            if (a < store_below_logit_) continue;  // Sigmoid(a) < p_min_stored
+            const double p = Sigmoid(a);  // eq. (24): p = sigmoid(logit prior + Σ_i E_i)
             if (p >= options_.p_min_stored) leaf_of()->setValueOn(off, static_cast<float>(p));
           }
+      if (dropped) widen(dropped_p_lo, options_.p_min_stored);
+      if (acc_min <= acc_max) widen(Sigmoid(acc_min), Sigmoid(acc_max));
     };
     auto fill = [&](const Box& b, float value, double p_lo, double p_hi) {
       widen(p_lo, p_hi);
@@ -359,6 +439,7 @@ class SparseBuilder {
   Box volume_;
   const HullOptions& options_;
   int top_level_;
+  double store_below_logit_;
 };
 
 template <typename Fn>

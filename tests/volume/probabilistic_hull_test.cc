@@ -361,6 +361,57 @@ TEST(ProbabilisticHull, LeafCollapseSavesLeavesWithinTheStatedErrorAndKeepsTheHa
   EXPECT_LE(with_kept.max_abs_dp, 2 * 0.05 + 1e-6);
 }
 
+// Voxels that the dense oracle stores (p >= p_min_stored) but `sparse` leaves inactive: a cell
+// emptied by a wrong bound shows up here, whatever its posterior.
+long StoredByDenseMissingInSparse(const openvdb::FloatGrid& sparse, const openvdb::FloatGrid& dense,
+                                  const VolumeSpec& v, double p_min_stored) {
+  long missing = 0;
+  auto acc_s = sparse.getConstAccessor();
+  auto acc_d = dense.getConstAccessor();
+  ForEachVoxel(v, [&](const Eigen::Vector3i& ijk) {
+    const openvdb::Coord c(ijk.x(), ijk.y(), ijk.z());
+    if (acc_d.getValue(c) >= p_min_stored + 1e-6 && !acc_s.isValueOn(c)) ++missing;
+  });
+  return missing;
+}
+
+TEST(ProbabilisticHull, ParentBoundEmptyCellsMissNoVoxelOfTheDenseOracle) {
+  // Robust fusion: every view's term is <= 0, so a child cell is usually emptied by its parent's
+  // bounds after a few views (Classify's parent-bound pass). Soft masks with a little noise so that
+  // footprints are not uniform and the pass projects views in its own order.
+  const SphereScene s = MakeSphereScene();
+  SilhouetteSensorOptions sensor;
+  sensor.fusion = ViewFusion::kRobust;
+  std::vector<cv::Mat> ev;
+  cv::RNG rng(11);
+  for (const cv::Mat& m : Masks(s, /*soft=*/true)) {
+    cv::Mat e = EvidenceFromMask(m, sensor), noise(m.size(), CV_32FC1);
+    rng.fill(noise, cv::RNG::NORMAL, 0.0, 0.05);
+    ev.push_back(e + noise);
+  }
+  HullOptions options;
+  options.logit_offset = sensor.PriorLogitOffset();
+  // The noise makes most footprints non-uniform: correctness only, no savings expected.
+  ExpectSparseMatchesDense(s.cameras, ev, s.volume, options, /*expect_exact_set=*/true, /*expect_savings=*/false);
+  const HullResult sparse = ComputeProbabilisticHull(s.cameras, ev, s.volume, options);
+  options.dense = true;
+  const HullResult dense = ComputeProbabilisticHull(s.cameras, ev, s.volume, options);
+  EXPECT_EQ(StoredByDenseMissingInSparse(*sparse.p_object, *dense.p_object, s.volume, options.p_min_stored), 0);
+  // Deliberately broken variant: one wrongly emptied leaf (the one holding the largest posterior)
+  // must be caught by the same check.
+  openvdb::FloatGrid::Ptr broken = sparse.p_object->deepCopy();
+  openvdb::Coord best;
+  float best_p = -1;
+  for (auto it = broken->cbeginValueOn(); it; ++it)
+    if (it.isVoxelValue() && *it > best_p) {
+      best_p = *it;
+      best = it.getCoord();
+    }
+  ASSERT_GE(best_p, 0.5f);
+  broken->tree().touchLeaf(best)->setValuesOff();
+  EXPECT_GT(StoredByDenseMissingInSparse(*broken, *dense.p_object, s.volume, options.p_min_stored), 0);
+}
+
 TEST(ProbabilisticHull, EmptyImagesLeaveTheGridEmptyAfterTheCoarsestLevel) {
   const SphereScene s = MakeSphereScene();
   std::vector<cv::Mat> ev(s.cameras.size(), cv::Mat(120, 160, CV_32FC1, cv::Scalar(-2.0f)));
