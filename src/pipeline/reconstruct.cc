@@ -94,6 +94,7 @@ struct FrameWork {
   // With the occluder prior: the frame's hull without it, the occluder update's P_G (eqs. 2-11 take
   // the occlusion-free dynamic probability; the prior-shaped hull would feed its own errors back).
   openvdb::FloatGrid::ConstPtr occlusion_free_p_object;
+  openvdb::FloatGrid::ConstPtr p_dynamic;  // p(G) the occluder update reads (3a -> 3b)
   double occlusion_free_hull_s = 0;  // added to the record's hull_s
   bool hull_done = false;
   DynamicFrameGrids grids;  // what dynamic.vdb gets
@@ -331,6 +332,25 @@ ReconstructSummary RunReconstruction(const Scene& scene, const ReconstructOption
     w.record.hull_s = Since(t0);
     if (!w.keep_for_report) w.evidence.clear();
   };
+  // Algorithm 1's occluder update of one frame, then the map after it for a checkpoint that is
+  // committed once the frame is on disk.
+  auto update_occluder = [&](FrameWork& w) {
+    if (w.update_occluder) {
+      const OccluderFrameUpdate u = occluder->Update(*w.p_dynamic, w.share, w.frame);
+      w.record.occluder_s = u.seconds;
+      w.record.occluder_updated = true;
+      w.record.occluder_voxels_updated = u.summary.voxels_updated;
+      w.occluder_update = u.summary;
+      w.occluder_volume = u.volume;
+      w.share.clear();
+    }
+    if (occluder && is_checkpoint(w.frame)) {
+      const auto t0 = Clock::now();
+      w.checkpoint_map = CheckpointMapName(w.frame);
+      occluder->map().Save(checkpoint_dir / w.checkpoint_map);
+      w.checkpoint_s += Since(t0);
+    }
+  };
   if (run_count > 0)
   tbb::parallel_pipeline(
       static_cast<size_t>(options.max_frames_in_flight),
@@ -392,7 +412,7 @@ ReconstructSummary RunReconstruction(const Scene& scene, const ReconstructOption
                 }
                 return w;
               }) &
-          // 3. inference (serial, in frame order): occluder-aware hull with the map after the
+          // 3a. inference (serial, in frame order): occluder-aware hull with the map after the
           //    previous frame, multi-object stage, occluder update (Algorithm 1).
           tbb::make_filter<std::shared_ptr<FrameWork>, std::shared_ptr<FrameWork>>(
               tbb::filter_mode::serial_in_order,
@@ -430,29 +450,26 @@ ReconstructSummary RunReconstruction(const Scene& scene, const ReconstructOption
                 } else {
                   w->grids.p_object = {w->hull.p_object};
                 }
-                if (w->update_occluder) {
-                  if (w->occlusion_free_p_object) p_dynamic = std::move(w->occlusion_free_p_object);
-                  const OccluderFrameUpdate u = occluder->Update(*p_dynamic, w->share, w->frame);
-                  w->record.occluder_s = u.seconds;
-                  w->record.occluder_updated = true;
-                  w->record.occluder_voxels_updated = u.summary.voxels_updated;
-                  w->occluder_update = u.summary;
-                  w->occluder_volume = u.volume;
-                  w->share.clear();
-                }
-                // The map after this frame, for a checkpoint written once the frame is on disk.
-                if (occluder && is_checkpoint(w->frame)) {
-                  const auto t0 = Clock::now();
-                  w->checkpoint_map = CheckpointMapName(w->frame);
-                  occluder->map().Save(checkpoint_dir / w->checkpoint_map);
-                  w->checkpoint_s = Since(t0);
-                }
+                // The occluder update sees the occlusion-free hull when the prior shaped this one.
+                if (w->update_occluder && w->occlusion_free_p_object) p_dynamic = std::move(w->occlusion_free_p_object);
+                w->p_dynamic = std::move(p_dynamic);
+                // With the prior, the next frame's hull reads the map after this frame: update here.
+                if (occlusion_prior) update_occluder(*w);
                 if (mo_stage && is_checkpoint(w->frame)) {
                   const auto t0 = Clock::now();
                   w->checkpoint_multi_object = CheckpointMultiObjectStateName(w->frame);
                   mo_stage->SaveState(checkpoint_dir / w->checkpoint_multi_object);
                   w->checkpoint_s += Since(t0);
                 }
+                return w;
+              }) &
+          // 3b. occluder update (serial, in frame order). Without the prior no frame's hull reads
+          //     the map, so frame t's update overlaps frame t + 1's inference (3a).
+          tbb::make_filter<std::shared_ptr<FrameWork>, std::shared_ptr<FrameWork>>(
+              tbb::filter_mode::serial_in_order,
+              [&](std::shared_ptr<FrameWork> w) {
+                if (!occlusion_prior) update_occluder(*w);
+                w->p_dynamic.reset();
                 return w;
               }) &
           // 4. write (serial, in frame order).
