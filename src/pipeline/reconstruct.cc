@@ -413,7 +413,8 @@ ReconstructSummary RunReconstruction(const Scene& scene, const ReconstructOption
                 return w;
               }) &
           // 3a. inference (serial, in frame order): occluder-aware hull with the map after the
-          //    previous frame, multi-object stage, occluder update (Algorithm 1).
+          //     previous frame, then the multi-object stage (Algorithm 1); with the prior also the
+          //     occluder update, which 3b does otherwise.
           tbb::make_filter<std::shared_ptr<FrameWork>, std::shared_ptr<FrameWork>>(
               tbb::filter_mode::serial_in_order,
               [&](std::shared_ptr<FrameWork> w) {
