@@ -47,7 +47,7 @@ appearance:
     view_miss_sample_frames: 12     # frames of the scene's frame_range (evenly spaced) the estimate uses
     view_miss:                      # ViewMissEstimationOptions (appearance/view_miss_estimation.h, docs/appearance.md)
       sample_spacing_m: 0.04        # sample-voxel lattice (about a limb's width)
-      max_sample_points: 2000000  # bigger volumes sample on a coarser lattice (cost bound)
+      max_sample_points: 2000000  # bigger volumes: coarse scan at (V/max)^(1/3), refined to ~sample_spacing_m around what it finds
       initial_p_view_miss: 0.4      # EM start
       min_p_view_miss: 0.02         # clamp of every estimate
       max_p_view_miss: 0.8
@@ -55,6 +55,7 @@ appearance:
       tolerance: 0.0001             # EM stops when no ε moves more
       min_support_voxels: 50.0      # a view seeing fewer (p-weighted) sample voxels keeps the initial ε
       cell_size_px: 16              # ε per image cell of this size
-      cell_prior_voxels: 20.0       # Beta prior of a cell towards its view's ε, in sample voxels
+      cell_prior_voxels: 20.0       # Beta prior of a cell, in sample voxels
+      hierarchical_cell_prior: true # prior mean: the 2x2-pooled coarser cell's rate, recursively up to the view (false: the view's ε)
       scale_steps: 4                # ε scaled by λ = k/4 · max_scale, the λ with the best reprojection IoU kept
       max_scale: 1.0
