@@ -31,6 +31,27 @@ cv::Mat SphereEvidence(const Camera& cam, const std::vector<Eigen::Vector3d>& ce
   return EvidenceFromMask(mask, IndependentSensor());
 }
 
+// One sphere walking a fixed path over `frames` frames; view 0 sees background over its left half
+// (u < 80 of 160: a static occluder in front of that image region) whatever is behind it.
+struct OccludedWalk {
+  std::vector<std::vector<cv::Mat>> evidence;  // [frame][view]
+  std::vector<Eigen::Vector3d> centres;        // the sphere's centre per frame
+};
+OccludedWalk SphereWalkBehindAnOccluderInView0(const std::vector<Camera>& cams, int frames, double radius) {
+  OccludedWalk w;
+  w.evidence.assign(frames, std::vector<cv::Mat>(cams.size()));
+  const cv::Rect occluder(0, 0, 80, 120);  // left half of view 0 (the volume spans u = 42..118)
+  for (int f = 0; f < frames; ++f) {
+    const Eigen::Vector3d centre(0.4 * std::sin(1.7 * f), 0.4 * std::cos(1.1 * f), 0.4 * std::sin(0.8 * f + 1));
+    w.centres.push_back(centre);
+    for (size_t i = 0; i < cams.size(); ++i) {
+      w.evidence[f][i] = SphereEvidence(cams[i], {centre}, radius);
+      if (i == 0) w.evidence[f][i](occluder).setTo(-std::log(9.0f));
+    }
+  }
+  return w;
+}
+
 // Fused robust logit of a world point with the per-pixel ε maps (brute force over the views).
 double FusedLogit(const std::vector<Camera>& cams, const std::vector<cv::Mat>& evidence,
                   const std::vector<cv::Mat>& eps_pixels, const Eigen::Vector3d& p) {
@@ -132,18 +153,9 @@ TEST(ViewMissEstimation, CarvesAGhostThatOnlyOneViewContradicts) {
 TEST(ViewMissEstimation, PerRegionRatesKeepPeopleBehindAnOccluderOnly) {
   const auto scene = MakeSphereScene();
   const int n = static_cast<int>(scene.cameras.size()), frames = 30;
-  const double radius = 0.12;
-  std::vector<std::vector<cv::Mat>> evidence(frames, std::vector<cv::Mat>(n));
-  std::vector<Eigen::Vector3d> centres;
-  const cv::Rect occluder(0, 0, 80, 120);  // left half of view 0 (the volume spans u = 42..118)
-  for (int f = 0; f < frames; ++f) {
-    const Eigen::Vector3d centre(0.4 * std::sin(1.7 * f), 0.4 * std::cos(1.1 * f), 0.4 * std::sin(0.8 * f + 1));
-    centres.push_back(centre);
-    for (int i = 0; i < n; ++i) {
-      evidence[f][i] = SphereEvidence(scene.cameras[i], {centre}, radius);
-      if (i == 0) evidence[f][i](occluder).setTo(-std::log(9.0f));
-    }
-  }
+  const OccludedWalk walk = SphereWalkBehindAnOccluderInView0(scene.cameras, frames, /*radius=*/0.12);
+  const std::vector<std::vector<cv::Mat>>& evidence = walk.evidence;
+  const std::vector<Eigen::Vector3d>& centres = walk.centres;
   SilhouetteSensorOptions sensor;
   sensor.fusion = ViewFusion::kRobust;
   ViewMissEstimationOptions options;
@@ -351,15 +363,8 @@ TEST(ViewMissEstimation, LargeVolumesAreRefinedToTheFineLatticeAroundThePeople) 
   const auto scene = MakeSphereScene();
   const int n = static_cast<int>(scene.cameras.size()), frames = 30;
   const double radius = 0.12;
-  std::vector<std::vector<cv::Mat>> evidence(frames, std::vector<cv::Mat>(n));
-  const cv::Rect occluder(0, 0, 80, 120);
-  for (int f = 0; f < frames; ++f) {
-    const Eigen::Vector3d centre(0.4 * std::sin(1.7 * f), 0.4 * std::cos(1.1 * f), 0.4 * std::sin(0.8 * f + 1));
-    for (int i = 0; i < n; ++i) {
-      evidence[f][i] = SphereEvidence(scene.cameras[i], {centre}, radius);
-      if (i == 0) evidence[f][i](occluder).setTo(-std::log(9.0f));
-    }
-  }
+  const std::vector<std::vector<cv::Mat>> evidence =
+      SphereWalkBehindAnOccluderInView0(scene.cameras, frames, radius).evidence;
   SilhouetteSensorOptions sensor;
   sensor.fusion = ViewFusion::kRobust;
   ViewMissEstimationOptions coarse;

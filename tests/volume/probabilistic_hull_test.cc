@@ -328,19 +328,26 @@ TEST(ProbabilisticHull, RobustFusionSurvivesUpToKViewsThatMissTheObject) {
   }
 }
 
+// Evidence of the sphere scene's soft masks plus Gaussian noise (sigma 0.05 in log-odds), so that
+// footprints are not uniform.
+std::vector<cv::Mat> NoisySoftMaskEvidence(const SphereScene& s, const SilhouetteSensorOptions& sensor, int seed) {
+  std::vector<cv::Mat> ev;
+  cv::RNG rng(seed);
+  for (const cv::Mat& m : Masks(s, /*soft=*/true)) {
+    cv::Mat e = EvidenceFromMask(m, sensor), noise(m.size(), CV_32FC1);
+    rng.fill(noise, cv::RNG::NORMAL, 0.0, 0.05);
+    ev.push_back(e + noise);
+  }
+  return ev;
+}
+
 TEST(ProbabilisticHull, LeafCollapseSavesLeavesWithinTheStatedErrorAndKeepsTheHalfSet) {
   // Robust fusion with noisy soft masks: the outer shell's partial leaves (posteriors around
   // p_min_stored) are the ones that collapse to tiles.
   const SphereScene s = MakeSphereScene();
   SilhouetteSensorOptions sensor;
   sensor.fusion = ViewFusion::kRobust;
-  std::vector<cv::Mat> ev;
-  cv::RNG rng(7);
-  for (const cv::Mat& m : Masks(s, /*soft=*/true)) {
-    cv::Mat e = EvidenceFromMask(m, sensor), noise(m.size(), CV_32FC1);
-    rng.fill(noise, cv::RNG::NORMAL, 0.0, 0.05);
-    ev.push_back(e + noise);
-  }
+  const std::vector<cv::Mat> ev = NoisySoftMaskEvidence(s, sensor, /*seed=*/7);
   HullOptions options;
   options.logit_offset = sensor.PriorLogitOffset();
   ASSERT_DOUBLE_EQ(options.LeafTileErrorP(), 0.05);
@@ -382,13 +389,7 @@ TEST(ProbabilisticHull, ParentBoundEmptyCellsMissNoVoxelOfTheDenseOracle) {
   const SphereScene s = MakeSphereScene();
   SilhouetteSensorOptions sensor;
   sensor.fusion = ViewFusion::kRobust;
-  std::vector<cv::Mat> ev;
-  cv::RNG rng(11);
-  for (const cv::Mat& m : Masks(s, /*soft=*/true)) {
-    cv::Mat e = EvidenceFromMask(m, sensor), noise(m.size(), CV_32FC1);
-    rng.fill(noise, cv::RNG::NORMAL, 0.0, 0.05);
-    ev.push_back(e + noise);
-  }
+  const std::vector<cv::Mat> ev = NoisySoftMaskEvidence(s, sensor, /*seed=*/11);
   HullOptions options;
   options.logit_offset = sensor.PriorLogitOffset();
   // The noise makes most footprints non-uniform: correctness only, no savings expected.
