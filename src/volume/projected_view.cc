@@ -135,9 +135,11 @@ void ProjectedView::CellBounds(const Eigen::Vector3i& lo_ijk, const Eigen::Vecto
                                double* lo, double* hi) const {
   const double global_lo = std::min(0.0f, pyramid_.global_min());
   const double global_hi = std::max(0.0f, pyramid_.global_max());
-  // Corners of the cell: voxel extents are ijk +- 0.5 in index units.
-  const Eigen::Vector3d c0 = lo_ijk.cast<double>() - Eigen::Vector3d::Constant(0.5);
-  const Eigen::Vector3d c1 = hi_ijk.cast<double>() + Eigen::Vector3d::Constant(0.5);
+  // Corners of the box of the voxel centres: the hull evaluates each voxel at its centre, so the
+  // convex hull of the centres (the index box [lo_ijk, hi_ijk]) is what must project into the
+  // footprint, not the voxels' extents (+- 0.5): a 4^3 cell's footprint is 3/4 as wide per axis.
+  const Eigen::Vector3d c0 = lo_ijk.cast<double>();
+  const Eigen::Vector3d c1 = hi_ijk.cast<double>();
   Eigen::Vector3d corner_cam[8];
   int behind = 0;
   for (int c = 0; c < 8; ++c) {

@@ -11,9 +11,11 @@
 /// monotone) count as outside the view, so that distortion polynomials cannot fold far-away points
 /// back into the image.
 ///
-/// Cell bounds: the cube's 8 corners are projected; with a pinhole the projection of the cube is the
-/// convex hull of its corners, so the nearest pixel of every contained voxel centre lies in the
-/// nearest-pixel rectangle of the corners' bounding box (exact, padded by 1e-6 px for rounding).
+/// Cell bounds: the 8 corners of the box of the cell's voxel centres (index box [lo, hi], not the
+/// voxels' extents +- 0.5: every voxel is evaluated at its centre) are projected; with a pinhole the
+/// projection of that box is the convex hull of its corners, so the nearest pixel of every contained
+/// voxel centre lies in the nearest-pixel rectangle of the corners' bounding box (exact, padded by
+/// 1e-6 px for rounding).
 /// With distortion the image of a cube is only approximately its corners' bounding box: the box is
 /// padded by the chord error of the distortion map, M * diam^2 * f + 0.001 px, diam the cube's
 /// normalized image diameter and M a bound (x2 safety) of the distortion's second derivatives

@@ -40,7 +40,8 @@ void CheckCellBoundsContainVoxels(const Camera& cam, int seed) {
     const Eigen::Vector3i hi = lo + Eigen::Vector3i::Constant(s - 1);
     double blo, bhi;
     view.CellBounds(lo, hi, &blo, &bhi);
-    if (bhi > blo && bhi - blo < 3.0) ++bounded_cells;  // a real, tight footprint
+    // A real, tight footprint (a single voxel's bounds are its one pixel's value: lo == hi).
+    if (bhi - blo < 3.0 && !(blo == 0.0 && bhi == 0.0)) ++bounded_cells;
     for (int i = lo.x(); i <= hi.x(); ++i)
       for (int j = lo.y(); j <= hi.y(); ++j)
         for (int k = lo.z(); k <= hi.z(); ++k) {
@@ -53,6 +54,33 @@ void CheckCellBoundsContainVoxels(const Camera& cam, int seed) {
   }
   EXPECT_GT(checked_voxels, 10000);
   EXPECT_GT(bounded_cells, 20);  // the test exercised real footprints, not only global bounds
+}
+
+// The footprint is that of the voxel centres, not of the voxels' extents: a one-voxel cell seen by
+// a pinhole camera is bounded by exactly its own pixel's evidence (lo == hi == EvidenceAt), except
+// where its projection lies within the 1e-6 px padding of a pixel border (this camera's principal
+// point is a pixel corner, so a few test voxels do: there the bounds hold the two pixels).
+TEST(ProjectedView, CellBoundsOfOneVoxelAreItsPixelsEvidence) {
+  const Camera cam = LookAtCamera("c", Eigen::Vector3d(3.0, 0.5, 1.0), Eigen::Vector3d(0, 0, 0), 140, 160, 120);
+  const cv::Mat e = PatternEvidence(cam.image_width, cam.image_height, 5);
+  const ProjectedView view(cam, e, 0.02);
+  int inside = 0, exact = 0;
+  for (int i = -40; i <= 40; i += 7)
+    for (int j = -40; j <= 40; j += 7)
+      for (int k = 0; k <= 40; k += 7) {
+        const Eigen::Vector3i ijk(i, j, k);
+        const Eigen::Vector3d rb = view.RowBase(i, j);
+        const float ev = view.EvidenceAt(rb.x() + view.a2().x() * k, rb.y() + view.a2().y() * k, rb.z() + view.a2().z() * k);
+        double lo, hi;
+        view.CellBounds(ijk, ijk, &lo, &hi);
+        if (ev == 0.0f) continue;  // unseen
+        ++inside;
+        ASSERT_LE(lo, ev) << i << "," << j << "," << k;
+        ASSERT_GE(hi, ev) << i << "," << j << "," << k;
+        exact += lo == ev && hi == ev;
+      }
+  EXPECT_GT(inside, 100);
+  EXPECT_GE(exact, 0.9 * inside);
 }
 
 TEST(ProjectedView, EvidenceAtMatchesCameraProjectNearestPixel) {
