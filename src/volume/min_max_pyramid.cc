@@ -4,8 +4,98 @@
 #include "volume/min_max_pyramid.h"
 
 #include <algorithm>
+#include <limits>
+
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 namespace obscura::volume_internal {
+namespace {
+
+// Min and max over the pixels [x0, x1] x [y0, y1] of level 0 (the evidence map, `stride` floats
+// per row). A row of n >= 4 pixels is covered by 4-pixel loads from x0 on, the last one at x1 - 3
+// (overlapping; min / max are idempotent, so the overlap changes nothing): exact, no mask, no read
+// outside the rectangle.
+inline void ScanPixels(const float* plane, size_t stride, int x0, int y0, int x1, int y1, float* lo, float* hi) {
+  float mn = std::numeric_limits<float>::infinity(), mx = -mn;
+#if defined(__SSE2__)
+  if (x1 - x0 >= 3) {
+    __m128 vmn = _mm_set1_ps(mn), vmx = _mm_set1_ps(mx);
+    for (int y = y0; y <= y1; ++y) {
+      const float* row = plane + static_cast<size_t>(y) * stride;
+      const float* last = row + x1 - 3;
+      for (const float* p = row + x0; p < last; p += 4) {
+        const __m128 a = _mm_loadu_ps(p);
+        vmn = _mm_min_ps(vmn, a);
+        vmx = _mm_max_ps(vmx, a);
+      }
+      const __m128 b = _mm_loadu_ps(last);
+      vmn = _mm_min_ps(vmn, b);
+      vmx = _mm_max_ps(vmx, b);
+    }
+    // Horizontal reduction of the 4 lanes.
+    vmn = _mm_min_ps(vmn, _mm_shuffle_ps(vmn, vmn, _MM_SHUFFLE(1, 0, 3, 2)));
+    vmn = _mm_min_ps(vmn, _mm_shuffle_ps(vmn, vmn, _MM_SHUFFLE(2, 3, 0, 1)));
+    vmx = _mm_max_ps(vmx, _mm_shuffle_ps(vmx, vmx, _MM_SHUFFLE(1, 0, 3, 2)));
+    vmx = _mm_max_ps(vmx, _mm_shuffle_ps(vmx, vmx, _MM_SHUFFLE(2, 3, 0, 1)));
+    *lo = _mm_cvtss_f32(vmn);
+    *hi = _mm_cvtss_f32(vmx);
+    return;
+  }
+#endif
+  for (int y = y0; y <= y1; ++y) {
+    const float* row = plane + static_cast<size_t>(y) * stride;
+    for (int x = x0; x <= x1; ++x) {
+      mn = std::min(mn, row[x]);
+      mx = std::max(mx, row[x]);
+    }
+  }
+  *lo = mn;
+  *hi = mx;
+}
+
+// Min and max over the cells [cx0, cx1] x [cy0, cy1] of a level stored as interleaved (min, max)
+// pairs, `stride` floats per row (a row of cells is contiguous). Loads of 2 cells
+// (4 floats) at even offsets from cell cx0, the last one at cell cx1 - 1 (overlapping: min / max
+// are idempotent), so even lanes are minima and odd lanes maxima, and nothing outside the
+// rectangle's cells is read.
+inline void ScanPairs(const float* min_max, size_t stride, int cx0, int cy0, int cx1, int cy1, float* lo, float* hi) {
+  float mn = std::numeric_limits<float>::infinity(), mx = -mn;
+#if defined(__SSE2__)
+  if (cx1 > cx0) {
+    __m128 vmn = _mm_set1_ps(mn), vmx = _mm_set1_ps(mx);
+    for (int cy = cy0; cy <= cy1; ++cy) {
+      const float* row = min_max + static_cast<size_t>(cy) * stride;
+      const float* last = row + 2 * cx1 - 2;
+      for (const float* p = row + 2 * cx0; p < last; p += 4) {
+        const __m128 a = _mm_loadu_ps(p);
+        vmn = _mm_min_ps(vmn, a);
+        vmx = _mm_max_ps(vmx, a);
+      }
+      const __m128 b = _mm_loadu_ps(last);
+      vmn = _mm_min_ps(vmn, b);
+      vmx = _mm_max_ps(vmx, b);
+    }
+    // Minima in lanes 0 and 2, maxima in lanes 1 and 3.
+    *lo = _mm_cvtss_f32(_mm_min_ss(vmn, _mm_shuffle_ps(vmn, vmn, _MM_SHUFFLE(2, 2, 2, 2))));
+    *hi = _mm_cvtss_f32(_mm_max_ss(_mm_shuffle_ps(vmx, vmx, _MM_SHUFFLE(1, 1, 1, 1)),
+                                   _mm_shuffle_ps(vmx, vmx, _MM_SHUFFLE(3, 3, 3, 3))));
+    return;
+  }
+#endif
+  for (int cy = cy0; cy <= cy1; ++cy) {
+    const float* row = min_max + static_cast<size_t>(cy) * stride;
+    for (int cx = cx0; cx <= cx1; ++cx) {
+      mn = std::min(mn, row[2 * cx]);
+      mx = std::max(mx, row[2 * cx + 1]);
+    }
+  }
+  *lo = mn;
+  *hi = mx;
+}
+
+}  // namespace
 
 MinMaxPyramid::MinMaxPyramid(const cv::Mat& evidence)
     : evidence_(evidence), width_(evidence.cols), height_(evidence.rows) {
@@ -58,33 +148,14 @@ MinMaxPyramid::MinMaxPyramid(const cv::Mat& evidence)
 }
 
 void MinMaxPyramid::Query(int x0, int y0, int x1, int y1, float* lo, float* hi) const {
-  int level = 0;
-  while (((x1 >> level) - (x0 >> level)) > 3 || ((y1 >> level) - (y0 >> level)) > 3) ++level;
-  float mn = 0, mx = 0;
+  const int level = QueryLevel(x0, y0, x1, y1);
   if (level == 0) {
-    mn = mx = evidence_.ptr<float>(y0)[x0];
-    for (int y = y0; y <= y1; ++y) {
-      const float* row = evidence_.ptr<float>(y);
-      for (int x = x0; x <= x1; ++x) {
-        mn = std::min(mn, row[x]);
-        mx = std::max(mx, row[x]);
-      }
-    }
-  } else {
-    const Level& l = levels_[static_cast<size_t>(level) - 1];
-    const int cx0 = x0 >> level, cx1 = x1 >> level, cy0 = y0 >> level, cy1 = y1 >> level;
-    mn = l.min_max[2 * (static_cast<size_t>(cy0) * l.width + cx0)];
-    mx = l.min_max[2 * (static_cast<size_t>(cy0) * l.width + cx0) + 1];
-    for (int cy = cy0; cy <= cy1; ++cy) {
-      const float* row = &l.min_max[2 * static_cast<size_t>(cy) * l.width];
-      for (int cx = cx0; cx <= cx1; ++cx) {
-        mn = std::min(mn, row[2 * cx]);
-        mx = std::max(mx, row[2 * cx + 1]);
-      }
-    }
+    ScanPixels(evidence_.ptr<float>(0), evidence_.step1(), x0, y0, x1, y1, lo, hi);
+    return;
   }
-  *lo = mn;
-  *hi = mx;
+  const Level& l = levels_[static_cast<size_t>(level) - 1];
+  ScanPairs(l.min_max.data(), 2 * static_cast<size_t>(l.width), x0 >> level, y0 >> level, x1 >> level, y1 >> level,
+            lo, hi);
 }
 
 size_t MinMaxPyramid::MemoryBytes() const {
