@@ -16,11 +16,15 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 
 #include "bench_scene.h"
+#include "obscura/core/atomic_file.h"
+#include "obscura/core/error.h"
 #include "obscura/core/frame_source.h"
 #include "obscura/core/scene.h"
 #include "obscura/volume/probabilistic_hull.h"
+#include "obscura/pipeline/reconstruct.h"
 #include "pipeline/view_evidence.h"
 
 namespace {
@@ -101,36 +105,74 @@ const bench::BenchScene& Courtyard() {
 
 // Real evidence: OBSCURA_BENCH_SCENE (a dataset's scene.yaml), OBSCURA_BENCH_FRAME (default: the
 // middle of its frame range) and OBSCURA_BENCH_MODELS (background/colour model cache, default a
-// temporary folder: the first run learns them), background subtraction with robust fusion (the
-// reconstruct default). Empty (skipped) without OBSCURA_BENCH_SCENE.
+// temporary folder: the first run learns them), background subtraction with robust fusion.
+// Real(): the constant ε = 0.4 of SilhouetteSensorOptions (BM_HullReal*, the benchmark of sessions
+// 4-8); RealAdaptive(): what `obscura reconstruct` does by default on background subtraction
+// (`--fusion auto` = adaptive: ReconstructOptions' evidence defaults, ε estimated per view and
+// image region from the scene's sample frames before the first hull, BM_HullRealAdaptive*), so that
+// its ratios predict `obscura bench`. Empty (skipped) without OBSCURA_BENCH_SCENE.
+// OBSCURA_BENCH_EVIDENCE (a folder, optional): the evidence maps are read from it when it holds
+// them (raw float32 files, one per camera and variant), else computed and written there, so that
+// hull timings stay comparable while the appearance code changes.
 struct RealEvidence {
   bench::BenchScene scene;
   double logit_offset = 0;
   bool ok = false;
 };
-const RealEvidence& Real() {
-  static const RealEvidence r = [] {
-    RealEvidence out;
-    const char* scene_file = std::getenv("OBSCURA_BENCH_SCENE");
-    if (scene_file == nullptr) return out;
-    const Scene scene = LoadScene(scene_file);
-    const char* frame_env = std::getenv("OBSCURA_BENCH_FRAME");
-    const int frame = frame_env ? std::atoi(frame_env) : (scene.frame_range.first + scene.frame_range.last) / 2;
-    const char* models_env = std::getenv("OBSCURA_BENCH_MODELS");
-    const std::filesystem::path models =
-        models_env ? std::filesystem::path(models_env) : std::filesystem::temp_directory_path() / "obscura-bench-models";
-    ForegroundEvidenceOptions evidence;
-    evidence.sensor.fusion = ViewFusion::kRobust;
+RealEvidence LoadRealEvidence(bool adaptive) {
+  RealEvidence out;
+  const char* scene_file = std::getenv("OBSCURA_BENCH_SCENE");
+  if (scene_file == nullptr) return out;
+  const Scene scene = LoadScene(scene_file);
+  const char* frame_env = std::getenv("OBSCURA_BENCH_FRAME");
+  const int frame = frame_env ? std::atoi(frame_env) : (scene.frame_range.first + scene.frame_range.last) / 2;
+  const char* models_env = std::getenv("OBSCURA_BENCH_MODELS");
+  const std::filesystem::path models =
+      models_env ? std::filesystem::path(models_env) : std::filesystem::temp_directory_path() / "obscura-bench-models";
+  ForegroundEvidenceOptions evidence = adaptive ? ReconstructOptions().evidence : ForegroundEvidenceOptions();
+  evidence.sensor.fusion = ViewFusion::kRobust;
+  evidence.estimate_view_miss = adaptive;
+  out.scene.cameras = scene.cameras;
+  out.scene.volume = scene.volume;
+  const char* cache_env = std::getenv("OBSCURA_BENCH_EVIDENCE");
+  auto cache_file = [&](size_t c) {
+    return std::filesystem::path(cache_env) / ((adaptive ? "adaptive_f" : "robust_f") + std::to_string(frame) + "_" +
+                                               scene.cameras[c].name + ".f32");
+  };
+  bool cached = cache_env != nullptr;
+  for (size_t c = 0; cached && c < scene.cameras.size(); ++c) cached = std::filesystem::exists(cache_file(c));
+  if (cached) {
+    for (size_t c = 0; c < scene.cameras.size(); ++c) {
+      cv::Mat e(scene.cameras[c].image_height, scene.cameras[c].image_width, CV_32FC1);
+      std::ifstream in(cache_file(c), std::ios::binary);
+      in.read(reinterpret_cast<char*>(e.data), static_cast<std::streamsize>(e.total() * sizeof(float)));
+      if (!in) throw InputError(cache_file(c).string() + ": truncated evidence cache (delete it)");
+      out.scene.evidence.push_back(e);
+    }
+  } else {
     pipeline_internal::ViewEvidence views(scene, false, models, evidence, AppearanceStoreOptions{});
     const FrameSource frames(scene, scene.frames, "frames", FrameSource::Kind::kColor);
-    out.scene.cameras = scene.cameras;
-    out.scene.volume = scene.volume;
-    for (size_t c = 0; c < scene.cameras.size(); ++c)
+    for (size_t c = 0; c < scene.cameras.size(); ++c) {
       out.scene.evidence.push_back(views.Compute(static_cast<int>(c), frames.Read(static_cast<int>(c), frame)));
-    out.logit_offset = evidence.sensor.PriorLogitOffset();
-    out.ok = true;
-    return out;
-  }();
+      const cv::Mat e = out.scene.evidence.back().isContinuous() ? out.scene.evidence.back()
+                                                                 : out.scene.evidence.back().clone();
+      if (cache_env)
+        WriteFileAtomically(cache_file(c), [&](const std::filesystem::path& tmp) {
+          std::ofstream f(tmp, std::ios::binary);
+          f.write(reinterpret_cast<const char*>(e.data), static_cast<std::streamsize>(e.total() * sizeof(float)));
+        });
+    }
+  }
+  out.logit_offset = evidence.sensor.PriorLogitOffset();
+  out.ok = true;
+  return out;
+}
+const RealEvidence& Real() {
+  static const RealEvidence r = LoadRealEvidence(false);
+  return r;
+}
+const RealEvidence& RealAdaptive() {
+  static const RealEvidence r = LoadRealEvidence(true);
   return r;
 }
 
@@ -140,14 +182,21 @@ void RunHull(benchmark::State& state, const bench::BenchScene& scene, bool dense
   options.logit_offset = logit_offset;
   HullStats stats;
   openvdb::FloatGrid::Ptr last;
+  // Phase wall times (HullStats), summed over the iterations.
+  double phase[6] = {0, 0, 0, 0, 0, 0};
   const double cpu0 = ProcessCpuSeconds();
   for (auto _ : state) {
     HullResult r = ComputeProbabilisticHull(scene.cameras, scene.evidence, scene.volume, options);
     stats = r.stats;
+    const double p[6] = {stats.prepare_s, stats.coarse_s, stats.leaves_s, stats.assembly_s, stats.seen_s, stats.stats_s};
+    for (int i = 0; i < 6; ++i) phase[i] += p[i];
     benchmark::DoNotOptimize(r.p_object);
     last = r.p_object;
   }
-  state.counters["cpu_s_per_frame"] = (ProcessCpuSeconds() - cpu0) / static_cast<double>(state.iterations());
+  const double iterations = static_cast<double>(state.iterations());
+  state.counters["cpu_s_per_frame"] = (ProcessCpuSeconds() - cpu0) / iterations;
+  const char* phase_names[6] = {"ms_prepare", "ms_coarse", "ms_leaves", "ms_assembly", "ms_seen", "ms_stats"};
+  for (int i = 0; i < 6; ++i) state.counters[phase_names[i]] = 1e3 * phase[i] / iterations;
   if (dense) {  // acceptance: sparse equals dense within tolerance on this scene
     options.dense = false;
     const HullResult sparse = ComputeProbabilisticHull(scene.cameras, scene.evidence, scene.volume, options);
@@ -197,17 +246,19 @@ double RobustOffset() {
 }
 void BM_HullPlazaRobustSparse(benchmark::State& state) { RunHull(state, RobustPlaza(), false, RobustOffset()); }
 void BM_HullPlazaRobustDense(benchmark::State& state) { RunHull(state, RobustPlaza(), true, RobustOffset()); }
-void RunReal(benchmark::State& state, bool dense) {
-  if (!Real().ok) {
+void RunReal(benchmark::State& state, const RealEvidence& real, bool dense) {
+  if (!real.ok) {
     state.SkipWithError("set OBSCURA_BENCH_SCENE=<scene.yaml> (and OBSCURA_BENCH_MODELS, OBSCURA_BENCH_FRAME)");
     for (auto _ : state) {
     }
     return;
   }
-  RunHull(state, Real().scene, dense, Real().logit_offset);
+  RunHull(state, real.scene, dense, real.logit_offset);
 }
-void BM_HullRealSparse(benchmark::State& state) { RunReal(state, false); }
-void BM_HullRealDense(benchmark::State& state) { RunReal(state, true); }
+void BM_HullRealSparse(benchmark::State& state) { RunReal(state, Real(), false); }
+void BM_HullRealDense(benchmark::State& state) { RunReal(state, Real(), true); }
+void BM_HullRealAdaptiveSparse(benchmark::State& state) { RunReal(state, RealAdaptive(), false); }
+void BM_HullRealAdaptiveDense(benchmark::State& state) { RunReal(state, RealAdaptive(), true); }
 
 BENCHMARK(BM_HullPlazaSparse)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
 BENCHMARK(BM_HullPlazaDense)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
@@ -216,6 +267,8 @@ BENCHMARK(BM_HullPlazaRobustDense)->Unit(benchmark::kMillisecond)->UseRealTime()
 BENCHMARK(BM_HullPlazaNoisySparse)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
 BENCHMARK(BM_HullRealSparse)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
 BENCHMARK(BM_HullRealDense)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(2);
+BENCHMARK(BM_HullRealAdaptiveSparse)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
+BENCHMARK(BM_HullRealAdaptiveDense)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(2);
 BENCHMARK(BM_HullCourtyardSparse)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
 
 }  // namespace

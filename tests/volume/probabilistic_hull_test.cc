@@ -9,6 +9,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <limits>
 
 #include "obscura/appearance/silhouette_sensor.h"
 #include "obscura/core/error.h"
@@ -457,6 +458,32 @@ TEST(ProbabilisticHull, RealDinoSparseRingSparseMatchesDense) {
   EXPECT_GE(a.iou, 0.99);
   EXPECT_LE(a.max_abs_dp, 0.05);
   EXPECT_GT(sparse.stats.active_voxels, 100000);  // the dino is there
+}
+
+// The finite check runs per view in parallel with the view's preparation: NaN, +inf and -inf
+// anywhere in a map (here its last pixel) are rejected, naming the camera, threaded or not.
+TEST(ProbabilisticHull, NonFiniteEvidenceIsRejectedNamingTheCameraThreadedOrNot) {
+  const SphereScene s = MakeSphereScene();
+  std::vector<cv::Mat> ev(s.cameras.size(), cv::Mat(120, 160, CV_32FC1, cv::Scalar(-1.0f)));
+  const float bad_values[] = {std::nanf(""), std::numeric_limits<float>::infinity(),
+                              -std::numeric_limits<float>::infinity()};
+  for (const bool threaded : {true, false}) {
+    HullOptions options;
+    options.threaded = threaded;
+    EXPECT_NO_THROW(ComputeProbabilisticHull(s.cameras, ev, s.volume, options));
+    for (const float bad : bad_values) {
+      auto maps = ev;
+      maps[2] = ev[2].clone();
+      maps[2].at<float>(119, 159) = bad;
+      try {
+        ComputeProbabilisticHull(s.cameras, maps, s.volume, options);
+        ADD_FAILURE() << "expected InputError for " << bad;
+      } catch (const InputError& e) {
+        EXPECT_NE(std::string(e.what()).find("'" + s.cameras[2].name + "'"), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find("NaN or inf"), std::string::npos) << e.what();
+      }
+    }
+  }
 }
 
 TEST(ProbabilisticHull, RejectsInconsistentInputsNamingTheCamera) {

@@ -101,6 +101,10 @@ struct HullStats {
   long leaf_nodes = 0;
   size_t memory_bytes = 0;  // grid memory (openvdb memUsage)
   double seconds = 0;
+  /// Wall seconds of the phases of `seconds` (docs/volume.md, "Session 9: refinement"): per-view
+  /// preparation (pyramids), the cells above leaf size (level by level), the leaf-sized cells, the
+  /// serial assembly of leaves and tiles, the seen-voxel restriction (min_views), the statistics.
+  double prepare_s = 0, coarse_s = 0, leaves_s = 0, assembly_s = 0, seen_s = 0, stats_s = 0;
 };
 
 struct HullResult {
