@@ -10,7 +10,16 @@
 #include <limits>
 #include <opencv2/core/utility.hpp>
 
+#include <ctime>
+#include <malloc.h>
+#include <filesystem>
+#include <memory>
+#include <vector>
+
+#include "obscura/appearance/appearance_store.h"
 #include "obscura/appearance/foreground_evidence.h"
+#include "obscura/core/frame_source.h"
+#include "obscura/core/scene.h"
 
 namespace {
 
@@ -134,11 +143,86 @@ void BM_ViewMissEvidenceOnePass(benchmark::State& state) {
 }
 BENCHMARK(BM_ViewMissEvidenceOnePass)->Unit(benchmark::kMillisecond);
 
+// Real frames: OBSCURA_BENCH_SCENE (a dataset's scene.yaml), OBSCURA_BENCH_MODELS (model cache,
+// default a temporary folder: the first run learns them), OBSCURA_BENCH_FRAME (default: the middle
+// of the frame range). Skipped without OBSCURA_BENCH_SCENE.
+struct RealFrame {
+  std::unique_ptr<Scene> scene;
+  std::unique_ptr<FrameSource> frames;
+  std::vector<BackgroundModel> backgrounds;
+  std::vector<std::vector<const ColorGmm*>> objects;  // per view
+  std::vector<std::vector<ColorGmm>> object_models;
+  std::vector<cv::Mat> images, eps;
+  int frame = 0;
+  bool ok = false;
+};
+const RealFrame& Real() {
+  static const RealFrame r = [] {
+    RealFrame out;
+    const char* scene_file = std::getenv("OBSCURA_BENCH_SCENE");
+    if (scene_file == nullptr) return out;
+    out.scene = std::make_unique<Scene>(LoadScene(scene_file));
+    const Scene& scene = *out.scene;
+    const char* frame_env = std::getenv("OBSCURA_BENCH_FRAME");
+    out.frame = frame_env ? std::atoi(frame_env) : (scene.frame_range.first + scene.frame_range.last) / 2;
+    const char* models_env = std::getenv("OBSCURA_BENCH_MODELS");
+    const std::filesystem::path models = models_env ? std::filesystem::path(models_env)
+                                                    : std::filesystem::temp_directory_path() / "obscura-bench-models";
+    out.backgrounds = LearnOrLoadBackgroundModels(scene, models, AppearanceStoreOptions{});
+    out.object_models = LearnOrLoadObjectModels(scene, models, AppearanceStoreOptions{});
+    out.frames = std::make_unique<FrameSource>(scene, scene.frames, "frames", FrameSource::Kind::kColor);
+    for (size_t c = 0; c < scene.cameras.size(); ++c) {
+      out.objects.emplace_back();
+      for (const auto& object : out.object_models) out.objects.back().push_back(&object.at(c));
+      out.images.push_back(out.frames->Read(static_cast<int>(c), out.frame));
+      out.eps.emplace_back(out.images.back().size(), CV_32FC1, cv::Scalar(0.4));
+    }
+    out.ok = true;
+    return out;
+  }();
+  return r;
+}
+double ProcessCpuSeconds() { return static_cast<double>(std::clock()) / CLOCKS_PER_SEC; }
+bool SkipWithoutReal(benchmark::State& state) {
+  if (Real().ok) return false;
+  state.SkipWithError("set OBSCURA_BENCH_SCENE=<scene.yaml> (and OBSCURA_BENCH_MODELS, OBSCURA_BENCH_FRAME)");
+  for (auto _ : state) {
+  }
+  return true;
+}
+void BM_RealFrameRead(benchmark::State& state) {
+  if (SkipWithoutReal(state)) return;
+  const RealFrame& r = Real();
+  const double cpu0 = ProcessCpuSeconds();
+  for (auto _ : state)
+    for (size_t c = 0; c < r.images.size(); ++c) benchmark::DoNotOptimize(r.frames->Read(static_cast<int>(c), r.frame));
+  state.counters["cpu_s_per_frame"] = (ProcessCpuSeconds() - cpu0) / static_cast<double>(state.iterations());
+}
+BENCHMARK(BM_RealFrameRead)->Unit(benchmark::kMillisecond);
+void BM_RealFrameEvidence(benchmark::State& state) {
+  if (SkipWithoutReal(state)) return;
+  const RealFrame& r = Real();
+  ForegroundEvidenceOptions options;
+  options.sensor.fusion = ViewFusion::kRobust;
+  const double cpu0 = ProcessCpuSeconds();
+  for (auto _ : state)
+    for (size_t c = 0; c < r.images.size(); ++c)
+      benchmark::DoNotOptimize(
+          ComputeForegroundEvidence(r.images[c], r.backgrounds[c], options, r.objects[c], r.eps[c]).evidence);
+  state.counters["cpu_s_per_frame"] = (ProcessCpuSeconds() - cpu0) / static_cast<double>(state.iterations());
+}
+BENCHMARK(BM_RealFrameEvidence)->Unit(benchmark::kMillisecond);
+
 }  // namespace
 
 // OBSCURA_BENCH_THREADS=n sets OpenCV's thread count (1 = per-core cost).
 int main(int argc, char** argv) {
   if (const char* t = std::getenv("OBSCURA_BENCH_THREADS")) cv::setNumThreads(std::atoi(t));
+  // Keep freed maps in the heap: otherwise glibc returns each call's ~1.4 MB maps to the kernel and
+  // the next call pays page faults on first touch, which the pipeline's steady state (many threads,
+  // long-lived maps) mostly does not; the benchmarks measure the arithmetic.
+  mallopt(M_MMAP_THRESHOLD, 64 << 20);
+  mallopt(M_TRIM_THRESHOLD, 1 << 30);
   F();  // build the fixture (GMM training) outside the timed loops
   benchmark::Initialize(&argc, argv);
   benchmark::RunSpecifiedBenchmarks();

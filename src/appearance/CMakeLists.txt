@@ -11,6 +11,8 @@ obscura_add_library(appearance
     pixel_likelihoods.cc
     foreground_evidence.cc
     evidence_kernels.cc
+    likelihood_kernels.cc
+    upper_median.cc
     appearance_store.cc
   DEPS
     PUBLIC obscura_core opencv_core opencv_imgproc opencv_ml

@@ -14,6 +14,7 @@
 #include <opencv2/core/utility.hpp>
 #include <opencv2/imgcodecs.hpp>
 
+#include "appearance/likelihood_kernels.h"
 #include "appearance/model_file.h"
 #include "obscura/core/atomic_file.h"
 #include "obscura/core/error.h"
@@ -175,12 +176,16 @@ cv::Mat BackgroundModel::LogLikelihood(const cv::Mat& bgr, const cv::Vec3f& gain
       const float* peak = log_norm_.ptr<float>(y);
       std::copy(peak, peak + x_begin, dst);
       std::copy(peak + x_end, peak + w, dst + x_end);
+      // The model pixel of the same column for the whole span (vectorized, the same values as
+      // log_density(src[x], x, r)), then the window only where that does not already accept.
+      appearance_internal::BackgroundCentreRow(bgr.ptr<uint8_t>(y) + 3 * x_begin,
+                                               reinterpret_cast<const float*>(mu_rows[r] + x_begin),
+                                               reinterpret_cast<const float*>(iv_rows[r] + x_begin), ln_rows[r] + x_begin, g[0], g[1], g[2],
+                                               dst + x_begin, x_end - x_begin);
+      if (r == 0) continue;
       for (int x = x_begin; x < x_end; ++x) {
-        float best = log_density(src[x], x, r);
-        if (r == 0 || best >= accept_log_likelihood + (offset != nullptr ? offset[x] : 0.0f)) {
-          dst[x] = best;
-          continue;
-        }
+        float best = dst[x];
+        if (best >= accept_log_likelihood + (offset != nullptr ? offset[x] : 0.0f)) continue;
         // Max over the model pixels of the (2r+1)^2 window, clamped to the image (columns clamped
         // only near the left and right borders).
         const bool interior = x >= r && x + r < w;

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <vector>
 
+#include "appearance/upper_median.h"
 #include "obscura/appearance/background_model.h"
 #include "obscura/core/error.h"
 
@@ -29,16 +30,6 @@ bool ColorCompensationOptions::Check(std::string* error) const {
   if (sample_stride < 1) return fail("sample_stride must be >= 1");
   return true;
 }
-
-namespace {
-
-float Median(std::vector<float>* values) {
-  auto mid = values->begin() + values->size() / 2;
-  std::nth_element(values->begin(), mid, values->end());
-  return *mid;
-}
-
-}  // namespace
 
 ColorCompensation EstimateColorCompensation(const cv::Mat& bgr, const BackgroundModel& background,
                                             const ColorCompensationOptions& options) {
@@ -83,7 +74,7 @@ ColorCompensation EstimateColorCompensation(const cv::Mat& bgr, const Background
   for (const Sample& s : samples)
     for (int c = 0; c < 3; ++c) ratios[c].push_back(s.value[c] / s.mean[c]);
   cv::Vec3f gain;
-  for (int c = 0; c < 3; ++c) gain[c] = Median(&ratios[c]);
+  for (int c = 0; c < 3; ++c) gain[c] = appearance_internal::UpperMedian(&ratios[c]);
   long used = result.pixels_usable;
 
   // Stage 2: medians over the pixels that match the compensated model.
@@ -105,7 +96,7 @@ ColorCompensation EstimateColorCompensation(const cv::Mat& bgr, const Background
                     background.Source().camera_name, used, result.pixels_usable);
       return result;
     }
-    for (int c = 0; c < 3; ++c) gain[c] = Median(&ratios[c]);
+    for (int c = 0; c < 3; ++c) gain[c] = appearance_internal::UpperMedian(&ratios[c]);
   }
   for (int c = 0; c < 3; ++c)
     if (!(gain[c] >= options.min_gain && gain[c] <= options.max_gain)) {
