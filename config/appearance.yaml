@@ -42,6 +42,7 @@ appearance:
       max_attenuation: 0.9
       prior: 0.05                   # p_s: prior of a background pixel being shadowed
       extra_sigma: 4.0              # levels: extra per-channel σ in shadow (ambient colour)
+      relit: true                   # also brightening by 1/max..1/min attenuation (a static shadow the sun left)
     uniform_weight: 0.5             # w_U of the foreground mixture when object GMMs exist
     estimate_view_miss: false       # --fusion adaptive (auto with background subtraction): ε per view and image region from the data
     view_miss_sample_frames: 12     # frames of the scene's frame_range (evenly spaced) the estimate uses

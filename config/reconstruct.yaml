@@ -28,7 +28,7 @@ evidence:                    # ForegroundEvidenceOptions (appearance/foreground_
     max_sample_points: 2000000  # bigger volumes: coarse scan at (V/max)^(1/3), refined to ~sample_spacing_m around what it finds
     initial_p_view_miss: 0.4 # EM start
     min_p_view_miss: 0.02    # clamp of every estimate
-    max_p_view_miss: 0.8
+    max_p_view_miss: 0.8     # --view-miss-max (0.95 on plaza 40-59: fg 0.637 -> 0.629, docs/reconstruct.md)
     max_iterations: 50
     tolerance: 0.0001        # EM stops when no ε moves more
     min_support_voxels: 50.0 # a view seeing fewer (p-weighted) sample voxels keeps the initial ε
@@ -36,7 +36,7 @@ evidence:                    # ForegroundEvidenceOptions (appearance/foreground_
     cell_prior_voxels: 20.0  # Beta prior of a cell towards its view's ε, in sample voxels
     hierarchical_cell_prior: true  # the prior mean of a cell: its 2x2-pooled coarser cell (recursively up to the view), not the view
     scale_steps: 4           # ε scaled by λ = k/4 · max_scale, the λ with the best reprojection IoU kept
-    max_scale: 1.0
+    max_scale: 1.0           # --view-miss-max-scale (1.5 on plaza 40-59: fg 0.637 -> 0.624)
   compensation:              # ColorCompensationOptions; enabled: false = --no-gain-compensation
     enabled: true
     iterations: 2
@@ -47,6 +47,13 @@ evidence:                    # ForegroundEvidenceOptions (appearance/foreground_
     max_gain: 3.0
     min_inlier_fraction: 0.05
     sample_stride: 2
+  shadow:                    # ShadowModelOptions (appearance/shadow_model.h, docs/appearance.md "Shadows")
+    enabled: true
+    min_attenuation: 0.5     # shadow brightness / background brightness
+    max_attenuation: 0.9
+    prior: 0.05              # p_s
+    extra_sigma: 4.0         # levels
+    relit: true              # --no-relit: brightening by 1/0.9..1/0.5 (a static shadow the sun left) is background too
 appearance:                  # AppearanceStoreOptions (appearance/appearance_store.h)
   reuse: true
   background:                # BackgroundModelOptions

@@ -53,11 +53,14 @@ struct ReconstructArgs {
   bool no_gain = false;
   bool no_masks = false;
   bool no_report = false;
+  bool no_relit = false;
   double p_detect = 0.9;
   double prior = 0.5;
   double coarsest = 0;
   int in_flight = 2;
   int view_miss_frames = 12;
+  double view_miss_max_scale = 1.0;
+  double view_miss_max = 0.8;
   int report_frames = 3;
   bool no_occluder = false;
   bool no_occluder_prior = false;
@@ -80,6 +83,8 @@ void SetupReconstruct(CLI::App& root) {
   a->coarsest = defaults.hull.coarsest_voxel_size_m;
   a->in_flight = defaults.max_frames_in_flight;
   a->view_miss_frames = defaults.evidence.view_miss_sample_frames;
+  a->view_miss_max_scale = defaults.evidence.view_miss.max_scale;
+  a->view_miss_max = defaults.evidence.view_miss.max_p_view_miss;
   a->report_frames = defaults.report_frames;
   a->occluder_every = defaults.occluder.every;
   a->occluder_resolution = defaults.occluder.map.resolution_m;
@@ -93,6 +98,9 @@ void SetupReconstruct(CLI::App& root) {
   cmd->add_flag("--no-gain-compensation", a->no_gain, "Background path: no per-frame colour gain compensation");
   cmd->add_flag("--no-masks", a->no_masks, "Ignore the scene's masks: background subtraction");
   cmd->add_flag("--no-report", a->no_report, "Do not write report/ (contact sheet, index.html)");
+  cmd->add_flag("--no-relit", a->no_relit,
+                "Background path: brighter copies of the background (a static shadow the sun left) stay "
+                "foreground (shadow.relit off; docs/appearance.md \"Shadows\")");
   cmd->add_option("--fusion", a->fusion,
                   "View fusion rule: auto, independent (eq. 24 as printed), consistent, robust "
                   "(fixed p_view_miss) or adaptive (robust with the miss probability estimated per "
@@ -102,6 +110,12 @@ void SetupReconstruct(CLI::App& root) {
   cmd->add_option("--view-miss-frames", a->view_miss_frames,
                   "Adaptive fusion: frames of the scene's frame_range (evenly spaced) that the per-view "
                   "miss estimate learns from (>= 1; more frames cover more image regions, ~1 s each)")
+      ->capture_default_str();
+  cmd->add_option("--view-miss-max-scale", a->view_miss_max_scale,
+                  "Adaptive fusion: largest scale λ of the estimated ε map that the reprojection check tries (> 0)")
+      ->capture_default_str();
+  cmd->add_option("--view-miss-max", a->view_miss_max,
+                  "Adaptive fusion: upper clamp of every estimated ε (a view is never ignored completely; < 1)")
       ->capture_default_str();
   cmd->add_option("--p-detect", a->p_detect, "Silhouette sensor P_d, in (0.5, 1)")->capture_default_str();
   cmd->add_option("--prior", a->prior, "Voxel prior p(G = 1), in (0, 1)")->capture_default_str();
@@ -136,10 +150,13 @@ void SetupReconstruct(CLI::App& root) {
     o.hull.dense = a->dense;
     o.meshes = a->meshes;
     o.evidence.compensation.enabled = !a->no_gain;
+    if (a->no_relit) o.evidence.shadow.relit = false;
     o.use_masks = !a->no_masks;
     o.report = !a->no_report;
     o.evidence.sensor.p_detect = a->p_detect;
     o.evidence.view_miss_sample_frames = a->view_miss_frames;
+    o.evidence.view_miss.max_scale = a->view_miss_max_scale;
+    o.evidence.view_miss.max_p_view_miss = a->view_miss_max;
     // auto: the rule that measured best for the evidence source (docs/reconstruct.md, "Fusion
     // rule"): given masks are trusted (consistent = their visual hull); background subtraction
     // misses people in some views, how often depends on the view and the image region

@@ -40,6 +40,11 @@ cv::Mat ShadowLogLikelihood(const cv::Mat& bgr, const BackgroundModel& backgroun
   const float s2 = static_cast<float>(options.extra_sigma * options.extra_sigma);
   // min(1, √(2π) σ_α / Δα) = 1 / √max(1, fisher Δα² / 2π), fisher = 1 / σ_α².
   const float range_factor = static_cast<float>(std::pow(options.max_attenuation - options.min_attenuation, 2) / (2 * M_PI));
+  // Relit branch (shadow_model.h): β ∈ [b0, b1] = [1 / max_attenuation, 1 / min_attenuation].
+  const bool relit = options.relit;
+  const float b0 = static_cast<float>(1.0 / options.max_attenuation);
+  const float b1 = static_cast<float>(1.0 / options.min_attenuation);
+  const float relit_range_factor = static_cast<float>(std::pow(1.0 / options.min_attenuation - 1.0 / options.max_attenuation, 2) / (2 * M_PI));
   constexpr float kLog2Pi = 1.8378770664f;
   const cv::Mat& mean = background.Mean();
   const cv::Mat& var = background.Variance();
@@ -69,17 +74,32 @@ cv::Mat ShadowLogLikelihood(const cv::Mat& bgr, const BackgroundModel& backgroun
           num += w * src[x][c] * m[c];
           den += w * m[c] * m[c];
         }
-        const float alpha = den > 0 ? std::clamp(num / den, a0, a1) : a0;
+        const bool brighter = relit && den > 0 && num > den;  // unclamped α* > 1: the relit branch
+        if (brighter && (src[x][0] == 255 || src[x][1] == 255 || src[x][2] == 255)) {
+          // β* from the unclipped channels only (a channel at 255 only says β m_c >= 255).
+          float n2 = 0, d2 = 0;
+          for (int c = 0; c < 3; ++c) {
+            if (src[x][c] == 255) continue;
+            const float w = 1.0f / (0.36f * v[x][c] + s2);
+            n2 += w * src[x][c] * m[c];
+            d2 += w * m[c] * m[c];
+          }
+          if (d2 > 0) num = n2, den = d2;
+        }
+        const float alpha = den > 0 ? (brighter ? std::clamp(num / den, b0, b1) : std::clamp(num / den, a0, a1)) : a0;
         float maha = 0, det = 1, fisher = 0;  // at α*: Σ* = α*² Σ + s² 1
         for (int c = 0; c < 3; ++c) {
           const float vs = alpha * alpha * v[x][c] + s2;
-          const float d = src[x][c] - alpha * m[c];
+          const float pred = alpha * m[c];
+          // A channel clipped at 255 agrees with any prediction above it (only β > 1 reaches there).
+          const float d = src[x][c] == 255 && pred > 255.0f ? 0.0f : src[x][c] - pred;
           maha += d * d / vs;
           det *= vs;
           fisher += m[c] * m[c] / vs;
         }
         // log N(I; α* m, Σ*) + log min(1, √(2π) σ_α / Δα), with one log per pixel.
-        dst[x] = -0.5f * (3 * kLog2Pi + maha + std::log(det * std::max(1.0f, fisher * range_factor)));
+        dst[x] = -0.5f * (3 * kLog2Pi + maha +
+                          std::log(det * std::max(1.0f, fisher * (brighter ? relit_range_factor : range_factor))));
       }
     }
   });

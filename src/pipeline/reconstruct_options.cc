@@ -128,7 +128,8 @@ nlohmann::json ToJson(const ReconstructOptions& o) {
                      {"cell_size_px", o.evidence.view_miss.cell_size_px},
                      {"cell_prior_voxels", o.evidence.view_miss.cell_prior_voxels},
                      {"hierarchical_cell_prior", o.evidence.view_miss.hierarchical_cell_prior},
-                     {"scale_steps", o.evidence.view_miss.scale_steps}}},
+                     {"scale_steps", o.evidence.view_miss.scale_steps},
+                     {"max_scale", o.evidence.view_miss.max_scale}}},
                    {"compensation",
                     {{"enabled", color.enabled},
                      {"iterations", color.iterations},
@@ -138,7 +139,14 @@ nlohmann::json ToJson(const ReconstructOptions& o) {
                      {"min_gain", color.min_gain},
                      {"max_gain", color.max_gain},
                      {"min_inlier_fraction", color.min_inlier_fraction},
-                     {"sample_stride", color.sample_stride}}}};
+                     {"sample_stride", color.sample_stride}}},
+                   {"shadow",
+                    {{"enabled", o.evidence.shadow.enabled},
+                     {"min_attenuation", o.evidence.shadow.min_attenuation},
+                     {"max_attenuation", o.evidence.shadow.max_attenuation},
+                     {"prior", o.evidence.shadow.prior},
+                     {"extra_sigma", o.evidence.shadow.extra_sigma},
+                     {"relit", o.evidence.shadow.relit}}}};
   const ColorGmmOptions& gmm = o.appearance.gmm;
   j["appearance"] = {{"reuse", o.appearance.reuse},
                      {"background",

@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
 /// @file shadow_model_test.cc
 /// @brief The shadow density against numerical integration over the attenuation, and a synthetic
-///        cast shadow that stops being foreground while a differently coloured object stays.
+///        cast shadow (and a relit static shadow) that stops being foreground while a differently
+///        coloured object stays.
 #include "obscura/appearance/shadow_model.h"
 
 #include <gtest/gtest.h>
@@ -85,6 +86,90 @@ TEST(ShadowModel, CastShadowIsBackgroundButColouredObjectIsForeground) {
   EXPECT_GT(fraction_positive(without(shadow)), 0.95);
   EXPECT_GT(fraction_positive(with(object)), 0.99);
   EXPECT_GT(fraction_positive(without(object)), 0.99);
+}
+
+// (1/Δβ) ∫ N(I; β m, β² Σ + s² 1) dβ over the relit range [1/max_attenuation, 1/min_attenuation].
+double NumericRelitDensity(const cv::Vec3b& v, const cv::Vec3f& m, double var, const ShadowModelOptions& o) {
+  const int n = 20000;
+  const double b0 = 1.0 / o.max_attenuation, b1 = 1.0 / o.min_attenuation, db = (b1 - b0) / n;
+  double sum = 0;
+  for (int i = 0; i < n; ++i) {
+    const double b = b0 + (i + 0.5) * db;
+    double log_p = 0;
+    for (int c = 0; c < 3; ++c) {
+      const double vs = b * b * var + o.extra_sigma * o.extra_sigma;
+      log_p += -0.5 * std::pow(v[c] - b * m[c], 2) / vs - 0.5 * std::log(2 * M_PI * vs);
+    }
+    sum += std::exp(log_p) * db;
+  }
+  return std::log(sum / (b1 - b0));
+}
+
+TEST(ShadowLogLikelihood, RelitBranchMatchesNumericalIntegral) {
+  const cv::Scalar colour(50, 90, 120);
+  const BackgroundModel model = FlatModel(cv::Size(3, 1), colour, 16);
+  const ShadowModelOptions options;  // relit on by default
+  cv::Mat frame(1, 3, CV_8UC3);
+  const double betas[3] = {1.2, 1.5, 1.9};
+  for (int i = 0; i < 3; ++i)
+    for (int c = 0; c < 3; ++c) frame.at<cv::Vec3b>(0, i)[c] = cv::saturate_cast<uchar>(betas[i] * colour[c]);
+  const cv::Mat ll = ShadowLogLikelihood(frame, model, {1, 1, 1}, options);
+  ShadowModelOptions off = options;
+  off.relit = false;
+  const cv::Mat ll_off = ShadowLogLikelihood(frame, model, {1, 1, 1}, off);
+  for (int i = 0; i < 3; ++i) {
+    const double numeric = NumericRelitDensity(frame.at<cv::Vec3b>(0, i), cv::Vec3f(50, 90, 120), 16, options);
+    EXPECT_NEAR(ll.at<float>(0, i), numeric, 0.15) << "pixel " << i;
+    EXPECT_LT(ll_off.at<float>(0, i), numeric - 20) << "pixel " << i << ": without relit it is no shadow";
+  }
+}
+
+TEST(ShadowModel, RelitFloorIsBackgroundButObjectOfOtherColourIsForeground) {
+  // The background was learned with a static shadow over the left part (its mean is dark there);
+  // in the frame the sun has left it: that part is 1.6x brighter, same chromaticity. An object of
+  // another chromaticity on the right, brighter than the background too. Sensor noise σ = 2.
+  cv::Mat tex(80, 120, CV_8UC3);
+  cv::RNG rng(5);
+  rng.fill(tex, cv::RNG::UNIFORM, 40, 140);
+  cv::Mat mean;
+  tex.convertTo(mean, CV_32FC3);
+  const BackgroundModel model({"cam0", "", 0, 9, 1}, mean, cv::Mat(mean.size(), CV_32FC3, cv::Scalar::all(9)), 10, 16);
+  cv::Mat f = mean.clone();
+  const cv::Rect relit(0, 0, 60, 80), object(80, 20, 30, 40);
+  f(relit) *= 1.6;
+  f(object).setTo(cv::Scalar(230, 200, 40));
+  cv::Mat noise(f.size(), CV_32FC3);
+  rng.fill(noise, cv::RNG::NORMAL, 0, 2);
+  f += noise;
+  cv::Mat frame;
+  f.convertTo(frame, CV_8UC3);
+
+  ForegroundEvidenceOptions options;
+  options.compensation.enabled = false;
+  const cv::Mat with = ComputeForegroundEvidence(frame, model, options).evidence;
+  options.shadow.relit = false;
+  const cv::Mat without = ComputeForegroundEvidence(frame, model, options).evidence;
+  auto fraction_positive = [](const cv::Mat& ev) {
+    return cv::countNonZero(ev > 0) / static_cast<double>(ev.total());
+  };
+  EXPECT_LT(fraction_positive(with(relit)), 0.01);
+  EXPECT_GT(fraction_positive(without(relit)), 0.95);
+  EXPECT_GT(fraction_positive(with(object)), 0.99);
+  EXPECT_GT(fraction_positive(without(object)), 0.99);
+}
+
+TEST(ShadowLogLikelihood, RelitChannelClippedAt255AgreesWithABrighterPrediction) {
+  // Background (100, 150, 200) lit 1.5x: red 300 reads 255 (clipped). It must score like an
+  // unclipped 1.5x copy of (100, 150, 170), and well above a real colour change in red.
+  const BackgroundModel clipped_model = FlatModel(cv::Size(2, 1), cv::Scalar(100, 150, 200), 16);
+  const BackgroundModel exact_model = FlatModel(cv::Size(2, 1), cv::Scalar(100, 150, 170), 16);
+  cv::Mat frame(1, 2, CV_8UC3);
+  frame.at<cv::Vec3b>(0, 0) = cv::Vec3b(150, 225, 255);
+  frame.at<cv::Vec3b>(0, 1) = cv::Vec3b(150, 225, 230);
+  const cv::Mat clipped = ShadowLogLikelihood(frame, clipped_model, {1, 1, 1}, {});
+  const cv::Mat exact = ShadowLogLikelihood(frame, exact_model, {1, 1, 1}, {});
+  EXPECT_NEAR(clipped.at<float>(0, 0), exact.at<float>(0, 0), 1.0);
+  EXPECT_GT(clipped.at<float>(0, 0), clipped.at<float>(0, 1) + 5);
 }
 
 TEST(ShadowLogLikelihood, SkipMapLeavesOtherPixelsUnchanged) {

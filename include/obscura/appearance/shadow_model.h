@@ -12,9 +12,18 @@
 ///   L_sh(I) ≈ N(I; α* m, Σ*) · min(1, √(2π) σ_α / Δα),   σ_α² = 1 / Σ_c m_c² / Σ*_c.
 /// The background label then has L_∅ = (1 - p_s) N(I; m, Σ) + p_s L_sh(I) with p_s = `prior`.
 ///
+/// Relit background (`relit`, session 9): the reverse change, a pixel that was in a static object's
+/// shadow while the background was learned and is lit now (the sun drifts), is the same model
+/// with a brightening factor β = 1/α ∈ [1/max_attenuation, 1/min_attenuation] (uniform prior on
+/// β, Laplace's method as above; a channel clipped at 255 whose prediction β m_c exceeds 255
+/// agrees with it). The branch is picked by the side of 1 of the unclamped α* (the two ranges are
+/// disjoint, so the other branch's Laplace term is negligible), and both share the prior p_s
+/// (the background label's total weight is then at most 1 + p_s: a factor <= log 1.05 nats).
+///
 /// Failure mode (documented, inherent): an object whose colour is a darker copy of the
 /// background behind it (dark grey clothes on grey pavement) reads as shadow in that view; the
-/// other views still see it (the hull multiplies evidence over views).
+/// other views still see it (the hull multiplies evidence over views). With `relit` the same holds
+/// for an object that is a brighter copy of the background (light grey clothes on dark grey).
 #pragma once
 
 #include <limits>
@@ -44,6 +53,9 @@ struct ShadowModelOptions {
   /// Extra per-channel standard deviation in shadow, 8-bit levels (colour of the ambient light;
   /// the order of the variance floor).
   double extra_sigma = 4.0;
+  /// Also explain brightening by β ∈ [1/max_attenuation, 1/min_attenuation] as background (a
+  /// static shadow of the background frames that the sun has left; see the file comment).
+  bool relit = true;
   bool Check(std::string* error) const;
 };
 
