@@ -668,6 +668,11 @@ std::shared_ptr<const openvdb::FloatTree> SeenMask(const std::vector<Camera>& ca
   mask_options.logit_offset = -(options.min_views - 0.5) * kSeenEvidence;
   mask_options.p_object_prior = 0.5;
   mask_options.p_min_stored = 0.25;  // posteriors are ~0 or ~1: any threshold in between
+  // Always the sparse path: the dense one stores every voxel active whatever its value, so its
+  // mask would keep unseen voxels (and it costs a dense pass on a dense run's first frame). The
+  // mask's posteriors are ~0 or ~1, far from the tile and storage thresholds, so the sparse mask is
+  // the exact seen set (test VoxelsSeenByTooFewViewsAreEmptyAndTheRestUnchanged, dense and sparse).
+  mask_options.dense = false;
   const HullResult mask = ComputeProbabilisticHull(cameras, seen, volume, mask_options);
   return std::make_shared<const openvdb::FloatTree>(mask.p_object->tree());
 }

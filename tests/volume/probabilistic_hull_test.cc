@@ -216,7 +216,7 @@ TEST(ProbabilisticHull, VoxelsOutsideEveryViewKeepThePrior) {
   EXPECT_GT(hull.stats.active_tiles, 0) << "unseen space at the prior is stored as tiles";
 }
 
-TEST(ProbabilisticHull, VoxelsSeenByTooFewViewsAreEmptyAndTheRestUnchanged) {
+void CheckVoxelsSeenByTooFewViewsAreEmpty(bool dense) {
   SphereScene s = MakeSphereScene();
   for (Camera& c : s.cameras) c.K(0, 0) = c.K(1, 1) = 600.0;  // narrow views: partial coverage
   s.volume.min_m = Eigen::Vector3d(-1.0, -1.0, -0.4);
@@ -226,6 +226,7 @@ TEST(ProbabilisticHull, VoxelsSeenByTooFewViewsAreEmptyAndTheRestUnchanged) {
   HullOptions all;
   all.p_object_prior = 0.3;
   all.min_views = 0;
+  all.dense = dense;
   HullOptions restricted = all;
   restricted.min_views = 3;
   const HullResult a = ComputeProbabilisticHull(s.cameras, ev, s.volume, all);
@@ -247,8 +248,25 @@ TEST(ProbabilisticHull, VoxelsSeenByTooFewViewsAreEmptyAndTheRestUnchanged) {
   });
   EXPECT_GT(few, 1000);
   EXPECT_GT(enough, 1000);
-  EXPECT_EQ(wrong_few, 0);
+  // The reference counts views with Camera::Project on world coordinates, the hull with its
+  // index-space projection: a voxel whose projection ties with an image border (these cameras'
+  // principal points are pixel corners) may fall on either side. The sparse hull empties those
+  // few voxels anyway (their evidence is low); the dense oracle keeps every voxel active, so a
+  // handful of ties show (2 in this scene).
+  if (dense) {
+    EXPECT_LE(wrong_few, few / 10000);
+  } else {
+    EXPECT_EQ(wrong_few, 0);
+  }
   EXPECT_EQ(wrong_enough, 0);
+}
+
+TEST(ProbabilisticHull, VoxelsSeenByTooFewViewsAreEmptyAndTheRestUnchanged) { CheckVoxelsSeenByTooFewViewsAreEmpty(false); }
+
+// The dense oracle stores every voxel active; its seen-voxel restriction must still empty the
+// voxels seen by too few views (the mask is built by the sparse path in both cases).
+TEST(ProbabilisticHull, DenseVoxelsSeenByTooFewViewsAreEmptyAndTheRestUnchanged) {
+  CheckVoxelsSeenByTooFewViewsAreEmpty(true);
 }
 
 TEST(ProbabilisticHull, ConsistentFusionOfBinaryMasksIsExactlyTheVisualHull) {
