@@ -10,12 +10,7 @@
 #include <limits>
 
 #include "obscura/appearance/fast_math.h"
-
-#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__)) && !defined(OBSCURA_NO_TARGET_CLONES)
-#define OBSCURA_VECTOR_CLONES __attribute__((target_clones("avx2", "default")))
-#else
-#define OBSCURA_VECTOR_CLONES
-#endif
+#include "obscura/core/vector_clones.h"
 
 namespace obscura::appearance_internal {
 

@@ -3,11 +3,7 @@
 /// @brief Vectorizable row kernels of the likelihood maps (likelihood_kernels.h).
 #include "appearance/likelihood_kernels.h"
 
-#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__)) && !defined(OBSCURA_NO_TARGET_CLONES)
-#define OBSCURA_VECTOR_CLONES __attribute__((target_clones("avx2", "default")))
-#else
-#define OBSCURA_VECTOR_CLONES
-#endif
+#include "obscura/core/vector_clones.h"
 
 namespace obscura::appearance_internal {
 

@@ -3,18 +3,7 @@
 /// @brief Branch-free nearest-pixel block kernel (voxel_pixel_kernel.h).
 #include "volume/voxel_pixel_kernel.h"
 
-#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__)) && !defined(OBSCURA_NO_TARGET_CLONES)
-#define OBSCURA_VECTOR_CLONES __attribute__((target_clones("avx2", "default")))
-#else
-#define OBSCURA_VECTOR_CLONES
-#endif
-
-// The helpers are inlined into each clone, so that they are compiled for its ISA.
-#if defined(__GNUC__) || defined(__clang__)
-#define OBSCURA_INLINE inline __attribute__((always_inline))
-#else
-#define OBSCURA_INLINE inline
-#endif
+#include "obscura/core/vector_clones.h"  // the helpers are OBSCURA_INLINE: compiled for each clone's ISA
 
 namespace obscura::volume_internal {
 namespace {
