@@ -13,6 +13,29 @@
 namespace obscura::volume_internal {
 namespace {
 
+#if defined(__SSE2__)
+// Lane-wise min and max of the floats [row + begin, row + last + 4) of rows y0..y1 (`stride` floats
+// apart), as 4-float loads from `begin` on, the last one at `last` (overlapping: min / max are
+// idempotent, so the overlap changes nothing and nothing outside the range is read). last >= begin.
+inline void ScanRows(const float* plane, size_t stride, int y0, int y1, int begin, int last, __m128* vmn,
+                     __m128* vmx) {
+  *vmn = _mm_set1_ps(std::numeric_limits<float>::infinity());
+  *vmx = _mm_set1_ps(-std::numeric_limits<float>::infinity());
+  for (int y = y0; y <= y1; ++y) {
+    const float* row = plane + static_cast<size_t>(y) * stride;
+    const float* end = row + last;
+    for (const float* p = row + begin; p < end; p += 4) {
+      const __m128 a = _mm_loadu_ps(p);
+      *vmn = _mm_min_ps(*vmn, a);
+      *vmx = _mm_max_ps(*vmx, a);
+    }
+    const __m128 b = _mm_loadu_ps(end);
+    *vmn = _mm_min_ps(*vmn, b);
+    *vmx = _mm_max_ps(*vmx, b);
+  }
+}
+#endif
+
 // Min and max over the pixels [x0, x1] x [y0, y1] of level 0 (the evidence map, `stride` floats
 // per row). A row of n >= 4 pixels is covered by 4-pixel loads from x0 on, the last one at x1 - 3
 // (overlapping; min / max are idempotent, so the overlap changes nothing): exact, no mask, no read
@@ -21,19 +44,8 @@ inline void ScanPixels(const float* plane, size_t stride, int x0, int y0, int x1
   float mn = std::numeric_limits<float>::infinity(), mx = -mn;
 #if defined(__SSE2__)
   if (x1 - x0 >= 3) {
-    __m128 vmn = _mm_set1_ps(mn), vmx = _mm_set1_ps(mx);
-    for (int y = y0; y <= y1; ++y) {
-      const float* row = plane + static_cast<size_t>(y) * stride;
-      const float* last = row + x1 - 3;
-      for (const float* p = row + x0; p < last; p += 4) {
-        const __m128 a = _mm_loadu_ps(p);
-        vmn = _mm_min_ps(vmn, a);
-        vmx = _mm_max_ps(vmx, a);
-      }
-      const __m128 b = _mm_loadu_ps(last);
-      vmn = _mm_min_ps(vmn, b);
-      vmx = _mm_max_ps(vmx, b);
-    }
+    __m128 vmn, vmx;
+    ScanRows(plane, stride, y0, y1, x0, x1 - 3, &vmn, &vmx);
     // Horizontal reduction of the 4 lanes.
     vmn = _mm_min_ps(vmn, _mm_shuffle_ps(vmn, vmn, _MM_SHUFFLE(1, 0, 3, 2)));
     vmn = _mm_min_ps(vmn, _mm_shuffle_ps(vmn, vmn, _MM_SHUFFLE(2, 3, 0, 1)));
@@ -64,19 +76,8 @@ inline void ScanPairs(const float* min_max, size_t stride, int cx0, int cy0, int
   float mn = std::numeric_limits<float>::infinity(), mx = -mn;
 #if defined(__SSE2__)
   if (cx1 > cx0) {
-    __m128 vmn = _mm_set1_ps(mn), vmx = _mm_set1_ps(mx);
-    for (int cy = cy0; cy <= cy1; ++cy) {
-      const float* row = min_max + static_cast<size_t>(cy) * stride;
-      const float* last = row + 2 * cx1 - 2;
-      for (const float* p = row + 2 * cx0; p < last; p += 4) {
-        const __m128 a = _mm_loadu_ps(p);
-        vmn = _mm_min_ps(vmn, a);
-        vmx = _mm_max_ps(vmx, a);
-      }
-      const __m128 b = _mm_loadu_ps(last);
-      vmn = _mm_min_ps(vmn, b);
-      vmx = _mm_max_ps(vmx, b);
-    }
+    __m128 vmn, vmx;
+    ScanRows(min_max, stride, cy0, cy1, 2 * cx0, 2 * cx1 - 2, &vmn, &vmx);
     // Minima in lanes 0 and 2, maxima in lanes 1 and 3.
     *lo = _mm_cvtss_f32(_mm_min_ss(vmn, _mm_shuffle_ps(vmn, vmn, _MM_SHUFFLE(2, 2, 2, 2))));
     *hi = _mm_cvtss_f32(_mm_max_ss(_mm_shuffle_ps(vmx, vmx, _MM_SHUFFLE(1, 1, 1, 1)),
