@@ -36,6 +36,29 @@ double NumericShadowDensity(const cv::Vec3b& v, const cv::Vec3f& m, double var, 
   return std::log(sum / (o.max_attenuation - o.min_attenuation));
 }
 
+// A textured 120x80 background, each channel uniform in [lo, hi) (seed), learned with variance 9.
+BackgroundModel TexturedBackground(int seed, int lo, int hi, cv::RNG* rng) {
+  cv::Mat tex(80, 120, CV_8UC3);
+  *rng = cv::RNG(seed);
+  rng->fill(tex, cv::RNG::UNIFORM, lo, hi);
+  cv::Mat mean;
+  tex.convertTo(mean, CV_32FC3);
+  return BackgroundModel({"cam0", "", 0, 9, 1}, mean, cv::Mat(mean.size(), CV_32FC3, cv::Scalar::all(9)), 10, 16);
+}
+
+// The 8-bit frame of `f` (CV_32FC3) plus Gaussian sensor noise of σ = 2.
+cv::Mat NoisyFrame(const cv::Mat& f, cv::RNG* rng) {
+  cv::Mat noise(f.size(), CV_32FC3);
+  rng->fill(noise, cv::RNG::NORMAL, 0, 2);
+  cv::Mat frame;
+  cv::Mat(f + noise).convertTo(frame, CV_8UC3);
+  return frame;
+}
+
+double FractionPositive(const cv::Mat& evidence) {
+  return cv::countNonZero(evidence > 0) / static_cast<double>(evidence.total());
+}
+
 TEST(ShadowLogLikelihood, LaplaceApproximationMatchesNumericalIntegral) {
   const cv::Scalar colour(80, 150, 200);
   const BackgroundModel model = FlatModel(cv::Size(4, 1), colour, 16);
@@ -57,21 +80,13 @@ TEST(ShadowLogLikelihood, LaplaceApproximationMatchesNumericalIntegral) {
 TEST(ShadowModel, CastShadowIsBackgroundButColouredObjectIsForeground) {
   // Textured background, a shadow (α = 0.6) on the left half of the image, an object of another
   // chromaticity on the right. Sensor noise σ = 2.
-  cv::Mat tex(80, 120, CV_8UC3);
-  cv::RNG rng(3);
-  rng.fill(tex, cv::RNG::UNIFORM, 60, 220);
-  cv::Mat mean;
-  tex.convertTo(mean, CV_32FC3);
-  const BackgroundModel model({"cam0", "", 0, 9, 1}, mean, cv::Mat(mean.size(), CV_32FC3, cv::Scalar::all(9)), 10, 16);
-  cv::Mat f = mean.clone();
+  cv::RNG rng;
+  const BackgroundModel model = TexturedBackground(3, 60, 220, &rng);
+  cv::Mat f = model.Mean().clone();
   const cv::Rect shadow(0, 0, 60, 80), object(80, 20, 30, 40);
   f(shadow) *= 0.6;
   f(object).setTo(cv::Scalar(20, 40, 230));
-  cv::Mat noise(f.size(), CV_32FC3);
-  rng.fill(noise, cv::RNG::NORMAL, 0, 2);
-  f += noise;
-  cv::Mat frame;
-  f.convertTo(frame, CV_8UC3);
+  const cv::Mat frame = NoisyFrame(f, &rng);
 
   ForegroundEvidenceOptions options;
   options.compensation.enabled = false;
@@ -79,13 +94,10 @@ TEST(ShadowModel, CastShadowIsBackgroundButColouredObjectIsForeground) {
   const cv::Mat with = ComputeForegroundEvidence(frame, model, options).evidence;
   options.shadow.enabled = false;
   const cv::Mat without = ComputeForegroundEvidence(frame, model, options).evidence;
-  auto fraction_positive = [](const cv::Mat& ev) {
-    return cv::countNonZero(ev > 0) / static_cast<double>(ev.total());
-  };
-  EXPECT_LT(fraction_positive(with(shadow)), 0.01);
-  EXPECT_GT(fraction_positive(without(shadow)), 0.95);
-  EXPECT_GT(fraction_positive(with(object)), 0.99);
-  EXPECT_GT(fraction_positive(without(object)), 0.99);
+  EXPECT_LT(FractionPositive(with(shadow)), 0.01);
+  EXPECT_GT(FractionPositive(without(shadow)), 0.95);
+  EXPECT_GT(FractionPositive(with(object)), 0.99);
+  EXPECT_GT(FractionPositive(without(object)), 0.99);
 }
 
 // (1/Δβ) ∫ N(I; β m, β² Σ + s² 1) dβ over the relit range [1/max_attenuation, 1/min_attenuation].
@@ -128,34 +140,23 @@ TEST(ShadowModel, RelitFloorIsBackgroundButObjectOfOtherColourIsForeground) {
   // The background was learned with a static shadow over the left part (its mean is dark there);
   // in the frame the sun has left it: that part is 1.6x brighter, same chromaticity. An object of
   // another chromaticity on the right, brighter than the background too. Sensor noise σ = 2.
-  cv::Mat tex(80, 120, CV_8UC3);
-  cv::RNG rng(5);
-  rng.fill(tex, cv::RNG::UNIFORM, 40, 140);
-  cv::Mat mean;
-  tex.convertTo(mean, CV_32FC3);
-  const BackgroundModel model({"cam0", "", 0, 9, 1}, mean, cv::Mat(mean.size(), CV_32FC3, cv::Scalar::all(9)), 10, 16);
-  cv::Mat f = mean.clone();
+  cv::RNG rng;
+  const BackgroundModel model = TexturedBackground(5, 40, 140, &rng);
+  cv::Mat f = model.Mean().clone();
   const cv::Rect relit(0, 0, 60, 80), object(80, 20, 30, 40);
   f(relit) *= 1.6;
   f(object).setTo(cv::Scalar(230, 200, 40));
-  cv::Mat noise(f.size(), CV_32FC3);
-  rng.fill(noise, cv::RNG::NORMAL, 0, 2);
-  f += noise;
-  cv::Mat frame;
-  f.convertTo(frame, CV_8UC3);
+  const cv::Mat frame = NoisyFrame(f, &rng);
 
   ForegroundEvidenceOptions options;
   options.compensation.enabled = false;
   const cv::Mat with = ComputeForegroundEvidence(frame, model, options).evidence;
   options.shadow.relit = false;
   const cv::Mat without = ComputeForegroundEvidence(frame, model, options).evidence;
-  auto fraction_positive = [](const cv::Mat& ev) {
-    return cv::countNonZero(ev > 0) / static_cast<double>(ev.total());
-  };
-  EXPECT_LT(fraction_positive(with(relit)), 0.01);
-  EXPECT_GT(fraction_positive(without(relit)), 0.95);
-  EXPECT_GT(fraction_positive(with(object)), 0.99);
-  EXPECT_GT(fraction_positive(without(object)), 0.99);
+  EXPECT_LT(FractionPositive(with(relit)), 0.01);
+  EXPECT_GT(FractionPositive(without(relit)), 0.95);
+  EXPECT_GT(FractionPositive(with(object)), 0.99);
+  EXPECT_GT(FractionPositive(without(object)), 0.99);
 }
 
 TEST(ShadowLogLikelihood, RelitChannelClippedAt255AgreesWithABrighterPrediction) {
