@@ -52,6 +52,19 @@ struct Box {
 
 Box Intersect(const Box& a, const Box& b) { return {a.lo.cwiseMax(b.lo), a.hi.cwiseMin(b.hi)}; }
 
+/// Sorts the view indices order[0, m) by decreasing bound width hi[v] - lo[v] (insertion sort: m is
+/// small; ties keep view order, so the result is deterministic).
+template <typename Index>
+void SortByDecreasingWidth(const double* lo, const double* hi, Index* order, size_t m) {
+  for (size_t a = 1; a < m; ++a) {
+    const Index v = order[a];
+    const double w = hi[v] - lo[v];
+    size_t b = a;
+    for (; b > 0 && hi[order[b - 1]] - lo[order[b - 1]] < w; --b) order[b] = order[b - 1];
+    order[b] = v;
+  }
+}
+
 enum class Decision : uint8_t { kEmpty, kTile, kSplit };
 
 class HullEvaluator {
@@ -163,14 +176,7 @@ class HullEvaluator {
       bound_hi += parent_hi[v];
       if (parent_lo[v] != parent_hi[v]) order[m++] = static_cast<uint16_t>(v);  // uniform: nothing to gain
     }
-    // Insertion sort by decreasing parent width (n is small; ties keep view order: deterministic).
-    for (size_t a = 1; a < m; ++a) {
-      const uint16_t v = order[a];
-      const double w = parent_hi[v] - parent_lo[v];
-      size_t b = a;
-      for (; b > 0 && parent_hi[order[b - 1]] - parent_lo[order[b - 1]] < w; --b) order[b] = order[b - 1];
-      order[b] = v;
-    }
+    SortByDecreasingWidth(parent_lo, parent_hi, order, m);  // the views whose footprint may narrow most first
     for (size_t a = 0; a < m; ++a) {
       const size_t v = order[a];
       double vlo, vhi;
@@ -229,15 +235,7 @@ class HullEvaluator {
     // logit(p_min_stored), so voxels are dropped, and whole blocks skipped, after fewer projections
     // (plaza-s1: 30 % of the per-view block projections skipped, against 21 % in view order).
     // Only the summation order of the log-odds changes.
-    if (prune) {
-      for (size_t a = 1; a < m; ++a) {
-        const uint32_t v = order[a];
-        const double w = view_hi[v] - view_lo[v];
-        size_t b = a;
-        for (; b > 0 && view_hi[order[b - 1]] - view_lo[order[b - 1]] < w; --b) order[b] = order[b - 1];
-        order[b] = v;
-      }
-    }
+    if (prune) SortByDecreasingWidth(view_lo, view_hi, order, m);
     // suffix_hi[q]: Σ of the upper bounds of the projected views order[q..m).
     double suffix_hi[kMaxViewsForPruning + 1];
     if (prune) {
