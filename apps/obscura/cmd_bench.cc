@@ -10,7 +10,7 @@
 
 #include "command_registry.h"
 #include "obscura/core/error.h"
-#include "obscura/pipeline/bench.h"
+#include "bench_runner.h"
 #include "obscura/pipeline/frame_selection.h"
 
 namespace {

@@ -6,7 +6,7 @@
 
 #include "command_registry.h"
 #include "obscura/core/error.h"
-#include "obscura/pipeline/gt_masks.h"
+#include "obscura/synth/gt_masks.h"
 
 namespace {
 

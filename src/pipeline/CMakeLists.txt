@@ -1,23 +1,16 @@
-# The reconstruction driver: frame loop, outputs, report, bench (docs/reconstruct.md).
-# Report plots (plot_*.cc, one plot kind per file) are globbed.
-file(GLOB OBSCURA_PIPELINE_PLOT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/plot_*.cc)
+# The reconstruction driver: frame loop stages, outputs, checkpoints (docs/reconstruct.md). It calls
+# the report writer (src/report); nothing below it includes a pipeline header.
 obscura_add_library(pipeline
   SOURCES
-    bench.cc
     checkpoint.cc
-    contact_sheet.cc
     frame_selection.cc
-    gt_masks.cc
     multi_object_stage.cc
     occluder_stage.cc
     occluder_voxel_prior.cc
     reconstruct.cc
     reconstruct_options.cc
-    report.cc
-    reprojection.cc
     unoccluded_views.cc
     view_evidence.cc
-    ${OBSCURA_PIPELINE_PLOT_SOURCES}
   DEPS
-    PUBLIC obscura_core obscura_appearance obscura_volume obscura_occluder obscura_multiobject OpenVDB::openvdb TBB::tbb nlohmann_json::nlohmann_json
+    PUBLIC obscura_core obscura_appearance obscura_volume obscura_occluder obscura_multiobject obscura_report OpenVDB::openvdb TBB::tbb nlohmann_json::nlohmann_json
     PRIVATE spdlog::spdlog opencv_imgproc opencv_imgcodecs)

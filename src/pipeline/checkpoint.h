@@ -20,8 +20,8 @@
 #include <vector>
 
 #include "obscura/core/scene.h"
+#include "obscura/occluder/occluder_volume_sample.h"
 #include "obscura/pipeline/reconstruct.h"
-#include "obscura/pipeline/report.h"
 
 namespace obscura::pipeline_internal {
 

@@ -18,8 +18,8 @@
 #include "obscura/core/scene.h"
 #include "obscura/occluder/occluder_integrator.h"
 #include "obscura/occluder/occluder_map.h"
+#include "obscura/occluder/occluder_volume_sample.h"
 #include "obscura/pipeline/reconstruct.h"
-#include "obscura/pipeline/report.h"
 #include "obscura/volume/view_occlusion.h"
 
 namespace obscura::pipeline_internal {

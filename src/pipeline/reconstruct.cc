@@ -25,7 +25,7 @@
 #include "obscura/multiobject/tracks_csv.h"
 #include "obscura/occluder/foreground_share.h"
 #include "obscura/pipeline/frame_selection.h"
-#include "obscura/pipeline/report.h"
+#include "obscura/report/report.h"
 #include "obscura/volume/dynamic_vdb.h"
 #include "obscura/volume/label_grid.h"
 #include "occluder_stage.h"

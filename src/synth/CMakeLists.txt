@@ -3,6 +3,7 @@ obscura_add_library(synth
   SOURCES
     camera_rig.cc
     generator.cc
+    gt_masks.cc
     ground_truth_vdb.cc
     image_formation.cc
     mesh_ply.cc

@@ -38,6 +38,7 @@
 #include "obscura/occluder/occluder_map.h"
 #include "obscura/occluder/occlusion_prior.h"
 #include "obscura/pipeline/multi_object_stage.h"
+#include "obscura/report/reprojection.h"
 #include "obscura/volume/mesh_export.h"
 #include "obscura/volume/probabilistic_hull.h"
 
@@ -155,13 +156,6 @@ struct FrameRecord {
   long active_tiles = 0;
   long leaf_nodes = 0;
   size_t grid_memory_bytes = 0;
-};
-
-/// Per-view reprojection IoU of one frame (report frames only).
-struct ReprojectionRecord {
-  int frame = 0;
-  std::vector<double> iou_per_view;       // in scene camera order
-  std::vector<double> coverage_per_view;  // fraction of the reference silhouette covered
 };
 
 struct ReconstructSummary {
