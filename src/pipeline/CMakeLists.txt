@@ -9,6 +9,14 @@ obscura_add_library(pipeline
     occluder_voxel_prior.cc
     reconstruct.cc
     reconstruct_options.cc
+    run_json.cc
+    stage_infer.cc
+    stage_likelihoods.cc
+    stage_occluder.cc
+    stage_prepare.cc
+    stage_read.cc
+    stage_report.cc
+    stage_write.cc
     unoccluded_views.cc
     view_evidence.cc
   DEPS
