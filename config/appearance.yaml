@@ -1,6 +1,8 @@
 # Defaults of the appearance module (include/obscura/appearance/*.h), 1:1 with its options structs.
 # Colour units are 8-bit levels (0..255 per channel) everywhere; densities are per level^3, so the
 # uniform model U is 1/256^3 (log -16.636). See docs/appearance.md for why each value is what it is.
+# Checked key by key (appearance/options_fields.h, tests/config/config_defaults_test.cc); in
+# `reconstruct --config` files `store` is `appearance:` and `evidence` is `evidence:`.
 appearance:
   store:                            # AppearanceStoreOptions (appearance_store.h)
     reuse: true                     # reuse saved models under <cache_dir> when they still match

@@ -1,6 +1,7 @@
 # SPDX-License-Identifier: Apache-2.0
 # Defaults of `obscura eval` (obscura::eval::EvalOptions, include/obscura/eval/evaluate.h).
-# These are documentation: the values are compiled in; the CLI flags named below override them.
+# The values are compiled in (eval/options_fields.h lists the keys); the CLI flags named below
+# override them. tests/config/config_defaults_test.cc checks this file key by key.
 
 # Predicted foreground farther than this from every true object voxel (centre to centre,
 # Euclidean) is ghost volume, metres.                                   --ghost-distance

@@ -1,4 +1,6 @@
-# Defaults of obscura::multiobject::MultiObjectOptions (include/obscura/multiobject/*.h), 1:1.
+# Defaults of obscura::multiobject::MultiObjectOptions (include/obscura/multiobject/*.h), 1:1 with
+# its options tree (multiobject/options_fields.h); tests/config/config_defaults_test.cc checks it
+# key by key. In `reconstruct --config` files these keys sit under `multi_object:`.
 # See docs/multiobject.md for the meaning of each value and why it has this default.
 multiobject:
   p_active: 0.55          # voxels where the caller's single-label hull p >= this are evaluated (majority of views); MO labels no voxel outside them
@@ -46,5 +48,24 @@ multiobject:
     p_occluder: 0.5
     min_pixels_per_view: 50
     reid_min_log_ratio: 2.0   # nats per pixel against U
-    gmm: {components: 5}      # other ColorGmmOptions: config/appearance.yaml
-  hull: {}                    # HullOptions: config/volume.yaml (p_object_prior := prior.p_dynamic)
+    gmm:                      # ColorGmmOptions (config/appearance.yaml explains each)
+      components: 5
+      covariance_floor: 16.0
+      max_iterations: 100
+      epsilon: 1.0e-4
+      max_training_samples: 20000
+      min_samples_per_component: 10
+      lut_bins: 32
+      seed: 1
+  hull:                       # HullOptions (config/volume.yaml explains each; p_object_prior := prior.p_dynamic at use)
+    coarsest_voxel_size_m: 1.28
+    p_object_prior: 0.5
+    logit_offset: 0.0
+    min_views: 2
+    p_min_stored: 0.05
+    p_uncertain_low: 0.05
+    p_uncertain_high: 0.95
+    max_tile_error_p: 0.025
+    collapse_leaves: true
+    dense: false
+    threaded: true

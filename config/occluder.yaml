@@ -1,6 +1,8 @@
 # Static-occluder inference (method part B, Sect. 3.1; docs/occluder.md). Mirrors the options
 # structs of include/obscura/occluder/: OccluderMapOptions (with OccluderModelOptions),
-# OccluderIntegratorOptions, OcclusionPriorOptions, OccluderThresholds. Values are the defaults.
+# OccluderIntegratorOptions, OcclusionPriorOptions, OccluderThresholds. Values are the defaults,
+# checked key by key (occluder/options_fields.h, tests/config/config_defaults_test.cc); in
+# `reconstruct --config` files these sections sit under `occluder:` too.
 occluder:
   map:                              # OccluderMapOptions (stored in occluder.ot; a continued run reuses them)
     resolution_m: 0.04              # occluder voxel edge, metres (its own lattice, centre = ijk * resolution_m)
@@ -19,6 +21,7 @@ occluder:
     chunk_voxels: 1048576           # evidence computed and added per chunk of lattice rows (scratch bound; result independent)
     threaded: true                  # TBB; results are identical serial or threaded
     batched_tree_insert: true       # chunk into the tree per 16^3 tree block, block rows in parallel (false: voxel by voxel; identical map)
+    cull_frusta: true               # visit only the voxels in some view's dynamic frustum (false: every voxel; identical map)
   thresholds:                       # OccluderThresholds: the conservative occluder
     p_threshold: 0.5                # p(O) > this
     reliability_min: 0.8            # R > this (eq. 12, Sect. 5.1.1); R = sum_i min(1, rho_i / P_d) (1 - min(1, sigma_i / P_d)) / max(views that observed X, 4): 3 make X inferable, 1 confirms; sigma_i = max_t (1 - P_Ĝ) P_Ǧ m, the view saw a person through X (docs/occluder.md, "Reliability R")

@@ -1,5 +1,8 @@
-# Defaults of `obscura reconstruct`, mirroring obscura::ReconstructOptions
-# (include/obscura/pipeline/reconstruct.h). Every effective value is written to run.json "parameters".
+# Defaults of `obscura reconstruct`: the options tree of obscura::ReconstructOptions
+# (include/obscura/pipeline/reconstruct.h; its fields by key: pipeline/options_fields.h).
+# `obscura reconstruct --config FILE.yaml` reads a file with these keys (any subset; command-line
+# flags override it). Every effective value is written to run.json "parameters" under these keys.
+# tests/config/config_defaults_test.cc checks this file key by key against the struct's defaults.
 out_dir: ""                  # required (--out)
 frames: null                 # [first, last] inclusive (--frames a:b); default: the scene's frame_range
 use_masks: true              # silhouettes from the scene's masks when it has them (--no-masks: background subtraction)
@@ -46,7 +49,9 @@ evidence:                    # ForegroundEvidenceOptions (appearance/foreground_
     min_gain: 0.33
     max_gain: 3.0
     min_inlier_fraction: 0.05
-    sample_stride: 2
+    sample_stride: 4         # sample every n-th row and column
+  background_neighborhood_radius_px: 1  # misregistration tolerance of L_∅ (3x3 window); 0 = off
+  neighborhood_skip_margin: 5.0  # nats: skip window + shadow where L_∅ already beats any foreground
   shadow:                    # ShadowModelOptions (appearance/shadow_model.h, docs/appearance.md "Shadows")
     enabled: true
     min_attenuation: 0.5     # shadow brightness / background brightness
@@ -56,6 +61,7 @@ evidence:                    # ForegroundEvidenceOptions (appearance/foreground_
     relit: true              # --no-relit: brightening by 1/0.9..1/0.5 (a static shadow the sun left) is background too
 appearance:                  # AppearanceStoreOptions (appearance/appearance_store.h)
   reuse: true
+  skip_outside_volume: true  # likelihood maps only on each camera's footprint of the volume
   background:                # BackgroundModelOptions
     variance_floor: 16.0
     min_frames: 2
@@ -79,6 +85,7 @@ hull:                        # HullOptions (volume/probabilistic_hull.h)
   p_uncertain_low: 0.05
   p_uncertain_high: 0.95
   max_tile_error_p: 0.025
+  collapse_leaves: true
   threaded: true
 occluder:                    # ReconstructOccluderOptions (pipeline/reconstruct.h; method part B, docs/occluder.md)
   enabled: true              # --no-occluder: no occluder map (part A only)
@@ -87,12 +94,38 @@ occluder:                    # ReconstructOccluderOptions (pipeline/reconstruct.
   continue_from: ""          # --occluder-map FILE: continue a saved occluder.ot (its resolution and model win)
   map:                       # OccluderMapOptions of a new map (config/occluder.yaml)
     resolution_m: 0.04       # --occluder-resolution
+    max_map_mb: 1536         # budget of a new map: resolution doubled while it does not fit (0: none)
     model: {p_occluder_prior: 0.1, p_detect: 0.9, p_false_alarm: 0.05, p_correlation: 0.9, p_dynamic_given_occluder: 0.01}
-  integrator: {p_dynamic_min: 0.01, min_views: 3, threaded: true}
+  integrator: {p_dynamic_min: 0.01, min_views: 3, corroborate: true, p_view_miss: 0.2, chunk_voxels: 1048576,
+               threaded: true, batched_tree_insert: true, cull_frusta: true}
   prior: {reliability_min: 0.8, p_occluder_min: 0.5, p_dynamic_given_occluder: 0.01, soft_reliability: false}  # --occluder-prior-soft: p(O) (R - 0.8) / 0.2
   thresholds: {p_threshold: 0.5, reliability_min: 0.8}   # the conservative occluder of run.json and the report
-multi_object:                # MultiObjectStageOptions (pipeline/multi_object_stage.h; config/multiobject.yaml)
+multi_object:                # MultiObjectStageOptions (pipeline/multi_object_stage.h): enabled, label_threshold,
+                             # then multiobject::MultiObjectOptions (config/multiobject.yaml, the same keys)
   enabled: false             # --multi-object: labels 1..m and U, tracking, discovery; needs `background`
   label_threshold: 0.5       # derived: = label_threshold
+  p_active: 0.55
+  decided_empty_p: 0.99
+  p_min_stored: 0.01
+  discover: true
+  absent_labels_to_unknown: true
+  blocks: {enabled: true, settled_p: 0.99, fine_passes: 1}
+  sensor: {p_detect: 0.9}
+  prior: {p_dynamic: 0.5, p_dynamic_inside: 0.75, radius_m: 0.4, sigma_m: 0.2, peak_weight: 4.0, floor_weight: 0.1,
+          unlocalized_weight: 1.0, unknown_weight: 1.0}
+  dominant: {p_min: 0.01, p_cap: 1.0}
+  refined: {dominant_p_max: 0.95, exclusion_m: 0, p_min: 0.01, passes: 3}
+  localization: {window_m: 0.5, p_label: 0.5, min_volume_m3: 0.01, column_sum: true}
+  discovery: {min_volume_m3: 0.02, track_min_volume_m3: 0.005, boundary_margin_m: 0.3, inside_margin_m: 0.1,
+              min_track_frames: 3, max_step_m: 0.4, p_label: 0.5}
+  appearance:
+    p_occluder: 0.5
+    min_pixels_per_view: 50
+    reid_min_log_ratio: 2.0
+    gmm: {components: 5, covariance_floor: 16.0, max_iterations: 100, epsilon: 1.0e-4, max_training_samples: 20000,
+          min_samples_per_component: 10, lut_bins: 32, seed: 1}
+  hull: {coarsest_voxel_size_m: 1.28, p_object_prior: 0.5, logit_offset: 0.0, min_views: 2, p_min_stored: 0.05,
+         p_uncertain_low: 0.05, p_uncertain_high: 0.95, max_tile_error_p: 0.025, collapse_leaves: true, dense: false,
+         threaded: true}     # the single-label hull of the active voxels (p_object_prior := prior.p_dynamic)
 checkpoint_every: 25         # --checkpoint-every N: checkpoint/ after frames t with (t + 1) % N == 0; 0: never
 resume: false                # --resume: continue after the last checkpoint (same options; not with multi_object)

@@ -1,5 +1,7 @@
 # Defaults of the volume module (include/obscura/volume/*.h), 1:1 with its options structs.
-# See docs/volume.md for the design and the measured trade-offs.
+# See docs/volume.md for the design and the measured trade-offs. Checked key by key
+# (volume/options_fields.h, tests/config/config_defaults_test.cc); in `reconstruct --config` files
+# these sections are `hull:` and `mesh:`. The label grid's threshold is reconstruct's label_threshold.
 volume:
   hull:                           # HullOptions (probabilistic_hull.h), method part A, eq. (24)
     coarsest_voxel_size_m: 1.28   # coarsest cell (rounded to 2^n finest voxels); levels halve it down to voxel_size
@@ -17,5 +19,3 @@ volume:
     isovalue: 0.5                 # iso-surface p = 0.5 of p_object_k
     adaptivity: 0.0               # openvdb volumeToMesh adaptivity, 0 = every voxel
     binary: true                  # binary little-endian PLY (false: ASCII)
-  label:                          # BuildLabelGrid (label_grid.h)
-    threshold: 0.5                # argmax label where its posterior >= threshold (outputs.md)

@@ -1,4 +1,4 @@
-foreach(module core cli appearance volume occluder multiobject synth eval report pipeline architecture)
+foreach(module core cli appearance volume occluder multiobject synth eval report pipeline architecture config)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
     add_subdirectory(${module})
   endif()

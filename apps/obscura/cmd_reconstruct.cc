@@ -3,7 +3,9 @@
 /// @brief `obscura reconstruct <scene.yaml> --out <dir> [--frames a:b] [--dense] [--meshes]
 ///        [--no-occluder] [--occluder-map FILE] [--multi-object] [--resume] ...`:
 ///        parses options, calls RunReconstruction (pipeline/reconstruct.h), prints where the
-///        results are. Options map 1:1 onto ReconstructOptions (config/reconstruct.yaml).
+///        results are. `--config FILE.yaml` sets any ReconstructOptions field by its key
+///        (config/reconstruct.yaml, pipeline/options_fields.h); a flag given on the command line
+///        overrides the file, a flag not given leaves the file's (or the struct's) value.
 #include <malloc.h>
 
 #include <fstream>
@@ -13,7 +15,9 @@
 #include "command_registry.h"
 #include "obscura/core/error.h"
 #include "obscura/core/scene.h"
+#include "obscura/core/options_tree.h"
 #include "obscura/pipeline/frame_selection.h"
+#include "obscura/pipeline/options_fields.h"
 #include "obscura/pipeline/reconstruct.h"
 
 namespace {
@@ -44,6 +48,7 @@ std::string CommandLine() {
 
 struct ReconstructArgs {
   std::string scene;
+  std::string config;
   std::string out;
   std::string frames;
   std::string models;
@@ -91,6 +96,9 @@ void SetupReconstruct(CLI::App& root) {
   a->checkpoint_every = defaults.checkpoint_every;
   cmd->add_option("scene", a->scene, "scene.yaml of a dataset")->required();
   cmd->add_option("--out,-o", a->out, "Output folder")->required();
+  cmd->add_option("--config", a->config,
+                  "Options file: any keys of config/reconstruct.yaml (the options tree); the flags "
+                  "given here override it");
   cmd->add_option("--frames", a->frames, "Frames a:b (inclusive) or a; default: the scene's frame_range");
   cmd->add_option("--models", a->models, "Background/colour model cache folder (default <out>/models)");
   cmd->add_flag("--dense", a->dense, "Evaluate every finest voxel (reference; slow, memory-hungry)");
@@ -141,48 +149,67 @@ void SetupReconstruct(CLI::App& root) {
   cmd->add_option("--checkpoint-every", a->checkpoint_every,
                   "Write checkpoint/ every N frames (0: never)")->capture_default_str();
   cmd->add_flag("--resume", a->resume, "Continue after the last checkpoint in <out>/checkpoint (same options)");
-  cmd->callback([a] {
+  cmd->callback([a, cmd] {
     const obscura::Scene scene = obscura::LoadScene(a->scene);
     obscura::ReconstructOptions o;
+    nlohmann::json file_tree = nlohmann::json::object();
+    if (!a->config.empty()) {
+      file_tree = obscura::LoadYamlTree(a->config);
+      obscura::ApplyOptionsTree(file_tree, &o, a->config);
+    }
+    // A flag overrides the file only when it is given.
+    auto given = [cmd](const char* flag) { return cmd->count(flag) > 0; };
     o.out_dir = a->out;
-    if (!a->frames.empty()) o.frames = obscura::ParseFrameRange(a->frames);
-    o.models_dir = a->models;
-    o.hull.dense = a->dense;
-    o.meshes = a->meshes;
-    o.evidence.compensation.enabled = !a->no_gain;
-    if (a->no_relit) o.evidence.shadow.relit = false;
-    o.use_masks = !a->no_masks;
-    o.report = !a->no_report;
-    o.evidence.sensor.p_detect = a->p_detect;
-    o.evidence.view_miss_sample_frames = a->view_miss_frames;
-    o.evidence.view_miss.max_scale = a->view_miss_max_scale;
-    o.evidence.view_miss.max_p_view_miss = a->view_miss_max;
+    if (given("--frames")) o.frames = obscura::ParseFrameRange(a->frames);
+    if (given("--models")) o.models_dir = a->models;
+    if (given("--dense")) o.hull.dense = a->dense;
+    if (given("--meshes")) o.meshes = a->meshes;
+    if (given("--no-gain-compensation")) o.evidence.compensation.enabled = !a->no_gain;
+    if (given("--no-relit")) o.evidence.shadow.relit = !a->no_relit;
+    if (given("--no-masks")) o.use_masks = !a->no_masks;
+    if (given("--no-report")) o.report = !a->no_report;
+    if (given("--p-detect")) o.evidence.sensor.p_detect = a->p_detect;
+    if (given("--view-miss-frames")) o.evidence.view_miss_sample_frames = a->view_miss_frames;
+    if (given("--view-miss-max-scale")) o.evidence.view_miss.max_scale = a->view_miss_max_scale;
+    if (given("--view-miss-max")) o.evidence.view_miss.max_p_view_miss = a->view_miss_max;
     // auto: the rule that measured best for the evidence source (docs/reconstruct.md, "Fusion
     // rule"): given masks are trusted (consistent = their visual hull); background subtraction
     // misses people in some views, how often depends on the view and the image region
     // (adaptive: robust fusion with ε estimated from the data). The multi-object stage labels only
     // voxels of this hull, so it gets the same rule (docs/multiobject.md, "Session 7: where the ghost voxels are").
-    const bool masks_used = !a->no_masks && scene.masks.has_value();
-    std::string fusion = a->fusion != "auto" ? a->fusion : masks_used ? "consistent" : "adaptive";
-    o.evidence.estimate_view_miss = fusion == "adaptive";
-    if (fusion == "adaptive") fusion = "robust";
-    if (!obscura::ParseViewFusion(fusion, &o.evidence.sensor.fusion))
-      throw obscura::UsageError("--fusion '" + a->fusion +
-                                "': expected 'auto', 'independent', 'consistent', 'robust' or 'adaptive'");
-    o.evidence.sensor.p_object_prior = a->prior;
-    o.hull.p_object_prior = a->prior;
-    o.hull.coarsest_voxel_size_m = a->coarsest;
-    o.max_frames_in_flight = a->in_flight;
-    o.report_frames = a->report_frames;
-    o.occluder.enabled = !a->no_occluder;
-    o.occluder.use_prior = a->occluder_prior && !a->no_occluder_prior;
-    o.occluder.prior.soft_reliability = a->occluder_prior_soft;
-    o.occluder.every = a->occluder_every;
-    o.occluder.map.resolution_m = a->occluder_resolution;
-    o.occluder.continue_from = a->occluder_map;
-    o.multi_object.enabled = a->multi_object;
-    o.checkpoint_every = a->checkpoint_every;
-    o.resume = a->resume;
+    // A file that sets evidence.sensor.fusion or evidence.estimate_view_miss keeps its rule unless
+    // --fusion is given.
+    const nlohmann::json& file_evidence = file_tree.is_object() && file_tree.contains("evidence") ? file_tree["evidence"] : nlohmann::json();
+    const bool file_sets_fusion =
+        file_evidence.is_object() && (file_evidence.contains("estimate_view_miss") ||
+                                      (file_evidence.contains("sensor") && file_evidence["sensor"].is_object() &&
+                                       file_evidence["sensor"].contains("fusion")));
+    if (given("--fusion") || !file_sets_fusion) {
+      const bool masks_used = o.use_masks && scene.masks.has_value();
+      std::string fusion = a->fusion != "auto" ? a->fusion : masks_used ? "consistent" : "adaptive";
+      o.evidence.estimate_view_miss = fusion == "adaptive";
+      if (fusion == "adaptive") fusion = "robust";
+      if (!obscura::ParseViewFusion(fusion, &o.evidence.sensor.fusion))
+        throw obscura::UsageError("--fusion '" + a->fusion +
+                                  "': expected 'auto', 'independent', 'consistent', 'robust' or 'adaptive'");
+    }
+    if (given("--prior")) {
+      o.evidence.sensor.p_object_prior = a->prior;
+      o.hull.p_object_prior = a->prior;
+    }
+    if (given("--coarsest-voxel")) o.hull.coarsest_voxel_size_m = a->coarsest;
+    if (given("--frames-in-flight")) o.max_frames_in_flight = a->in_flight;
+    if (given("--report-frames")) o.report_frames = a->report_frames;
+    if (given("--no-occluder")) o.occluder.enabled = !a->no_occluder;
+    if (given("--occluder-prior")) o.occluder.use_prior = true;
+    if (given("--no-occluder-prior")) o.occluder.use_prior = false;
+    if (given("--occluder-prior-soft")) o.occluder.prior.soft_reliability = a->occluder_prior_soft;
+    if (given("--occluder-every")) o.occluder.every = a->occluder_every;
+    if (given("--occluder-resolution")) o.occluder.map.resolution_m = a->occluder_resolution;
+    if (given("--occluder-map")) o.occluder.continue_from = a->occluder_map;
+    if (given("--multi-object")) o.multi_object.enabled = a->multi_object;
+    if (given("--checkpoint-every")) o.checkpoint_every = a->checkpoint_every;
+    if (given("--resume")) o.resume = a->resume;
     KeepFreedFrameBuffersInTheHeap();
     const obscura::ReconstructSummary s = obscura::RunReconstruction(scene, o, CommandLine());
     std::cout << "reconstructed frames " << s.frames.first << ".." << s.frames.last << " ("

@@ -14,6 +14,7 @@ obscura_add_library(appearance
     likelihood_kernels.cc
     upper_median.cc
     appearance_store.cc
+    options_fields.cc
   DEPS
     PUBLIC obscura_core opencv_core opencv_imgproc opencv_ml
     PRIVATE opencv_imgcodecs spdlog::spdlog)

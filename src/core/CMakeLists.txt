@@ -7,6 +7,7 @@ obscura_add_library(core
     coverage.cc
     frame_source.cc
     logging.cc
+    options_tree.cc
     progress.cc
     scene.cc
     scene_info.cc

@@ -8,6 +8,7 @@ obscura_add_library(eval
     lattice.cc
     occluder_concavity.cc
     occluder_score.cc
+    options_fields.cc
     object_depth_raster.cc
     revealed_occluder.cc
     tracks_csv.cc

@@ -15,6 +15,7 @@ obscura_add_library(multiobject
     label_vdb.cc
     tracker_state.cc
     analytic_scene.cc
+    options_fields.cc
   DEPS
     PUBLIC obscura_core obscura_appearance obscura_volume OpenVDB::openvdb TBB::tbb opencv_core
     PRIVATE spdlog::spdlog)

@@ -7,6 +7,7 @@ obscura_add_library(pipeline
     multi_object_stage.cc
     occluder_stage.cc
     occluder_voxel_prior.cc
+    options_fields.cc
     reconstruct.cc
     reconstruct_options.cc
     run_json.cc

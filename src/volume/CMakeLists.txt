@@ -7,6 +7,7 @@ obscura_add_library(volume
     label_grid.cc
     dynamic_vdb.cc
     mesh_export.cc
+    options_fields.cc
   DEPS
     PUBLIC obscura_core OpenVDB::openvdb TBB::tbb opencv_core)
 

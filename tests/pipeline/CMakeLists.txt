@@ -1,6 +1,7 @@
 obscura_add_test(pipeline/reconstruct_test SOURCES reconstruct_test.cc DEPS obscura_pipeline)
 obscura_add_test(pipeline/real_data_test SOURCES real_data_test.cc DEPS obscura_pipeline)
 obscura_add_test(pipeline/cli_reconstruct_test SOURCES cli_reconstruct_test.cc DEPS obscura_pipeline)
+obscura_add_test(pipeline/cli_reconstruct_config_test SOURCES cli_reconstruct_config_test.cc DEPS obscura_pipeline)
 obscura_add_test(pipeline/reconstruct_occluder_test SOURCES reconstruct_occluder_test.cc DEPS obscura_pipeline obscura_synth)
 obscura_add_test(pipeline/occluder_voxel_prior_test SOURCES occluder_voxel_prior_test.cc DEPS obscura_pipeline)
 obscura_add_test(pipeline/unoccluded_views_test SOURCES unoccluded_views_test.cc DEPS obscura_pipeline)

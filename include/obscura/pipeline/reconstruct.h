@@ -183,7 +183,8 @@ struct ReconstructSummary {
   nlohmann::json json;  // the run.json document
 };
 
-/// Every effective value of `options` as JSON (the run.json "parameters" object).
+/// Every effective value of `options` as JSON (the run.json "parameters" object): its options tree
+/// (pipeline/options_fields.h), the keys of config/reconstruct.yaml.
 nlohmann::json ToJson(const ReconstructOptions& options);
 
 /// Runs the reconstruction. `command_line` is stored in run.json ("command_line"). Throws
