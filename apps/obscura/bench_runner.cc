@@ -16,6 +16,7 @@
 #include <sstream>
 
 #include "obscura/core/error.h"
+#include "obscura/core/options_error.h"
 #include "obscura/pipeline/frame_selection.h"
 
 extern char** environ;
@@ -189,8 +190,7 @@ void CompareSparseDense(const fs::path& work_dir, const FrameRange& frames, Benc
 }  // namespace
 
 BenchResult RunBench(const fs::path& scene_file, const BenchOptions& options) {
-  std::string error;
-  if (!options.Check(&error)) throw UsageError("bench: " + error);
+  CheckOptions(options, "bench");
   SceneLoadOptions load;
   load.check_images = false;
   const Scene scene = LoadScene(scene_file, load);

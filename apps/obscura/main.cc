@@ -7,6 +7,7 @@
 #include "command_registry.h"
 #include "obscura/core/error.h"
 #include "obscura/core/logging.h"
+#include "obscura/core/options_error.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"Obscura: multi-view silhouette reconstruction with occlusion reasoning"};
@@ -23,6 +24,9 @@ int main(int argc, char** argv) {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? obscura::kExitOk : obscura::kExitUsage;
+  } catch (const obscura::OptionsError& e) {
+    std::cerr << "obscura: bad option: " << e.what() << "\n";
+    return obscura::kExitUsage;
   } catch (const obscura::UsageError& e) {
     std::cerr << "obscura: usage error: " << e.what() << "\n";
     return obscura::kExitUsage;

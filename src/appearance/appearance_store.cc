@@ -12,6 +12,7 @@
 
 #include "obscura/core/error.h"
 #include "obscura/core/frame_source.h"
+#include "obscura/core/options_error.h"
 #include "obscura/core/progress.h"
 
 namespace obscura {
@@ -71,8 +72,7 @@ std::vector<BackgroundModel> WithVolumeFootprints(const Scene& scene, const Appe
 
 std::vector<BackgroundModel> LearnOrLoadBackgroundModels(const Scene& scene, const fs::path& cache_dir,
                                                          const AppearanceStoreOptions& options) {
-  std::string error;
-  if (!options.Check(&error)) throw std::invalid_argument(error);
+  CheckOptions(options, "appearance store options");
   if (!scene.background || !scene.background_range)
     throw InputError(scene.scene_file.string() +
                      ": background: needed to learn background models (the scene has none)");
@@ -128,8 +128,7 @@ std::vector<BackgroundModel> LearnOrLoadBackgroundModels(const Scene& scene, con
 
 std::vector<std::vector<ColorGmm>> LearnOrLoadObjectModels(const Scene& scene, const fs::path& cache_dir,
                                                            const AppearanceStoreOptions& options) {
-  std::string error;
-  if (!options.Check(&error)) throw std::invalid_argument(error);
+  CheckOptions(options, "appearance store options");
   std::vector<std::vector<ColorGmm>> models(scene.objects.size());
   if (scene.objects.empty()) return models;
   const std::string options_summary = SummarizeColorGmmOptions(options.gmm);

@@ -18,6 +18,7 @@
 #include "appearance/model_file.h"
 #include "obscura/core/atomic_file.h"
 #include "obscura/core/error.h"
+#include "obscura/core/options_error.h"
 
 namespace obscura {
 namespace fs = std::filesystem;
@@ -117,8 +118,7 @@ void BackgroundModel::Precompute() {
 BackgroundModel LearnBackgroundModel(const std::function<cv::Mat(int frame)>& read,
                                      const BackgroundModelSource& source,
                                      const BackgroundModelOptions& options) {
-  std::string error;
-  if (!options.Check(&error)) throw std::invalid_argument(error);
+  CheckOptions(options, "background model options");
   BackgroundAccumulator acc;
   const int stride = std::max(1, source.frame_stride);
   for (int f = source.first_frame; f <= source.last_frame; f += stride) acc.Add(read(f));

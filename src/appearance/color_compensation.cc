@@ -12,6 +12,7 @@
 #include "appearance/upper_median.h"
 #include "obscura/appearance/background_model.h"
 #include "obscura/core/error.h"
+#include "obscura/core/options_error.h"
 
 namespace obscura {
 
@@ -35,8 +36,7 @@ ColorCompensation EstimateColorCompensation(const cv::Mat& bgr, const Background
                                             const ColorCompensationOptions& options) {
   ColorCompensation result;
   if (!options.enabled) return result;
-  std::string error;
-  if (!options.Check(&error)) throw std::invalid_argument(error);
+  CheckOptions(options, "colour compensation options");
   if (bgr.type() != CV_8UC3 || bgr.size() != background.Size())
     throw InputError("colour compensation for camera '" + background.Source().camera_name +
                      "': frame must be 8-bit BGR of the model's size");

@@ -16,6 +16,7 @@
 #include "appearance/model_file.h"
 #include "obscura/core/atomic_file.h"
 #include "obscura/core/error.h"
+#include "obscura/core/options_error.h"
 
 namespace obscura {
 namespace fs = std::filesystem;
@@ -240,8 +241,7 @@ cv::Mat ColorGmm::LogLikelihood(const cv::Mat& bgr, const PixelFootprint& footpr
 
 ColorGmm ColorGmm::Train(const cv::Mat& samples_bgr, const ColorGmmSource& source,
                          const ColorGmmOptions& options) {
-  std::string error;
-  if (!options.Check(&error)) throw std::invalid_argument(error);
+  CheckOptions(options, "colour GMM options");
   cv::Mat rows = SamplesAsRows(samples_bgr);
   const int needed = options.components * options.min_samples_per_component;
   const std::string who = "colour model of object " + std::to_string(source.label) + ", camera '" +

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "appearance/evidence_kernels.h"
+#include "obscura/core/options_error.h"
 
 namespace obscura {
 
@@ -90,8 +91,7 @@ cv::Mat ForegroundEvidence(const PixelLikelihoods& likelihoods, double p_detect,
 ForegroundEvidenceResult ComputeForegroundEvidence(const cv::Mat& bgr, const BackgroundModel& background,
                                                    const ForegroundEvidenceOptions& options,
                                                    const std::vector<const ColorGmm*>& objects) {
-  std::string error;
-  if (!options.Check(&error)) throw std::invalid_argument(error);
+  CheckOptions(options, "foreground evidence options");
   const PixelLikelihoods likelihoods =
       ComputePixelLikelihoods(bgr, background, objects, options.Likelihood());
   return {ForegroundEvidence(likelihoods, options.sensor, options.uniform_weight),
@@ -102,8 +102,7 @@ ForegroundEvidenceResult ComputeForegroundEvidence(const cv::Mat& bgr, const Bac
                                                    const ForegroundEvidenceOptions& options,
                                                    const std::vector<const ColorGmm*>& objects,
                                                    const cv::Mat& p_view_miss_pixels) {
-  std::string error;
-  if (!options.Check(&error)) throw std::invalid_argument(error);
+  CheckOptions(options, "foreground evidence options");
   const PixelLikelihoods likelihoods =
       ComputePixelLikelihoods(bgr, background, objects, options.Likelihood());
   return {ForegroundEvidence(likelihoods, options.sensor.p_detect, options.uniform_weight, p_view_miss_pixels),

@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "appearance/evidence_kernels.h"
+#include "obscura/core/options_error.h"
 
 namespace obscura {
 
@@ -30,8 +31,7 @@ bool PixelLikelihoodOptions::Check(std::string* error) const {
 cv::Mat BackgroundLogLikelihood(const cv::Mat& bgr, const BackgroundModel& background,
                                 const cv::Vec3f& gain_bgr, const PixelLikelihoodOptions& options,
                                 double max_log_foreground, const cv::Mat& max_log_foreground_map) {
-  std::string error;
-  if (!options.Check(&error)) throw std::invalid_argument(error);
+  CheckOptions(options, "pixel likelihood options");
   const bool per_pixel = !max_log_foreground_map.empty();
   const float margin = static_cast<float>(options.neighborhood_skip_margin);
   const float accept = per_pixel ? margin : static_cast<float>(max_log_foreground) + margin;
@@ -62,8 +62,7 @@ cv::Mat BackgroundLogLikelihood(const cv::Mat& bgr, const BackgroundModel& backg
 PixelLikelihoods ComputePixelLikelihoods(const cv::Mat& bgr, const BackgroundModel& background,
                                          const std::vector<const ColorGmm*>& objects,
                                          const PixelLikelihoodOptions& options) {
-  std::string error;
-  if (!options.Check(&error)) throw std::invalid_argument(error);
+  CheckOptions(options, "pixel likelihood options");
   PixelLikelihoods out;
   out.compensation = EstimateColorCompensation(bgr, background, options.compensation);
   // L_∅(I) = N(I; g ⊙ μ_B, Σ_B) (method "Inputs", with the gain of color_compensation.h).

@@ -14,6 +14,7 @@
 #include <sstream>
 
 #include "obscura/core/error.h"
+#include "obscura/core/options_error.h"
 #include "obscura/core/progress.h"
 #include "obscura/eval/discovery_score.h"
 #include "obscura/eval/frame_counts.h"
@@ -94,8 +95,7 @@ std::map<int, int> MatchTable(const OverlapTable& table) {
 
 EvalSummary EvaluateResult(const fs::path& dataset, const fs::path& result_dir, const EvalOptions& options) {
   const auto start_time = std::chrono::steady_clock::now();
-  std::string error;
-  if (!options.Check(&error)) throw UsageError("eval options: " + error);
+  CheckOptions(options, "eval options");
   const fs::path scene_file = fs::is_directory(dataset) ? dataset / "scene.yaml" : dataset;
   SceneLoadOptions load;
   load.check_images = false;

@@ -10,6 +10,7 @@
 #include "obscura/appearance/background_model.h"
 #include "obscura/appearance/silhouette_sensor.h"
 #include "obscura/core/error.h"
+#include "obscura/core/options_error.h"
 #include <spdlog/spdlog.h>
 
 namespace obscura::multiobject {
@@ -48,8 +49,7 @@ MultiObjectTracker::MultiObjectTracker(std::vector<Camera> cameras, const Volume
                                        const MultiObjectOptions& options)
     : cameras_(std::move(cameras)), volume_(volume), options_(options),
       discovery_(volume, options.discovery) {
-  std::string error;
-  if (!options_.Check(&error)) throw InputError("multiobject options: " + error);
+  CheckOptions(options_, "multiobject options");
   if (cameras_.empty()) throw InputError("multiobject: no cameras");
   for (const Camera& c : cameras_) c.Validate("multiobject tracker");
 }

@@ -16,6 +16,7 @@
 #include <sstream>
 
 #include "obscura/core/error.h"
+#include "obscura/core/options_error.h"
 #include "obscura/occluder/occluder_model.h"
 #include "obscura/occluder/view_depth_buffer.h"
 
@@ -117,8 +118,7 @@ bool OccluderIntegratorOptions::Check(std::string* error) const {
 OccluderIntegrator::OccluderIntegrator(std::vector<Camera> cameras, const VolumeSpec& volume,
                                        double resolution_m, const OccluderIntegratorOptions& options)
     : cameras_(std::move(cameras)), options_(options), scratch_(std::make_unique<Scratch>()) {
-  std::string error;
-  if (!options.Check(&error)) throw InputError("occluder integrator options: " + error);
+  CheckOptions(options, "occluder integrator options");
   if (!(resolution_m > 0)) throw InputError("occluder resolution must be > 0");
   if (cameras_.empty() || static_cast<int>(cameras_.size()) > OccluderMap::kMaxViews)
     throw InputError("occluder inference needs 1 ... " + std::to_string(OccluderMap::kMaxViews) +

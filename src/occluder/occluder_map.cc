@@ -15,6 +15,7 @@
 
 #include "obscura/core/atomic_file.h"
 #include "obscura/core/error.h"
+#include "obscura/core/options_error.h"
 #include "occluder_octree.h"
 
 namespace obscura {
@@ -102,8 +103,7 @@ double BudgetedResolution(const VolumeSpec& volume, double resolution_m, double 
 
 OccluderMap::OccluderMap(const OccluderMapOptions& options, int num_views)
     : options_(options), num_views_(num_views) {
-  std::string error;
-  if (!options.Check(&error)) throw InputError("occluder map options: " + error);
+  CheckOptions(options, "occluder map options");
   if (num_views < 1 || num_views > kMaxViews)
     throw InputError("occluder map: " + std::to_string(num_views) + " cameras, expected 1 ... " +
                      std::to_string(kMaxViews));

@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "obscura/core/error.h"
+#include "obscura/core/options_error.h"
 
 namespace obscura {
 
@@ -30,8 +31,7 @@ namespace {
 /// The reliable occluder voxels of `map` (R > reliability_min, p(O) >= p_occluder_min) as cells
 /// to splat, each with its p(O). Shared by FrontOccluderBuffer and BuildViewOcclusion.
 ProbabilityCells ReliableOccluderCells(const OccluderMap& map, const OcclusionPriorOptions& options) {
-  std::string error;
-  if (!options.Check(&error)) throw InputError("occlusion prior options: " + error);
+  CheckOptions(options, "occlusion prior options");
   ProbabilityCells cells;
   cells.cell_size_m = map.resolution_m();
   map.ForEachVoxel([&](const Eigen::Vector3i& ijk, const OccluderVoxelState& s) {

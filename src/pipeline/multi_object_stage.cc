@@ -15,6 +15,7 @@
 
 #include "obscura/core/atomic_file.h"
 #include "obscura/core/error.h"
+#include "obscura/core/options_error.h"
 
 namespace obscura {
 
@@ -95,8 +96,7 @@ MultiObjectStage::MultiObjectStage(const Scene& scene, const std::vector<Camera>
                                    const VolumeSpec& volume, const MultiObjectStageOptions& options,
                                    const std::filesystem::path& models_dir)
     : impl_(std::make_unique<Impl>()) {
-  std::string error;
-  if (!options.Check(&error)) throw UsageError("multi-object options: " + error);
+  CheckOptions(options, "multi-object options");
   if (cameras.empty()) throw InputError("multi-object stage: " + scene.scene_file.string() + ": no cameras");
   if (!scene.objects.empty() && cameras.size() != scene.cameras.size())
     throw std::invalid_argument("multi-object stage: " + std::to_string(cameras.size()) +

@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "obscura/core/error.h"
+#include "obscura/core/options_error.h"
 #include "obscura/pipeline/frame_selection.h"
 #include "stages.h"
 
@@ -34,8 +35,7 @@ void EffectiveOptions(RunContext& ctx, const ReconstructOptions& options_in) {
   // The fusion rule of the sensor fixes the hull's prior term (silhouette_sensor.h ViewFusion).
   options.hull.logit_offset = options.evidence.sensor.PriorLogitOffset();
   options.multi_object.label_threshold = options.label_threshold;
-  std::string error;
-  if (!options.Check(&error)) throw UsageError("reconstruct: " + error);
+  CheckOptions(options, "reconstruct");
   ctx.frames = options.frames.value_or(scene.frame_range);
   ValidateFrameRange(scene, ctx.frames);
   ctx.use_masks = options.use_masks && scene.masks.has_value();

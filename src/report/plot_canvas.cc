@@ -13,6 +13,7 @@
 #include <stdexcept>
 
 #include "obscura/core/atomic_file.h"
+#include "obscura/core/options_error.h"
 
 namespace obscura {
 namespace {
@@ -58,8 +59,7 @@ bool PlotLayout::Check(std::string* error) const {
 }
 
 PlotImage NewPlot(const PlotLayout& layout, double x_min, double x_max, double y_min, double y_max) {
-  std::string error;
-  if (!layout.Check(&error)) throw std::invalid_argument(error);
+  CheckOptions(layout, "plot layout");
   if (!(x_max > x_min)) x_min -= 0.5, x_max += 0.5;
   if (!(y_max > y_min)) y_min -= 0.5, y_max += 0.5;
   PlotImage plot;

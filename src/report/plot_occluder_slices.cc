@@ -11,6 +11,8 @@
 #include <stdexcept>
 #include <vector>
 
+#include "obscura/core/options_error.h"
+
 namespace obscura {
 namespace {
 
@@ -69,8 +71,7 @@ bool OccluderSliceOptions::Check(std::string* error) const {
 
 PlotImage RenderOccluderSlice(const OccluderMap& map, const VolumeSpec& volume, OccluderSliceView view,
                               const OccluderSliceOptions& options) {
-  std::string error;
-  if (!options.Check(&error)) throw std::invalid_argument("occluder slice plot: " + error);
+  CheckOptions(options, "occluder slice plot");
   const double res = map.resolution_m();
   const IndexBox box = VolumeIndexBox(map, volume);
   if ((box.hi.array() < box.lo.array()).any()) return {};

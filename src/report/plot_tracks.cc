@@ -10,6 +10,8 @@
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
 
+#include "obscura/core/options_error.h"
+
 namespace obscura {
 namespace {
 
@@ -39,8 +41,7 @@ bool TrackPlotOptions::Check(std::string* error) const {
 
 PlotImage RenderTrackPlot(const std::vector<multiobject::TrackRecord>& tracks, const VolumeSpec& volume,
                           const TrackPlotOptions& options) {
-  std::string error;
-  if (!options.Check(&error)) throw std::invalid_argument("track plot: " + error);
+  CheckOptions(options, "track plot");
   std::map<int, std::vector<const multiobject::TrackRecord*>> by_label;
   double x_lo = std::numeric_limits<double>::infinity(), x_hi = -x_lo, y_lo = x_lo, y_hi = -x_lo;
   for (const auto& t : tracks) {

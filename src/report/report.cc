@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "obscura/core/atomic_file.h"
+#include "obscura/core/options_error.h"
 #include "obscura/report/plot_label_overlay.h"
 #include "obscura/report/reprojection.h"
 
@@ -58,8 +59,7 @@ bool ReportOptions::Check(std::string* error) const {
 
 ReportResult WriteReport(const fs::path& report_dir, const std::vector<Camera>& cameras, const ReportInput& input,
                          const ReportOptions& options) {
-  std::string error;
-  if (!options.Check(&error)) throw std::invalid_argument("report options: " + error);
+  CheckOptions(options, "report options");
   ReportResult result;
   std::vector<ContactSheetCell> cells;
   for (const ReportFrame& f : input.frames) {

@@ -23,6 +23,7 @@
 #include "obscura/core/atomic_file.h"
 #include "obscura/core/calibration_io.h"
 #include "obscura/core/error.h"
+#include "obscura/core/options_error.h"
 #include "obscura/core/progress.h"
 #include "obscura/synth/camera_rig.h"
 #include "obscura/synth/ground_truth.h"
@@ -173,8 +174,8 @@ bool SynthOptions::Check(std::string* error) const {
 SynthSummary GenerateDataset(const SynthSpec& spec_in, const fs::path& out_dir, const SynthOptions& opt) {
   const auto t_start = std::chrono::steady_clock::now();
   const std::clock_t cpu_start = std::clock();
+  CheckOptions(opt, "synth");
   std::string error;
-  if (!opt.Check(&error)) throw UsageError(error);
   SynthSpec spec = spec_in;
   if (opt.seed) spec.seed = *opt.seed;
   if (opt.frames) spec.frames = *opt.frames;

@@ -17,6 +17,7 @@
 
 #include "obscura/core/atomic_file.h"
 #include "obscura/core/error.h"
+#include "obscura/core/options_error.h"
 #include "obscura/core/progress.h"
 #include "obscura/core/scene.h"
 
@@ -87,8 +88,7 @@ std::string CeilingSceneYaml(const std::string& scene_yaml, const std::string& m
 
 GtMasksSummary WriteGtMasks(const fs::path& dataset, const GtMasksOptions& options) {
   const auto t0 = std::chrono::steady_clock::now();
-  std::string error;
-  if (!options.Check(&error)) throw UsageError("gt-masks: " + error);
+  CheckOptions(options, "gt-masks");
   const fs::path scene_file = fs::is_directory(dataset) ? dataset / "scene.yaml" : dataset;
   SceneLoadOptions load;
   load.check_images = false;

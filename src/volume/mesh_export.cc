@@ -14,6 +14,7 @@
 
 #include "obscura/core/atomic_file.h"
 #include "obscura/core/error.h"
+#include "obscura/core/options_error.h"
 
 namespace obscura {
 
@@ -30,8 +31,7 @@ bool MeshExportOptions::Check(std::string* error) const {
 }
 
 TriangleMesh ExtractIsoSurface(const openvdb::FloatGrid& grid, const MeshExportOptions& options) {
-  std::string error;
-  if (!options.Check(&error)) throw InputError("mesh options: " + error);
+  CheckOptions(options, "mesh options");
   TriangleMesh mesh;
   std::vector<openvdb::Vec4I> quads;
   openvdb::tools::volumeToMesh(grid, mesh.points_in_world, mesh.triangles, quads, options.isovalue,

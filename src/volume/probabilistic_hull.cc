@@ -24,6 +24,7 @@
 #include <vector>
 
 #include "obscura/core/error.h"
+#include "obscura/core/options_error.h"
 #include "volume/projected_view.h"
 
 namespace obscura {
@@ -526,8 +527,7 @@ bool AllFinite(const cv::Mat& map) {
 
 void ValidateInputs(const std::vector<Camera>& cameras, const std::vector<cv::Mat>& evidence,
                     const VolumeSpec& volume, const HullOptions& options) {
-  std::string error;
-  if (!options.Check(&error)) throw InputError("hull options: " + error);
+  CheckOptions(options, "hull options");
   if (!(volume.voxel_size_m > 0) || !std::isfinite(volume.voxel_size_m))
     throw InputError("hull: volume voxel_size must be positive and finite, got " + std::to_string(volume.voxel_size_m));
   if (cameras.size() != evidence.size())

@@ -13,6 +13,7 @@
 #include <tuple>
 
 #include "obscura/core/error.h"
+#include "obscura/core/options_error.h"
 #include "obscura/occluder/occluder_map.h"
 #include "obscura/occluder/occlusion_prior.h"
 #include "obscura/occluder/view_depth_buffer.h"
@@ -221,7 +222,7 @@ TEST(BuildViewOcclusion, MapWithoutReliableVoxelsHidesNothing) {
   for (const ViewOcclusion& o : occ) EXPECT_TRUE(o.Empty());
   OcclusionPriorOptions bad;
   bad.reliability_min = 2;
-  EXPECT_THROW(BuildViewOcclusion(map, Rig(), bad), InputError);
+  EXPECT_THROW(BuildViewOcclusion(map, Rig(), bad), OptionsError);
 }
 
 }  // namespace

@@ -79,6 +79,8 @@ TEST_F(CliReconstructConfig, AValueOutOfRangeFailsTheOptionsCheckWithExit2) {
   const auto r = RunObscura(
       {"reconstruct", sphere_.scene_file.string(), "--out", out_.path().string(), "--config", config});
   EXPECT_EQ(r.exit_code, 2) << r.err;
+  // One exception type for every failed options check (OptionsError), one message form.
+  EXPECT_NE(r.err.find("obscura: bad option: reconstruct: evidence: "), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("p_detect"), std::string::npos) << r.err;
   EXPECT_FALSE(std::filesystem::exists(out_.path() / "run.json"));
 }

@@ -12,6 +12,7 @@
 #include <random>
 #include <sstream>
 
+#include "obscura/core/options_error.h"
 #include "obscura/report/report.h"
 #include "common/temp_dir.h"
 
@@ -119,7 +120,7 @@ TEST(WriteReport, InvalidOptionsThrow) {
   TempDir dir;
   ReportOptions bad;
   bad.label_overlay_alpha = 2;
-  EXPECT_THROW(WriteReport(dir.path() / "report", {FrontCamera()}, BaseInput(false), bad), std::invalid_argument);
+  EXPECT_THROW(WriteReport(dir.path() / "report", {FrontCamera()}, BaseInput(false), bad), OptionsError);
 }
 
 }  // namespace

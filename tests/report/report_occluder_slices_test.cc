@@ -8,6 +8,7 @@
 #include <opencv2/imgproc.hpp>
 #include <vector>
 
+#include "obscura/core/options_error.h"
 #include "obscura/occluder/occluder_map.h"
 #include "obscura/report/plot_occluder_slices.h"
 
@@ -141,7 +142,7 @@ TEST(OccluderSlicePlot, InvalidOptionsThrow) {
   const OccluderMap map(options, kViews);
   OccluderSliceOptions bad;
   bad.max_area_side_px = 10;
-  EXPECT_THROW(RenderOccluderSlice(map, Volume(), OccluderSliceView::kTop, bad), std::invalid_argument);
+  EXPECT_THROW(RenderOccluderSlice(map, Volume(), OccluderSliceView::kTop, bad), OptionsError);
 }
 
 }  // namespace

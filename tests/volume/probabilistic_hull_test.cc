@@ -14,6 +14,7 @@
 #include "obscura/appearance/silhouette_sensor.h"
 #include "obscura/core/error.h"
 #include "obscura/core/frame_source.h"
+#include "obscura/core/options_error.h"
 #include "obscura/core/scene.h"
 #include "volume/sphere_scene.h"
 
@@ -527,7 +528,7 @@ TEST(ProbabilisticHull, RejectsInconsistentInputsNamingTheCamera) {
   EXPECT_THROW(ComputeProbabilisticHull(s.cameras, wrong_type, s.volume, options), InputError);
   HullOptions bad;
   bad.p_object_prior = 1.0;
-  EXPECT_THROW(ComputeProbabilisticHull(s.cameras, ev, s.volume, bad), InputError);
+  EXPECT_THROW(ComputeProbabilisticHull(s.cameras, ev, s.volume, bad), OptionsError);
   std::string error;
   EXPECT_FALSE(bad.Check(&error));
   EXPECT_NE(error.find("p_object_prior"), std::string::npos);

@@ -146,7 +146,7 @@ struct MultiObjectFrameResult {
 
 class MultiObjectTracker {
  public:
-  /// Throws InputError on invalid options or cameras.
+  /// Throws OptionsError on invalid options, InputError on invalid cameras.
   MultiObjectTracker(std::vector<Camera> cameras, const VolumeSpec& volume,
                      const MultiObjectOptions& options);
 

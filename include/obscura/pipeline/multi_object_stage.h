@@ -57,7 +57,7 @@ class MultiObjectStage {
  public:
   /// Adds the scene's known objects (Scene::objects with offline appearance data: per-view colour
   /// GMMs, loaded or trained through the appearance store under `models_dir`). Throws InputError
-  /// naming the file / camera / object on bad appearance data, UsageError on invalid options.
+  /// naming the file / camera / object on bad appearance data, OptionsError on invalid options.
   MultiObjectStage(const Scene& scene, const std::vector<Camera>& cameras, const VolumeSpec& volume,
                    const MultiObjectStageOptions& options, const std::filesystem::path& models_dir);
   ~MultiObjectStage();

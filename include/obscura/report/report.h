@@ -84,7 +84,7 @@ struct ReportResult {
   std::vector<std::filesystem::path> plots;  ///< every other PNG written (slices, series, tracks)
 };
 
-/// Renders and writes the report files into `report_dir`. Throws std::invalid_argument on invalid
+/// Renders and writes the report files into `report_dir`. Throws OptionsError (core/error.h) on invalid
 /// options.
 ReportResult WriteReport(const std::filesystem::path& report_dir, const std::vector<Camera>& cameras,
                          const ReportInput& input, const ReportOptions& options);
