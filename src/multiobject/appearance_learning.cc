@@ -29,7 +29,8 @@ std::vector<cv::Mat> CollectUnoccludedSamples(const std::vector<Camera>& cameras
                                               const std::vector<cv::Mat>& bgr,
                                               const std::vector<cv::Mat>& log_background,
                                               double log_uniform,
-                                              const AppearanceLearningOptions& options) {
+                                              const AppearanceLearningOptions& options,
+                                              const std::vector<size_t>* occluder_voxels) {
   const int n = static_cast<int>(cameras.size());
   std::vector<cv::Mat> out(n);
   const float s = static_cast<float>(active.voxel_size_m);
@@ -38,20 +39,40 @@ std::vector<cv::Mat> CollectUnoccludedSamples(const std::vector<Camera>& cameras
     if (roi.area() == 0) continue;
     // Nearest depth of the component per pixel of the roi (its projected mask).
     cv::Mat near(roi.size(), CV_32FC1, cv::Scalar(std::numeric_limits<float>::infinity()));
+    int box_u0 = std::numeric_limits<int>::max(), box_u1 = -1, box_v0 = box_u0, box_v1 = -1;  // its pixels
     for (size_t v : component.voxels) {
       const size_t idx = v * n + i;
       const float depth = projections.depth_m[idx];
       if (depth <= 0.f) continue;
       const Footprint f = VoxelFootprint(cameras[i], projections.uv[idx], depth, active.voxel_size_m);
+      box_u0 = std::min(box_u0, f.u0), box_u1 = std::max(box_u1, f.u1);
+      box_v0 = std::min(box_v0, f.v0), box_v1 = std::max(box_v1, f.v1);
       for (int y = f.v0; y <= f.v1; ++y)
         for (int x = f.u0; x <= f.u1; ++x) {
           float& d = near.at<float>(y - roi.y, x - roi.x);
           d = std::min(d, depth);
         }
     }
+    // Nearest depth of the occluder voxels at the component's pixels.
+    cv::Mat occluder_near;
+    if (occluder_voxels != nullptr && !occluder_voxels->empty() && box_u1 >= 0) {
+      occluder_near = cv::Mat(roi.size(), CV_32FC1, cv::Scalar(std::numeric_limits<float>::infinity()));
+      for (size_t v : *occluder_voxels) {
+        const size_t idx = v * n + i;
+        const float depth = projections.depth_m[idx];
+        if (depth <= 0.f) continue;
+        const Footprint f = VoxelFootprint(cameras[i], projections.uv[idx], depth, active.voxel_size_m);
+        for (int y = std::max(f.v0, box_v0); y <= std::min(f.v1, box_v1); ++y)
+          for (int x = std::max(f.u0, box_u0); x <= std::min(f.u1, box_u1); ++x) {
+            float& d = occluder_near.at<float>(y - roi.y, x - roi.x);
+            d = std::min(d, depth);
+          }
+      }
+    }
     std::vector<cv::Vec3f> samples;
-    for (int y = 0; y < roi.height; ++y)
-      for (int x = 0; x < roi.width; ++x) {
+    if (box_u1 < 0) continue;
+    for (int y = box_v0 - roi.y; y <= box_v1 - roi.y; ++y)
+      for (int x = box_u0 - roi.x; x <= box_u1 - roi.x; ++x) {
         const float d = near.at<float>(y, x);
         if (!std::isfinite(d)) continue;
         const int gx = x + roi.x, gy = y + roi.y;
@@ -63,6 +84,7 @@ std::vector<cv::Mat> CollectUnoccludedSamples(const std::vector<Camera>& cameras
             const DominantVoxel& e = dom[k - 1];
             occluded |= e.p >= options.p_occluder && e.depth_m < d - s;
           }
+        if (!occluder_near.empty()) occluded |= occluder_near.at<float>(y, x) < d - s;
         if (occluded) continue;
         const cv::Vec3b c = bgr[i].at<cv::Vec3b>(gy, gx);
         samples.emplace_back(c[0], c[1], c[2]);
@@ -70,6 +92,17 @@ std::vector<cv::Mat> CollectUnoccludedSamples(const std::vector<Camera>& cameras
     if (!samples.empty()) out[i] = cv::Mat(static_cast<int>(samples.size()), 3, CV_32FC1, samples.data()).clone();
   }
   return out;
+}
+
+ComponentAppearance MeanColours(const std::vector<cv::Mat>& samples) {
+  ComponentAppearance a;
+  for (const cv::Mat& s : samples) {
+    Eigen::Vector3f sum = Eigen::Vector3f::Zero();
+    for (int r = 0; r < s.rows; ++r) sum += Eigen::Vector3f(s.at<float>(r, 0), s.at<float>(r, 1), s.at<float>(r, 2));
+    a.pixels.push_back(s.rows);
+    a.mean_bgr.push_back(s.rows > 0 ? Eigen::Vector3f(sum / static_cast<float>(s.rows)) : Eigen::Vector3f::Zero());
+  }
+  return a;
 }
 
 std::vector<ColorGmm> TrainViewModels(const std::vector<cv::Mat>& samples,

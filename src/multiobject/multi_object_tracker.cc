@@ -321,15 +321,29 @@ MultiObjectFrameResult MultiObjectTracker::ProcessFrame(const MultiObjectFrameIn
     const int u_index = static_cast<int>(objects_.size()) + 1;
     const std::vector<LabelComponent> comps =
         FindLabelComponents(r.active, r.refined, u_index, options_.discovery.p_label);
-    const std::vector<int> ready = discovery_.Update(in.frame, comps);
     const size_t objects_before = objects_.size();
-    bool changed = false;
     std::vector<int> object_labels;
     for (int k = 1; k <= static_cast<int>(objects_before); ++k) object_labels.push_back(k);
-    for (int c : ready) {
+    // People present at the run's start (issue 22) are all U: the other U components occlude a
+    // component's pixels too (criterion 2b and its training pixels).
+    auto start_samples = [&](int c) {
+      std::vector<size_t> others;
+      for (size_t j = 0; j < comps.size(); ++j)
+        if (static_cast<int>(j) != c) others.insert(others.end(), comps[j].voxels.begin(), comps[j].voxels.end());
+      return CollectUnoccludedSamples(cameras_, r.active, proj, comps[c], buffers, object_labels, in.bgr,
+                                      in.log_background, kLogUniformColorDensity, options_.appearance, &others);
+    };
+    std::vector<bool> from_start;
+    const std::vector<int> ready = discovery_.Update(
+        in.frame, comps, [&](int c) { return MeanColours(start_samples(c)); }, &from_start);
+    bool changed = false;
+    for (size_t j = 0; j < ready.size(); ++j) {
+      const int c = ready[j];
       const std::vector<cv::Mat> samples =
-          CollectUnoccludedSamples(cameras_, r.active, proj, comps[c], buffers, object_labels, in.bgr,
-                                   in.log_background, kLogUniformColorDensity, options_.appearance);
+          from_start[j] ? start_samples(c)
+                        : CollectUnoccludedSamples(cameras_, r.active, proj, comps[c], buffers, object_labels,
+                                                   in.bgr, in.log_background, kLogUniformColorDensity,
+                                                   options_.appearance);
       // Re-identification among the labels that are not present (lost or never seen).
       int best = -1;
       double best_ratio = options_.appearance.reid_min_log_ratio;
@@ -358,7 +372,8 @@ MultiObjectFrameResult MultiObjectTracker::ProcessFrame(const MultiObjectFrameIn
       objects_.push_back(std::move(o));
       r.new_labels.push_back(label);
       changed = true;
-      spdlog::info("frame {}: new object label {} from U ({:.3f} m3)", in.frame, label, comps[c].volume_m3);
+      spdlog::info("frame {}: new object label {} from U ({:.3f} m3{})", in.frame, label, comps[c].volume_m3,
+                   from_start[j] ? ", present at the run's start" : "");
     }
     r.timing.discovery_s += Since(t0);
     if (changed) {

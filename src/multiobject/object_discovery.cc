@@ -25,6 +25,11 @@ bool DiscoveryOptions::Check(std::string* error) const {
   if (min_track_frames < 1) return fail("discovery.min_track_frames must be >= 1");
   if (!(max_step_m > 0)) return fail("discovery.max_step_m must be > 0");
   if (!(p_label > 0 && p_label <= 1)) return fail("discovery.p_label must be in (0, 1]");
+  if (start_window_frames < 0) return fail("discovery.start_window_frames must be >= 0");
+  if (!(start_min_height_m >= 0)) return fail("discovery.start_min_height_m must be >= 0");
+  if (!(start_max_width_m > 0)) return fail("discovery.start_max_width_m must be > 0");
+  if (!(start_max_color_change >= 0)) return fail("discovery.start_max_color_change must be >= 0");
+  if (start_min_view_pixels < 1) return fail("discovery.start_min_view_pixels must be >= 1");
   return true;
 }
 
@@ -80,9 +85,14 @@ std::vector<LabelComponent> FindLabelComponents(const ActiveVoxels& active,
       comps.emplace_back();
       comps.back().min_xy_m = Eigen::Vector2d::Constant(std::numeric_limits<double>::max());
       comps.back().max_xy_m = Eigen::Vector2d::Constant(std::numeric_limits<double>::lowest());
+      comps.back().min_z_m = std::numeric_limits<double>::max();
+      comps.back().max_z_m = std::numeric_limits<double>::lowest();
     }
     LabelComponent& c = comps[it->second];
-    const Eigen::Vector2d xy = active.Center(members[m]).head<2>();
+    const Eigen::Vector3d center = active.Center(members[m]);
+    const Eigen::Vector2d xy = center.head<2>();
+    c.min_z_m = std::min(c.min_z_m, center.z() - s / 2);
+    c.max_z_m = std::max(c.max_z_m, center.z() + s / 2);
     c.voxels.push_back(members[m]);
     c.centroid_xy_m += xy;
     c.min_xy_m = c.min_xy_m.cwiseMin(xy - Eigen::Vector2d::Constant(s / 2));
@@ -103,10 +113,36 @@ double DistanceToSideFaces(const VolumeSpec& volume, const Eigen::Vector2d& min_
                    volume.max_m.x() - max_xy_m.x(), volume.max_m.y() - max_xy_m.y()});
 }
 
+double AppearanceChange(const ComponentAppearance& a, const ComponentAppearance& b, int min_pixels) {
+  std::vector<double> d;
+  const size_t n = std::min({a.mean_bgr.size(), b.mean_bgr.size(), a.pixels.size(), b.pixels.size()});
+  for (size_t i = 0; i < n; ++i)
+    if (a.pixels[i] >= min_pixels && b.pixels[i] >= min_pixels)
+      d.push_back(static_cast<double>((a.mean_bgr[i] - b.mean_bgr[i]).norm()));
+  if (d.empty()) return std::numeric_limits<double>::infinity();
+  std::nth_element(d.begin(), d.begin() + d.size() / 2, d.end());
+  return d[d.size() / 2];
+}
+
 DiscoveryTracker::DiscoveryTracker(const VolumeSpec& volume, const DiscoveryOptions& options)
     : volume_(volume), options_(options) {}
 
-std::vector<int> DiscoveryTracker::Update(int frame, const std::vector<LabelComponent>& components) {
+bool DiscoveryTracker::InStartWindow(int frame) const {
+  return run_start_frame_ && frame >= *run_start_frame_ &&
+         frame - *run_start_frame_ < options_.start_window_frames;
+}
+
+bool DiscoveryTracker::MeetsStartCriteria(const Candidate& cand, const LabelComponent& comp) const {
+  const double height = comp.max_z_m - comp.min_z_m;
+  const Eigen::Vector2d side = comp.max_xy_m - comp.min_xy_m;
+  const bool shape = height >= options_.start_min_height_m && side.maxCoeff() <= options_.start_max_width_m;  // 2a
+  const bool consistent = cand.consistent_steps >= options_.min_track_frames - 1;                              // 2b
+  return shape && consistent;
+}
+
+std::vector<int> DiscoveryTracker::Update(int frame, const std::vector<LabelComponent>& components,
+                                          const AppearanceFn& appearance, std::vector<bool>* from_start) {
+  if (!run_start_frame_) run_start_frame_ = frame;
   // Greedy nearest matching of candidates and components (components are largest first).
   std::vector<int> comp_of_candidate(candidates_.size(), -1);
   std::vector<int> candidate_of_comp(components.size(), -1);
@@ -127,8 +163,23 @@ std::vector<int> DiscoveryTracker::Update(int frame, const std::vector<LabelComp
       candidate_of_comp[c] = best_k;
     }
   }
+  // Criterion 2b: this frame's appearance of a start-window candidate against its last frame's.
+  auto update_appearance = [&](Candidate& cand, int c, bool first) {
+    if (!cand.present_at_start) return;
+    if (!appearance) {
+      cand.consistent_steps = cand.frames - 1;  // not applied
+      return;
+    }
+    ComponentAppearance now = appearance(c);
+    const double change = first ? std::numeric_limits<double>::infinity()
+                                : AppearanceChange(cand.appearance, now, options_.start_min_view_pixels);
+    cand.consistent_steps = change <= options_.start_max_color_change ? cand.consistent_steps + 1 : 0;
+    cand.appearance = std::move(now);
+    spdlog::debug("discovery frame {}: start-window candidate at ({:.2f}, {:.2f}): colour change {:.1f}, "
+                  "{} consistent steps", frame, cand.xy_m.x(), cand.xy_m.y(), change, cand.consistent_steps);
+  };
   std::vector<Candidate> next;
-  std::vector<int> ready;
+  std::vector<std::pair<int, bool>> ready;  // component, by the start criteria
   for (size_t k = 0; k < candidates_.size(); ++k) {
     const int c = comp_of_candidate[k];
     if (c < 0) continue;  // not seen this frame: the track is broken (criterion 4)
@@ -141,8 +192,17 @@ std::vector<int> DiscoveryTracker::Update(int frame, const std::vector<LabelComp
     const bool big = cand.max_volume_m3 >= options_.min_volume_m3;  // 1 (largest volume on the track)
     const bool inside =
         DistanceToSideFaces(volume_, comp.min_xy_m, comp.max_xy_m) >= options_.inside_margin_m;  // 3
-    if (big && cand.entered_at_boundary && inside && cand.frames >= options_.min_track_frames)
-      ready.push_back(c);
+    const bool tracked = cand.frames >= options_.min_track_frames;                                // 4
+    if (big && inside && tracked && cand.entered_at_boundary) {
+      ready.emplace_back(c, false);
+      continue;
+    }
+    // A start-window candidate that is no label by the end of the second window is an ordinary one.
+    if (cand.present_at_start && frame - *run_start_frame_ >= 2 * options_.start_window_frames)
+      cand.present_at_start = false;
+    update_appearance(cand, c, false);
+    if (big && inside && tracked && cand.present_at_start && MeetsStartCriteria(cand, comp))
+      ready.emplace_back(c, true);
     else
       next.push_back(cand);
   }
@@ -156,22 +216,33 @@ std::vector<int> DiscoveryTracker::Update(int frame, const std::vector<LabelComp
     cand.entered_at_boundary =  // criterion 2
         DistanceToSideFaces(volume_, components[c].min_xy_m, components[c].max_xy_m) <=
         options_.boundary_margin_m;
+    cand.present_at_start = InStartWindow(frame);
+    update_appearance(cand, static_cast<int>(c), true);
     next.push_back(cand);
   }
   candidates_ = std::move(next);
   std::sort(ready.begin(), ready.end());
+  std::vector<int> out;
+  if (from_start) from_start->clear();
+  for (const auto& [c, start] : ready) {
+    out.push_back(c);
+    if (from_start) from_start->push_back(start);
+  }
   if (spdlog::should_log(spdlog::level::debug)) {  // -vv: why a candidate does (not) become a label
     for (const LabelComponent& c : components)
       if (c.volume_m3 >= options_.track_min_volume_m3)
-        spdlog::debug("discovery frame {}: U component {:.3f} m3 at ({:.2f}, {:.2f}), {:.2f} m from a side face",
+        spdlog::debug("discovery frame {}: U component {:.3f} m3 at ({:.2f}, {:.2f}), {:.2f} m from a side face, "
+                      "z {:.2f}-{:.2f} m, xy {:.2f} x {:.2f} m",
                       frame, c.volume_m3, c.centroid_xy_m.x(), c.centroid_xy_m.y(),
-                      DistanceToSideFaces(volume_, c.min_xy_m, c.max_xy_m));
+                      DistanceToSideFaces(volume_, c.min_xy_m, c.max_xy_m), c.min_z_m, c.max_z_m,
+                      c.max_xy_m.x() - c.min_xy_m.x(), c.max_xy_m.y() - c.min_xy_m.y());
     for (const Candidate& c : candidates_)
       spdlog::debug("discovery frame {}: candidate at ({:.2f}, {:.2f}), first frame {}, {} frames, "
                     "largest {:.3f} m3, {}", frame, c.xy_m.x(), c.xy_m.y(), c.first_frame, c.frames, c.max_volume_m3,
-                    c.entered_at_boundary ? "entered at the boundary" : "not from the boundary");
+                    c.entered_at_boundary ? "entered at the boundary"
+                                          : (c.present_at_start ? "present at the start" : "not from the boundary"));
   }
-  return ready;
+  return out;
 }
 
 }  // namespace obscura::multiobject

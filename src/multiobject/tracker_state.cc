@@ -4,6 +4,8 @@
 ///        frame (labels, colour models, priors, positions, discovery candidates).
 #include <opencv2/core.hpp>
 
+#include <limits>
+#include <optional>
 #include <string>
 
 #include "obscura/core/atomic_file.h"
@@ -42,11 +44,18 @@ void MultiObjectTracker::SaveState(const std::filesystem::path& dir) const {
   }
   fs << "]";
   fs << "candidates" << "[";
-  for (const DiscoveryTracker::Candidate& c : discovery_.candidates())
+  for (const DiscoveryTracker::Candidate& c : discovery_.candidates()) {
     fs << "{" << "x_m" << c.xy_m.x() << "y_m" << c.xy_m.y() << "first_frame" << c.first_frame << "last_frame"
        << c.last_frame << "frames" << c.frames << "entered_at_boundary" << static_cast<int>(c.entered_at_boundary)
-       << "max_volume_m3" << c.max_volume_m3 << "}";
+       << "max_volume_m3" << c.max_volume_m3 << "present_at_start" << static_cast<int>(c.present_at_start)
+       << "consistent_steps" << c.consistent_steps << "view_pixels" << c.appearance.pixels << "view_mean_bgr"
+       << "[";
+    for (const Eigen::Vector3f& m : c.appearance.mean_bgr) fs << m.x() << m.y() << m.z();
+    fs << "]" << "}";
+  }
   fs << "]";
+  // Issue 22: the start window's origin (a resumed run keeps its window).
+  if (discovery_.run_start_frame()) fs << "run_start_frame" << *discovery_.run_start_frame();
   WriteTextFileAtomically(dir / "state.yml", fs.releaseAndGetString());
 }
 
@@ -116,10 +125,27 @@ void MultiObjectTracker::LoadState(const std::filesystem::path& dir) {
     // none: the candidate's volume history starts again from its next frame.
     const cv::FileNode max_volume = node["max_volume_m3"];
     c.max_volume_m3 = max_volume.empty() ? 0.0 : static_cast<double>(max_volume);
+    // Added with issue 22 (the start window); a state written before has none: ordinary candidates.
+    if (!node["present_at_start"].empty()) {
+      c.present_at_start = static_cast<int>(node["present_at_start"]) != 0;
+      c.consistent_steps = static_cast<int>(need(node["consistent_steps"], "candidates.consistent_steps"));
+      need(node["view_pixels"], "candidates.view_pixels") >> c.appearance.pixels;
+      std::vector<float> mean;
+      need(node["view_mean_bgr"], "candidates.view_mean_bgr") >> mean;
+      if (mean.size() != 3 * c.appearance.pixels.size())
+        throw InputError(where + ": key 'candidates.view_mean_bgr': expected 3 values per entry of view_pixels");
+      for (size_t i = 0; i < c.appearance.pixels.size(); ++i)
+        c.appearance.mean_bgr.emplace_back(mean[3 * i], mean[3 * i + 1], mean[3 * i + 2]);
+    }
     candidates.push_back(c);
   }
+  // Without the key (a state from before issue 22, or from a run that never ran discovery): the
+  // window is over, so a resumed run creates labels only at the boundary.
+  const cv::FileNode start = fs["run_start_frame"];
   objects_ = std::move(objects);
   discovery_.set_candidates(std::move(candidates));
+  discovery_.set_run_start_frame(start.empty() ? std::optional<int>(std::numeric_limits<int>::min() / 2)
+                                               : std::optional<int>(static_cast<int>(start)));
 }
 
 }  // namespace obscura::multiobject

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 #include <tbb/global_control.h>
 
+#include <cmath>
 #include <cstdint>
 #include <algorithm>
 #include <filesystem>
@@ -482,5 +483,143 @@ TEST(MultiObjectTracker, LabelsOnlyVoxelsOfTheCallersActiveSetEvenInsideSettledB
   for (auto it = g.label->cbeginValueOn(); it; ++it) in_removed_layer += it.getCoord().z() == removed_k;
   EXPECT_EQ(in_removed_layer, 0);
 }
+
+namespace start_window {  // issue 22: people inside the volume at the run's (chunk's) first frame
+
+/// Frame f of a sequence where two people are inside from the first frame: label 1 stands, label 2
+/// walks back and forth along x (about 0.09 m per frame); `distractor` adds a third person outside
+/// the volume (x = 2.3 m; the volume ends at 1.6 m), seen by the cameras.
+std::vector<AnalyticPerson> PeopleInside(int f, bool distractor = false) {
+  AnalyticPerson a = Walker(0.5, -0.5), b = Walker(0.9 * std::sin(0.1 * f), 0.55);
+  a.label = 1;
+  a.bgr = cv::Vec3b(40, 40, 200);
+  b.label = 2;
+  b.bgr = cv::Vec3b(200, 60, 30);
+  std::vector<AnalyticPerson> persons = {a, b};
+  if (distractor) {
+    AnalyticPerson d = Walker(2.3, 0.1 * std::cos(0.1 * f));
+    d.label = 3;
+    d.bgr = cv::Vec3b(30, 160, 60);
+    persons.push_back(d);
+  }
+  return persons;
+}
+
+struct StartRun {
+  std::vector<int> new_label_frames;
+  std::map<int, int> person_of_label;  // label id -> true person label at its creation
+  int switches = 0;                     // frames where a label's track is nearer another person
+  double accuracy = 0;                  // last frame: correct label among the labelled true-object voxels
+  int true_voxels = 0;
+};
+
+int NearestPerson(const std::vector<AnalyticPerson>& persons, double x, double y) {
+  int best = 0;
+  double best_d = 1e9;
+  for (const AnalyticPerson& p : persons) {
+    const double d = std::hypot(p.center_xy_m.x() - x, p.center_xy_m.y() - y);
+    if (d < best_d) best_d = d, best = p.label;
+  }
+  return best;
+}
+
+StartRun RunFrom(int first_frame, int frames, bool distractor) {
+  const Rig rig = SmallRig();
+  MultiObjectTracker tracker(rig.cameras, rig.volume, FastOptions());
+  StartRun out;
+  MultiObjectFrameResult r;
+  std::vector<AnalyticPerson> persons;
+  for (int f = first_frame; f < first_frame + frames; ++f) {
+    persons = PeopleInside(f, distractor);
+    r = tracker.ProcessFrame(Frame(rig, persons, f));
+    for (const TrackRecord& t : r.tracks) {
+      if (t.state == "lost") continue;
+      const int person = NearestPerson(persons, t.x_m, t.y_m);
+      if (t.state == "new") {
+        out.new_label_frames.push_back(f);
+        out.person_of_label[t.label] = person;
+      } else if (out.person_of_label.count(t.label) && out.person_of_label[t.label] != person) {
+        ++out.switches;
+      }
+    }
+  }
+  int correct = 0, labelled = 0;
+  const int L = r.refined.num_labels;
+  for (size_t v = 0; v < r.active.size(); ++v) {
+    const int truth = TrueLabelAt(persons, r.active.Center(v));
+    if (truth == 0) continue;
+    ++out.true_voxels;
+    const float* p = r.refined.Row(v);
+    const int k = static_cast<int>(std::max_element(p, p + L) - p);
+    if (k == 0 || k == L - 1) continue;  // ∅ or U
+    ++labelled;
+    correct += out.person_of_label[r.label_ids[k - 1]] == truth;
+  }
+  out.accuracy = labelled ? static_cast<double>(correct) / labelled : 0.0;
+  return out;
+}
+
+void ExpectEachInsidePersonLabelledOnce(const StartRun& run, int first_frame) {
+  ASSERT_EQ(run.new_label_frames.size(), 2u) << "one label per person inside, none for anything else";
+  for (int f : run.new_label_frames) EXPECT_LE(f, first_frame + 4) << "within 5 frames of the run's start";
+  std::vector<int> persons;
+  for (const auto& [label, person] : run.person_of_label) persons.push_back(person);
+  std::sort(persons.begin(), persons.end());
+  EXPECT_EQ(persons, (std::vector<int>{1, 2})) << "each label on a different person inside the volume";
+  EXPECT_EQ(run.switches, 0);
+  EXPECT_GT(run.true_voxels, 100);
+  EXPECT_GE(run.accuracy, 0.95) << "colour models trained from each person's own unoccluded pixels";
+}
+
+TEST(MultiObjectTracker, PeopleStandingAndWalkingInsideFromFrameZeroGetOneLabelEach) {
+  ExpectEachInsidePersonLabelledOnce(RunFrom(0, 8, false), 0);
+}
+
+TEST(MultiObjectTracker, ChunkStartingMidSequenceLabelsThePeopleInsideAtItsFirstFrame) {
+  ExpectEachInsidePersonLabelledOnce(RunFrom(50, 8, false), 50);
+}
+
+TEST(MultiObjectTracker, DistractorOutsideTheVolumeGetsNoLabelAtTheRunsStart) {
+  const StartRun run = RunFrom(0, 8, true);
+  ExpectEachInsidePersonLabelledOnce(run, 0);
+  for (const auto& [label, person] : run.person_of_label) EXPECT_NE(person, 3) << "label " << label;
+}
+
+// The start window ends: the same people appearing inside only after it (an interior blob that
+// did not cross the boundary, as a hull ghost would) get no label.
+TEST(MultiObjectTracker, PeopleAppearingInsideAfterTheStartWindowGetNoLabel) {
+  const Rig rig = SmallRig();
+  MultiObjectTracker tracker(rig.cameras, rig.volume, FastOptions());
+  int created = 0;
+  for (int f = 0; f < 12; ++f)
+    created += static_cast<int>(
+        tracker.ProcessFrame(Frame(rig, f < 5 ? std::vector<AnalyticPerson>{} : PeopleInside(f), f)).new_labels.size());
+  EXPECT_EQ(created, 0);
+}
+
+// A state saved inside the start window (start-window candidates with their colours) resumes
+// exactly as the uninterrupted run.
+TEST(MultiObjectTracker, StateSavedInTheStartWindowResumesItExactly) {
+  const Rig rig = SmallRig();
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() /
+      ("obscura_tracker_start_state_" + std::to_string(reinterpret_cast<uintptr_t>(&rig)));
+  std::filesystem::remove_all(dir);
+  MultiObjectTracker whole(rig.cameras, rig.volume, FastOptions()), first(rig.cameras, rig.volume, FastOptions());
+  std::vector<std::vector<int>> expected, got;
+  for (int f = 20; f < 26; ++f) expected.push_back(whole.ProcessFrame(Frame(rig, PeopleInside(f), f)).new_labels);
+  for (int f = 20; f < 22; ++f) got.push_back(first.ProcessFrame(Frame(rig, PeopleInside(f), f)).new_labels);
+  first.SaveState(dir);
+  MultiObjectTracker resumed(rig.cameras, rig.volume, FastOptions());
+  resumed.LoadState(dir);
+  std::filesystem::remove_all(dir);
+  for (int f = 22; f < 26; ++f) got.push_back(resumed.ProcessFrame(Frame(rig, PeopleInside(f), f)).new_labels);
+  EXPECT_EQ(got, expected);
+  EXPECT_EQ(whole.NumObjects(), 2);
+  EXPECT_EQ(resumed.NumObjects(), 2);
+}
+
+}  // namespace start_window
+
 }  // namespace
 }  // namespace obscura::multiobject

@@ -5,6 +5,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <functional>
+
 namespace obscura::multiobject {
 namespace {
 
@@ -16,13 +19,56 @@ VolumeSpec Volume() {
   return v;
 }
 
-LabelComponent Blob(double x, double y, double half_width, double volume_m3) {
+/// A U component; by default person-shaped in z (0 to 1.7 m).
+LabelComponent Blob(double x, double y, double half_width, double volume_m3, double z0 = 0.0,
+                    double z1 = 1.7) {
   LabelComponent c;
   c.centroid_xy_m = {x, y};
   c.min_xy_m = {x - half_width, y - half_width};
   c.max_xy_m = {x + half_width, y + half_width};
   c.volume_m3 = volume_m3;
+  c.min_z_m = z0;
+  c.max_z_m = z1;
   return c;
+}
+
+/// Appearance of a component in 6 views: every view has 200 pixels of mean colour `bgr`.
+ComponentAppearance Colour(float b, float g, float r) {
+  ComponentAppearance a;
+  for (int i = 0; i < 6; ++i) {
+    a.mean_bgr.emplace_back(b, g, r);
+    a.pixels.push_back(200);
+  }
+  return a;
+}
+
+/// Runs `frames` frames from `first_frame`; components(f) gives frame f's components and
+/// appearance(f, c) their appearance. Returns the frames at which labels were created (one entry
+/// per label) and stops feeding a component once it is a label (it is no longer U).
+std::vector<int> RunDiscovery(const DiscoveryOptions& options, int first_frame, int frames,
+                              const std::function<std::vector<LabelComponent>(int)>& components,
+                              const std::function<ComponentAppearance(int, int)>& appearance) {
+  DiscoveryTracker tracker(Volume(), options);
+  std::vector<int> created;
+  std::vector<Eigen::Vector2d> labelled;
+  for (int f = first_frame; f < first_frame + frames; ++f) {
+    std::vector<LabelComponent> comps;
+    for (const LabelComponent& c : components(f)) {
+      bool is_label = false;
+      for (Eigen::Vector2d& xy : labelled)
+        if ((xy - c.centroid_xy_m).norm() < 0.5) {
+          is_label = true;
+          xy = c.centroid_xy_m;  // the label follows its person
+        }
+      if (!is_label) comps.push_back(c);
+    }
+    const auto ready = tracker.Update(f, comps, [&](int c) { return appearance(f, c); });
+    for (int c : ready) {
+      created.push_back(f);
+      labelled.push_back(comps[c].centroid_xy_m);
+    }
+  }
+  return created;
 }
 
 TEST(DiscoveryTracker, PersonEnteringFromTheBoundaryGetsExactlyOneLabel) {
@@ -78,14 +124,81 @@ TEST(DiscoveryTracker, PartlyOccludedPersonGetsItsLabelWithinTwoFramesOfBeingIns
 TEST(DiscoveryTracker, ShortNoiseBlobAndInteriorGhostGetNoLabel) {
   DiscoveryTracker tracker(Volume(), DiscoveryOptions{});
   int created = 0;
-  for (int f = 0; f < 10; ++f) {
+  for (int f = 0; f < 12; ++f) {
     std::vector<LabelComponent> comps;
-    comps.push_back(Blob(0.1, 0.2, 0.2, 0.15));           // ghost: big, steady, never at the boundary
+    comps.push_back(Blob(0.1, 0.2, 0.2, 0.15, 0.8, 1.4));  // ghost: big, steady, mid height, never at the boundary
+    // Person-shaped but first seen after the start window (5 frames): only the boundary lets it in.
+    if (f >= 6) comps.push_back(Blob(-0.9, -0.9, 0.25, 0.1));
     if (f == 3 || f == 4) comps.push_back(Blob(-1.9, -1.0, 0.1, 0.06));  // 2-frame blob at the boundary
     if (f % 2 == 0) comps.push_back(Blob(1.85, 1.0, 0.1, 0.08));         // flickers: track breaks
     created += static_cast<int>(tracker.Update(f, comps).size());
   }
   EXPECT_EQ(created, 0);
+}
+
+// Issue 22: a run (or a chunk, `--frames 50:`) that starts with people inside the volume. They
+// never cross the boundary; the start window lets them in by shape and appearance consistency.
+TEST(DiscoveryTracker, PeopleInsideFromTheFirstFrameGetOneLabelEachWithinTheStartWindow) {
+  for (const int first_frame : {0, 50}) {  // the run's first frame, and a chunk's mid-sequence
+    const auto comps = [&](int f) {
+      const double t = f - first_frame;
+      return std::vector<LabelComponent>{Blob(0.3, -0.4, 0.25, 0.09),                // standing
+                                         Blob(-1.0 + 0.12 * t, 0.8, 0.25, 0.08)};    // walking
+    };
+    const auto colour = [](int, int c) { return c == 0 ? Colour(40, 40, 200) : Colour(200, 60, 30); };
+    const std::vector<int> created = RunDiscovery(DiscoveryOptions{}, first_frame, 10, comps, colour);
+    ASSERT_EQ(created.size(), 2u) << "run starting at " << first_frame;
+    for (int f : created) {
+      EXPECT_GE(f, first_frame + 2) << "three frames on the track (criterion 4)";
+      EXPECT_LE(f, first_frame + 4);
+    }
+  }
+  // Off (start_window_frames = 0, the paper): the same people get no label.
+  DiscoveryOptions off;
+  off.start_window_frames = 0;
+  EXPECT_TRUE(RunDiscovery(off, 0, 10, [](int) { return std::vector<LabelComponent>{Blob(0.3, -0.4, 0.25, 0.09)}; },
+                           [](int, int) { return Colour(40, 40, 200); })
+                  .empty());
+}
+
+// The start criteria reject what is not one person: a hull ghost at mid height, a floor shadow, two
+// people whose components touch (too wide), a person-sized blob whose colours jump from frame to
+// frame (its pixels are different things in different frames), and a person too small in volume.
+// Each is tested alone so that each criterion is shown to decide.
+TEST(DiscoveryTracker, StartWindowRejectsGhostsShadowsGroupsAndInconsistentColours) {
+  const auto steady = [](int, int) { return Colour(40, 40, 200); };
+  struct Case {
+    const char* what;
+    LabelComponent blob;
+    std::function<ComponentAppearance(int, int)> appearance;
+  };
+  const std::vector<Case> cases = {
+      {"mid-height ghost", Blob(0.2, 0.1, 0.3, 0.12, 0.7, 1.4), steady},
+      {"floor shadow", Blob(0.2, 0.1, 0.4, 0.03, 0.0, 0.1), steady},
+      {"two people side by side", Blob(0.2, 0.1, 0.7, 0.18), steady},
+      {"colours jump", Blob(0.2, 0.1, 0.25, 0.09),
+       [](int f, int) { return f % 2 ? Colour(40, 40, 200) : Colour(200, 200, 40); }},
+      {"too small", Blob(0.2, 0.1, 0.1, 0.01), steady},
+  };
+  for (const Case& c : cases) {
+    const auto comps = [&](int) { return std::vector<LabelComponent>{c.blob}; };
+    EXPECT_TRUE(RunDiscovery(DiscoveryOptions{}, 0, 12, comps, c.appearance).empty()) << c.what;
+  }
+  // The same person-shaped blob with steady colours does get its label (the cases are not vacuous).
+  EXPECT_EQ(RunDiscovery(DiscoveryOptions{}, 0, 12,
+                         [](int) { return std::vector<LabelComponent>{Blob(0.2, 0.1, 0.25, 0.09)}; }, steady)
+                .size(),
+            1u);
+}
+
+TEST(AppearanceChange, IsTheMedianOverViewsSeenInBoth) {
+  ComponentAppearance a = Colour(0, 0, 0), b = Colour(0, 0, 0);
+  for (int i = 0; i < 6; ++i) b.mean_bgr[i] = Eigen::Vector3f(3.f * i, 4.f * i, 0.f);  // |d| = 5 i
+  EXPECT_NEAR(AppearanceChange(a, b, 20), 15.0, 1e-6);  // 0 5 10 [15] 20 25
+  b.pixels[5] = b.pixels[4] = 10;                          // too few pixels: not compared
+  EXPECT_NEAR(AppearanceChange(a, b, 20), 10.0, 1e-6);  // 0 5 [10] 15
+  for (int& p : b.pixels) p = 0;
+  EXPECT_TRUE(std::isinf(AppearanceChange(a, b, 20)));
 }
 
 TEST(FindLabelComponents, SeparatesBlobsAndMeasuresVolume) {
@@ -104,6 +217,8 @@ TEST(FindLabelComponents, SeparatesBlobsAndMeasuresVolume) {
   EXPECT_NEAR(comps[0].volume_m3, 80 * 1e-3, 1e-9);
   EXPECT_NEAR(comps[1].volume_m3, 48 * 1e-3, 1e-9);
   EXPECT_NEAR(comps[0].centroid_xy_m.x(), 0.7, 1e-9);
+  EXPECT_NEAR(comps[0].min_z_m, 0.0 - 0.05, 1e-9);  // voxel faces
+  EXPECT_NEAR(comps[0].max_z_m, 0.3 + 0.05, 1e-9);
 }
 
 TEST(DistanceToSideFaces, IsTheNearestSideFace) {

@@ -34,7 +34,10 @@ struct AppearanceLearningOptions {
 };
 
 /// Per view: N x 3 CV_32FC1 BGR samples (possibly empty). `object_labels` are the label indices
-/// whose dominant voxels can occlude (all objects, not U).
+/// whose dominant voxels can occlude (all objects, not U). `occluder_voxels` (optional; indices
+/// into `active`, e.g. the voxels of the other U components when people present at the run's
+/// start are labelled, issue 22) also occlude: a pixel where one of them is nearer than the
+/// component's nearest voxel by more than one voxel is not a training pixel.
 std::vector<cv::Mat> CollectUnoccludedSamples(const std::vector<Camera>& cameras,
                                               const ActiveVoxels& active,
                                               const VoxelProjections& projections,
@@ -44,7 +47,11 @@ std::vector<cv::Mat> CollectUnoccludedSamples(const std::vector<Camera>& cameras
                                               const std::vector<cv::Mat>& bgr,
                                               const std::vector<cv::Mat>& log_background,
                                               double log_uniform,
-                                              const AppearanceLearningOptions& options);
+                                              const AppearanceLearningOptions& options,
+                                              const std::vector<size_t>* occluder_voxels = nullptr);
+
+/// Per-view mean colour and count of the samples (discovery criterion 2b, object_discovery.h).
+ComponentAppearance MeanColours(const std::vector<cv::Mat>& samples);
 
 /// One ColorGmm per view. A view with fewer than max(min_pixels_per_view, components ·
 /// min_samples_per_component) samples is trained with proportionally fewer components; one with

@@ -19,9 +19,30 @@
 ///     frames, each step <= max_step_m.
 /// A candidate that is not matched in a frame is dropped (a flickering noise blob never qualifies).
 /// Ghosts of the single-label hull appear inside the scene, not at its boundary (criterion 2).
+///
+/// People already present when the run starts (issue 22: a batch or a chunk starts at any frame,
+/// e.g. `--frames 50:`) never cross the boundary. A candidate first seen within the **start
+/// window**, the first `start_window_frames` frames of the run (frames run_start ..
+/// run_start + start_window_frames - 1, run_start = the first frame given to Update, kept by the
+/// tracker state), replaces criterion 2 by two criteria that a person meets and the hull's
+/// ghosts, floor shadows and merged groups do not (criteria 1, 3 and 4 still apply):
+///  2a. shape: in the current frame its component spans at least `start_min_height_m` in z (a
+///      standing or walking person; ghosts between people are lenses at mid height, shadows lie
+///      on the floor) and the larger side of its xy bounding box is at most `start_max_width_m`
+///      (one person, not a group whose U components touch);
+///  2b. appearance consistency: the per-view mean colour of its unoccluded pixels
+///      (ComponentAppearance) changed by at most `start_max_color_change` (median over the views
+///      seen in both frames, 8-bit BGR distance) in each of its last min_track_frames - 1 steps:
+///      the same surface seen again, not a blob whose pixels come from different things in
+///      different frames.
+/// A start-window candidate keeps these criteria until frame run_start + 2 start_window_frames - 1
+/// (a person hidden at first); then it is an ordinary candidate. Candidates first seen after the
+/// start window need criterion 2 (the boundary), as in the paper.
 #pragma once
 
 #include <Eigen/Core>
+#include <functional>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -40,6 +61,23 @@ struct DiscoveryOptions {
   double max_step_m = 0.4;
   /// A voxel is U when U is its argmax with p >= p_label.
   double p_label = 0.5;
+  /// Start window (issue 22): candidates first seen within this many frames of the run's first
+  /// frame may become labels without having crossed the boundary (criteria 2a and 2b instead of
+  /// 2). 5: a person present at the start gets its label by frame run_start + 4 at the latest when
+  /// its component meets the criteria from the start (min_track_frames 3: at run_start + 2).
+  /// 0 = off (the paper: only the boundary).
+  int start_window_frames = 5;
+  /// 2a: smallest z extent of the component (m). 1.0: a 20 kg child (min_volume_m3) is about
+  /// 1.1 m tall; the mid-height ghosts and floor shadows of docs/multiobject.md span < 0.6 m.
+  double start_min_height_m = 1.0;
+  /// 2a: largest side of the component's xy bounding box (m). 1.2: an adult with swinging arms
+  /// spans 0.6-0.8 m, plus a few voxels of hull fattening on each side; two people side by side
+  /// span more.
+  double start_max_width_m = 1.2;
+  /// 2b: largest per-step change of the per-view mean colour (median over views, BGR levels).
+  double start_max_color_change = 30.0;
+  /// 2b: views with fewer unoccluded pixels in either frame are not compared.
+  int start_min_view_pixels = 20;
   bool Check(std::string* error) const;
 };
 
@@ -48,7 +86,19 @@ struct LabelComponent {
   double volume_m3 = 0;
   Eigen::Vector2d centroid_xy_m = Eigen::Vector2d::Zero();
   Eigen::Vector2d min_xy_m = Eigen::Vector2d::Zero(), max_xy_m = Eigen::Vector2d::Zero();
+  double min_z_m = 0, max_z_m = 0;  ///< z extent of its voxels (faces, not centres)
 };
+
+/// Per-view mean colour of a component's unoccluded pixels (criterion 2b); a view with no pixel
+/// has pixels[i] = 0.
+struct ComponentAppearance {
+  std::vector<Eigen::Vector3f> mean_bgr;
+  std::vector<int> pixels;
+};
+
+/// Median over the views with >= min_pixels pixels in both of |a.mean_bgr[i] - b.mean_bgr[i]|;
+/// +infinity when no view has enough pixels in both.
+double AppearanceChange(const ComponentAppearance& a, const ComponentAppearance& b, int min_pixels);
 
 /// 26-connected components of the voxels whose argmax label is `label_index` with p >= p_label,
 /// largest first.
@@ -63,23 +113,43 @@ double DistanceToSideFaces(const VolumeSpec& volume, const Eigen::Vector2d& min_
 class DiscoveryTracker {
  public:
   DiscoveryTracker(const VolumeSpec& volume, const DiscoveryOptions& options);
+  /// The appearance of component c of this frame (criterion 2b), computed on demand.
+  using AppearanceFn = std::function<ComponentAppearance(int component)>;
   /// Matches this frame's components to the candidates; returns the indices (into `components`)
-  /// of those that satisfy every criterion now (their candidates are removed).
-  std::vector<int> Update(int frame, const std::vector<LabelComponent>& components);
+  /// of those that satisfy every criterion now (their candidates are removed). The first call
+  /// sets run_start_frame() unless a state set it. `appearance` is called only for components of
+  /// candidates in the start window that are not yet labels; without it (empty), criterion 2b is
+  /// not applied.
+  /// `from_start` (optional) receives, per returned index, whether it qualified by the start
+  /// criteria (2a, 2b) rather than the boundary.
+  std::vector<int> Update(int frame, const std::vector<LabelComponent>& components,
+                          const AppearanceFn& appearance = {}, std::vector<bool>* from_start = nullptr);
   struct Candidate {
     Eigen::Vector2d xy_m = Eigen::Vector2d::Zero();
     int first_frame = 0, last_frame = 0, frames = 0;
     bool entered_at_boundary = false;
     double max_volume_m3 = 0;  ///< largest component volume on the track (criterion 1)
+    /// First seen within the start window (criteria 2a, 2b instead of 2).
+    bool present_at_start = false;
+    /// Consecutive steps with an appearance change <= start_max_color_change (criterion 2b).
+    int consistent_steps = 0;
+    ComponentAppearance appearance;  ///< of its last frame (start-window candidates only)
   };
   const std::vector<Candidate>& candidates() const { return candidates_; }
   /// Restores saved candidates (MultiObjectTracker::LoadState).
   void set_candidates(std::vector<Candidate> candidates) { candidates_ = std::move(candidates); }
+  /// The run's first frame (the start window's origin); nullopt before the first Update.
+  std::optional<int> run_start_frame() const { return run_start_frame_; }
+  void set_run_start_frame(std::optional<int> frame) { run_start_frame_ = frame; }
+  /// True when `frame` lies in the start window.
+  bool InStartWindow(int frame) const;
 
  private:
+  bool MeetsStartCriteria(const Candidate& cand, const LabelComponent& comp) const;  // 2a, 2b
   VolumeSpec volume_;
   DiscoveryOptions options_;
   std::vector<Candidate> candidates_;
+  std::optional<int> run_start_frame_;
 };
 
 }  // namespace obscura::multiobject
