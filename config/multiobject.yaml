@@ -43,7 +43,9 @@ multiobject:
     max_step_m: 0.4
     p_label: 0.5
     start_window_frames: 5       # people present at the run's (chunk's) start: candidates first seen in its first 5 frames need no boundary (issue 22); 0 = off
-    start_min_height_m: 1.0      # start criterion 2a: z extent of the U component
+    start_min_volume_m3: 0.01    # start criterion 1': largest U volume on the track (= localization.min_volume_m3; far people's U is their torso)
+    start_min_height_m: 0.3      # start criterion 2a: z extent of the U component
+    start_min_top_m: 1.0         # 2a: top of the U component above the floor (shoulders; not shadows, bags)
     start_max_width_m: 1.2       # 2a: larger side of its xy bounding box (one person, not a group)
     start_max_color_change: 30.0 # 2b: per-step change of the per-view mean colour (median over views, BGR levels)
     start_min_view_pixels: 20    # 2b: views with fewer unoccluded pixels are not compared

@@ -26,7 +26,10 @@ bool DiscoveryOptions::Check(std::string* error) const {
   if (!(max_step_m > 0)) return fail("discovery.max_step_m must be > 0");
   if (!(p_label > 0 && p_label <= 1)) return fail("discovery.p_label must be in (0, 1]");
   if (start_window_frames < 0) return fail("discovery.start_window_frames must be >= 0");
+  if (!(start_min_volume_m3 >= track_min_volume_m3 && start_min_volume_m3 <= min_volume_m3))
+    return fail("discovery.start_min_volume_m3 must be in [track_min_volume_m3, min_volume_m3]");
   if (!(start_min_height_m >= 0)) return fail("discovery.start_min_height_m must be >= 0");
+  if (!std::isfinite(start_min_top_m)) return fail("discovery.start_min_top_m must be finite");
   if (!(start_max_width_m > 0)) return fail("discovery.start_max_width_m must be > 0");
   if (!(start_max_color_change >= 0)) return fail("discovery.start_max_color_change must be >= 0");
   if (start_min_view_pixels < 1) return fail("discovery.start_min_view_pixels must be >= 1");
@@ -135,9 +138,11 @@ bool DiscoveryTracker::InStartWindow(int frame) const {
 bool DiscoveryTracker::MeetsStartCriteria(const Candidate& cand, const LabelComponent& comp) const {
   const double height = comp.max_z_m - comp.min_z_m;
   const Eigen::Vector2d side = comp.max_xy_m - comp.min_xy_m;
-  const bool shape = height >= options_.start_min_height_m && side.maxCoeff() <= options_.start_max_width_m;  // 2a
+  const bool big = cand.max_volume_m3 >= options_.start_min_volume_m3;  // 1'
+  const bool shape = height >= options_.start_min_height_m && comp.max_z_m - volume_.min_m.z() >= options_.start_min_top_m &&
+                     side.maxCoeff() <= options_.start_max_width_m;  // 2a
   const bool consistent = cand.consistent_steps >= options_.min_track_frames - 1;                              // 2b
-  return shape && consistent;
+  return big && shape && consistent;
 }
 
 std::vector<int> DiscoveryTracker::Update(int frame, const std::vector<LabelComponent>& components,
@@ -201,7 +206,7 @@ std::vector<int> DiscoveryTracker::Update(int frame, const std::vector<LabelComp
     if (cand.present_at_start && frame - *run_start_frame_ >= 2 * options_.start_window_frames)
       cand.present_at_start = false;
     update_appearance(cand, c, false);
-    if (big && inside && tracked && cand.present_at_start && MeetsStartCriteria(cand, comp))
+    if (inside && tracked && cand.present_at_start && MeetsStartCriteria(cand, comp))
       ready.emplace_back(c, true);
     else
       next.push_back(cand);

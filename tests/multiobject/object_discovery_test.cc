@@ -96,7 +96,9 @@ TEST(DiscoveryTracker, PersonEnteringFromTheBoundaryGetsExactlyOneLabel) {
 // criterion 1, so it gets its label as soon as it is inside and has been tracked long enough,
 // even in a frame where it is mostly hidden; a blob that never reaches the volume gets none.
 TEST(DiscoveryTracker, PartlyOccludedPersonGetsItsLabelWithinTwoFramesOfBeingInside) {
+  // The person enters after the start window (the run starts at frame -10 with nobody inside).
   DiscoveryTracker tracker(Volume(), DiscoveryOptions{});
+  tracker.Update(-10, {});
   // U volume per frame: entering (partly outside), then hidden to a third or less of a person.
   const double volume_m3[] = {0.010, 0.024, 0.015, 0.012, 0.014, 0.012, 0.016, 0.030};
   int created = 0, created_frame = -1, inside_frame = -1;
@@ -115,6 +117,7 @@ TEST(DiscoveryTracker, PartlyOccludedPersonGetsItsLabelWithinTwoFramesOfBeingIns
   // In the frame it is inside, its current volume (0.015 m3) is below min_volume_m3: the track's
   // largest volume decides. The same track with 0.015 m3 in every frame gets no label.
   DiscoveryTracker small(Volume(), DiscoveryOptions{});
+  small.Update(-10, {});
   int small_created = 0;
   for (int f = 0; f < 8; ++f)
     small_created += static_cast<int>(small.Update(f, {Blob(-2.02 + 0.15 * f, 0.3, 0.15, 0.015)}).size());
@@ -126,9 +129,9 @@ TEST(DiscoveryTracker, ShortNoiseBlobAndInteriorGhostGetNoLabel) {
   int created = 0;
   for (int f = 0; f < 12; ++f) {
     std::vector<LabelComponent> comps;
-    comps.push_back(Blob(0.1, 0.2, 0.2, 0.15, 0.8, 1.4));  // ghost: big, steady, mid height, never at the boundary
-    // Person-shaped but first seen after the start window (5 frames): only the boundary lets it in.
-    if (f >= 6) comps.push_back(Blob(-0.9, -0.9, 0.25, 0.1));
+    // Ghost: big, steady, never at the boundary, first seen after the start window (frames 0-4),
+    // where only the boundary lets a label in.
+    if (f >= 5) comps.push_back(Blob(0.1, 0.2, 0.2, 0.15));
     if (f == 3 || f == 4) comps.push_back(Blob(-1.9, -1.0, 0.1, 0.06));  // 2-frame blob at the boundary
     if (f % 2 == 0) comps.push_back(Blob(1.85, 1.0, 0.1, 0.08));         // flickers: track breaks
     created += static_cast<int>(tracker.Update(f, comps).size());
@@ -161,32 +164,34 @@ TEST(DiscoveryTracker, PeopleInsideFromTheFirstFrameGetOneLabelEachWithinTheStar
                   .empty());
 }
 
-// The start criteria reject what is not one person: a hull ghost at mid height, a floor shadow, two
-// people whose components touch (too wide), a person-sized blob whose colours jump from frame to
-// frame (its pixels are different things in different frames), and a person too small in volume.
-// Each is tested alone so that each criterion is shown to decide.
-TEST(DiscoveryTracker, StartWindowRejectsGhostsShadowsGroupsAndInconsistentColours) {
+// The start criteria reject what is not one person: a floor shadow, a low object (a bag, a
+// bench), two people whose components touch (too wide), a person-sized blob whose colours jump
+// from frame to frame (its pixels are different things in different frames), and a blob below the
+// start volume. Each is tested alone so that each criterion is shown to decide.
+TEST(DiscoveryTracker, StartWindowRejectsShadowsLowObjectsGroupsAndInconsistentColours) {
   const auto steady = [](int, int) { return Colour(40, 40, 200); };
   struct Case {
     const char* what;
     LabelComponent blob;
     std::function<ComponentAppearance(int, int)> appearance;
+    DiscoveryOptions options;
   };
   const std::vector<Case> cases = {
-      {"mid-height ghost", Blob(0.2, 0.1, 0.3, 0.12, 0.7, 1.4), steady},
-      {"floor shadow", Blob(0.2, 0.1, 0.4, 0.03, 0.0, 0.1), steady},
-      {"two people side by side", Blob(0.2, 0.1, 0.7, 0.18), steady},
+      {"floor shadow", Blob(0.2, 0.1, 0.4, 0.03, 0.0, 0.1), steady, {}},
+      {"low object", Blob(0.2, 0.1, 0.3, 0.05, 0.0, 0.8), steady, {}},
+      {"two people side by side", Blob(0.2, 0.1, 0.7, 0.18), steady, {}},
       {"colours jump", Blob(0.2, 0.1, 0.25, 0.09),
-       [](int f, int) { return f % 2 ? Colour(40, 40, 200) : Colour(200, 200, 40); }},
-      {"too small", Blob(0.2, 0.1, 0.1, 0.01), steady},
+       [](int f, int) { return f % 2 ? Colour(40, 40, 200) : Colour(200, 200, 40); }, {}},
+      {"below the start volume", Blob(0.2, 0.1, 0.1, 0.008), steady, {}},
   };
   for (const Case& c : cases) {
     const auto comps = [&](int) { return std::vector<LabelComponent>{c.blob}; };
-    EXPECT_TRUE(RunDiscovery(DiscoveryOptions{}, 0, 12, comps, c.appearance).empty()) << c.what;
+    EXPECT_TRUE(RunDiscovery(c.options, 0, 12, comps, c.appearance).empty()) << c.what;
   }
-  // The same person-shaped blob with steady colours does get its label (the cases are not vacuous).
+  // A person's torso seen from far (courtyard-s1: 0.012 m3, z 0.9-1.4 m) with steady colours does
+  // get its label (the cases are not vacuous).
   EXPECT_EQ(RunDiscovery(DiscoveryOptions{}, 0, 12,
-                         [](int) { return std::vector<LabelComponent>{Blob(0.2, 0.1, 0.25, 0.09)}; }, steady)
+                         [](int) { return std::vector<LabelComponent>{Blob(0.2, 0.1, 0.15, 0.012, 0.9, 1.4)}; }, steady)
                 .size(),
             1u);
 }

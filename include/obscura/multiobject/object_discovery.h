@@ -24,12 +24,16 @@
 /// e.g. `--frames 50:`) never cross the boundary. A candidate first seen within the **start
 /// window**, the first `start_window_frames` frames of the run (frames run_start ..
 /// run_start + start_window_frames - 1, run_start = the first frame given to Update, kept by the
-/// tracker state), replaces criterion 2 by two criteria that a person meets and the hull's
-/// ghosts, floor shadows and merged groups do not (criteria 1, 3 and 4 still apply):
-///  2a. shape: in the current frame its component spans at least `start_min_height_m` in z (a
-///      standing or walking person; ghosts between people are lenses at mid height, shadows lie
-///      on the floor) and the larger side of its xy bounding box is at most `start_max_width_m`
-///      (one person, not a group whose U components touch);
+/// tracker state), replaces criteria 1 and 2 by three that a person meets and floor shadows, low
+/// objects, noise and merged groups do not (criteria 3 and 4 still apply). A hull ghost with a
+/// person's shape and steady colours in the start window is not rejected: it is U like everyone
+/// else then (docs/multiobject.md, "Start window"):
+///  1'. volume: criterion 1 with `start_min_volume_m3` (people present at the start may be far from
+///      every camera, their U components only torsos);
+///  2a. shape: in the current frame its component spans at least `start_min_height_m` in z, its
+///      top is at least `start_min_top_m` above the floor (a standing or walking person; shadows
+///      lie on the floor) and the larger side of its xy bounding box is at most
+///      `start_max_width_m` (one person, not a group whose U components touch);
 ///  2b. appearance consistency: the per-view mean colour of its unoccluded pixels
 ///      (ComponentAppearance) changed by at most `start_max_color_change` (median over the views
 ///      seen in both frames, 8-bit BGR distance) in each of its last min_track_frames - 1 steps:
@@ -67,9 +71,19 @@ struct DiscoveryOptions {
   /// its component meets the criteria from the start (min_track_frames 3: at run_start + 2).
   /// 0 = off (the paper: only the boundary).
   int start_window_frames = 5;
-  /// 2a: smallest z extent of the component (m). 1.0: a 20 kg child (min_volume_m3) is about
-  /// 1.1 m tall; the mid-height ghosts and floor shadows of docs/multiobject.md span < 0.6 m.
-  double start_min_height_m = 1.0;
+  /// Criterion 1 in the start window: largest volume on the track (m³). 0.01 (=
+  /// localization.min_volume_m3: a smaller label would be absent, "lost", from its first frame).
+  /// Below min_volume_m3 because on courtyard-s1 (12 cameras at 30 m, 0.56 px per 2 cm voxel) the
+  /// U components of the people present at the start are 0.006-0.03 m³ (their torsos; legs and
+  /// heads are thinner than the silhouettes resolve), below the 0.02 of an entering person, so
+  /// the shape, appearance and track criteria decide.
+  double start_min_volume_m3 = 0.01;
+  /// 2a: smallest z extent of the component (m). 0.3: those torsos span 0.42-1.5 m; floor shadows
+  /// (z < 0.2 m) and flat blobs do not.
+  double start_min_height_m = 0.3;
+  /// 2a: lowest top of the component (m above the volume's floor). 1.0: a person's shoulders
+  /// (courtyard-s1: tops 1.33-1.67 m); shadows, bags and benches stay below.
+  double start_min_top_m = 1.0;
   /// 2a: largest side of the component's xy bounding box (m). 1.2: an adult with swinging arms
   /// spans 0.6-0.8 m, plus a few voxels of hull fattening on each side; two people side by side
   /// span more.
