@@ -1,11 +1,13 @@
 // SPDX-License-Identifier: Apache-2.0
 /// @file cmd_synth.cc
-/// @brief `obscura synth <preset | spec.yaml> <out-dir> [--seed N] [--frames N]`: synthetic datasets.
+/// @brief `obscura synth <preset | spec.yaml> <out-dir> [--seed N] [--frames N] [--randomize SEED]`:
+/// synthetic datasets.
 #include <iostream>
 
 #include "command_registry.h"
 #include "obscura/core/error.h"
 #include "obscura/synth/generator.h"
+#include "obscura/synth/randomize.h"
 #include "obscura/synth/synth_spec.h"
 
 namespace {
@@ -19,22 +21,39 @@ void SetupSynth(CLI::App& root) {
   auto frames = std::make_shared<int>(0);
   auto print_spec = std::make_shared<bool>(false);
   auto no_sheet = std::make_shared<bool>(false);
+  auto randomize = std::make_shared<long>(-1);
+  auto background_frames = std::make_shared<int>(0);
+  auto image_scale = std::make_shared<double>(1.0);
+  auto voxel_size = std::make_shared<double>(0.0);
   cmd->add_option("spec", *spec, "Preset name or spec YAML file (docs/synth.md)")->required();
   cmd->add_option("out", *out, "Output dataset folder (required unless --print-spec)");
   cmd->add_option("--seed", *seed, "Random seed (default: the spec's seed)")->check(CLI::NonNegativeNumber);
   cmd->add_option("--frames", *frames, "Number of frames (default: the spec's frames)")->check(CLI::PositiveNumber);
   cmd->add_flag("--print-spec", *print_spec, "Print the preset's spec YAML and exit");
   cmd->add_flag("--no-contact-sheet", *no_sheet, "Do not write contact_sheet.png");
+  cmd->add_option("--randomize", *randomize,
+                  "Randomize clothing, imaging chain, lighting, layout and people with this seed (docs/synth.md)")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--background-frames", *background_frames, "Number of background frames (default: the spec's)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--image-scale", *image_scale, "Scale every camera's image size (default 1)")->check(CLI::PositiveNumber);
+  cmd->add_option("--voxel-size", *voxel_size, "Ground-truth voxel size in metres (default: the spec's)")
+      ->check(CLI::PositiveNumber);
   cmd->callback([=] {
     if (*print_spec) {
       std::cout << obscura::synth::PresetYaml(*spec);
       return;
     }
     if (out->empty()) throw obscura::UsageError("synth: an output folder is required");
-    const obscura::synth::SynthSpec s = obscura::synth::LoadSynthSpec(*spec);
+    obscura::synth::SynthSpec s = obscura::synth::LoadSynthSpec(*spec);
+    if (*randomize >= 0 && *seed >= 0) throw obscura::UsageError("synth: give --seed or --randomize, not both");
+    if (*voxel_size > 0) s.volume.voxel_size_m = *voxel_size;
+    if (*image_scale != 1.0) obscura::synth::ScaleImages(&s, *image_scale);
+    if (*frames > 0) s.frames = *frames;
+    if (*background_frames > 0) s.background_frames = *background_frames;
+    if (*randomize >= 0) s = obscura::synth::RandomizeSpec(s, static_cast<unsigned>(*randomize));
     obscura::synth::SynthOptions options;
     if (*seed >= 0) options.seed = static_cast<unsigned>(*seed);
-    if (*frames > 0) options.frames = *frames;
     options.contact_sheet = !*no_sheet;
     const auto summary = obscura::synth::GenerateDataset(s, *out, options);
     std::cout << "synth: wrote " << *out << ": " << summary.frames << " frames x " << summary.cameras << " cameras, "

@@ -8,6 +8,7 @@ obscura_add_library(synth
     mesh_ply.cc
     presets.cc
     primitive.cc
+    randomize.cc
     renderer.cc
     synth_spec.cc
     walker.cc

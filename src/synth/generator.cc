@@ -83,6 +83,10 @@ Lighting LightAt(const LightSpec& l, double t) {
   out.to_sun = Eigen::Vector3d(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el));
   out.sun_intensity = l.sun_intensity * (1.0 + l.intensity_drift * std::sin(2 * kPi * t / l.intensity_period_s));
   out.ambient = l.ambient;
+  out.clouds = l.clouds;
+  out.cloud_size_m = l.cloud_size_m;
+  const double heading = l.cloud_heading_deg * kPi / 180.0;
+  out.cloud_offset_m = l.cloud_speed_mps * t * Eigen::Vector2d(std::cos(heading), std::sin(heading));
   return out;
 }
 
@@ -167,6 +171,7 @@ cv::Mat MaskOverlay(const cv::Mat& bgr, const cv::Mat& visible, const cv::Mat& s
 
 bool SynthOptions::Check(std::string* error) const {
   if (frames && *frames < 1) { *error = "--frames must be >= 1"; return false; }
+  if (background_frames && *background_frames < 1) { *error = "--background-frames must be >= 1"; return false; }
   return true;
 }
 
@@ -178,6 +183,7 @@ SynthSummary GenerateDataset(const SynthSpec& spec_in, const fs::path& out_dir, 
   SynthSpec spec = spec_in;
   if (opt.seed) spec.seed = *opt.seed;
   if (opt.frames) spec.frames = *opt.frames;
+  if (opt.background_frames) spec.background_frames = *opt.background_frames;
   if (!spec.Check(&error)) throw InputError(spec.source + ": " + error);
   fs::create_directories(out_dir);
 
@@ -195,7 +201,19 @@ SynthSummary GenerateDataset(const SynthSpec& spec_in, const fs::path& out_dir, 
     const Eigen::Vector2d pp(sym(spec.imaging.principal_jitter_px), sym(spec.imaging.principal_jitter_px));
     responses.push_back(r);
     cameras.push_back(MakeLookAtCamera(cs.name, cs.position_m, cs.target_m, cs.width, cs.height, cs.hfov_deg, pp,
-                                       spec.imaging.k1, spec.imaging.k2));
+                                       cs.k1.value_or(spec.imaging.k1), cs.k2.value_or(spec.imaging.k2), cs.roll_deg));
+  }
+  // White balance drift: its own generator, so that scenes without drift keep their bytes.
+  if (spec.imaging.wb_drift > 0 || spec.imaging.black_level > 0) {
+    std::mt19937 wb_rng(spec.seed ^ 0x77b1a5e3U);
+    std::uniform_real_distribution<double> wb_unit(0.0, 1.0);
+    for (CameraResponse& r : responses) {
+      for (int c = 0; c < 3; ++c) {
+        r.wb_phase_rad[c] = 2.0 * kPi * wb_unit(wb_rng);
+        r.wb_period_s[c] = spec.imaging.wb_drift_period_s * (0.5 + wb_unit(wb_rng));
+      }
+      r.black_level = spec.imaging.black_level * wb_unit(wb_rng);
+    }
   }
   std::vector<PersonLook> looks;
   const double hue0 = unit(rng);
@@ -314,7 +332,9 @@ SynthSummary GenerateDataset(const SynthSpec& spec_in, const fs::path& out_dir, 
     tbb::parallel_for(0, n_cams, [&](int c) {
       const RenderedView view = RenderView(rays[c], layers[c], world);
       total_rays += view.rays;
-      const cv::Mat img = FormImage(view.radiance_rgb, responses[c], spec.imaging, noise_seed(0xF0u, f, c));
+      CameraResponse response_t = responses[c];
+      response_t.gain_rgb = GainAt(responses[c], spec.imaging, t);
+      const cv::Mat img = FormImage(view.radiance_rgb, response_t, spec.imaging, noise_seed(0xF0u, f, c));
       const std::string name = Frame6(f) + ".png";
       WritePng(out_dir / "frames" / cameras[c].name / name, img);
       WritePng(out_dir / "gt" / "masks" / cameras[c].name / name, view.visible_label);
@@ -369,7 +389,9 @@ SynthSummary GenerateDataset(const SynthSpec& spec_in, const fs::path& out_dir, 
         tbb::parallel_for(0, n_cams, [&](int c) {
           const RenderedView view = RenderView(rays[c], layers[c], world);
           total_rays += view.rays;
-          const cv::Mat img = FormImage(view.radiance_rgb, responses[c], spec.imaging, noise_seed(0xA0u + label, f, c));
+          CameraResponse response_t = responses[c];
+          response_t.gain_rgb = GainAt(responses[c], spec.imaging, t);
+          const cv::Mat img = FormImage(view.radiance_rgb, response_t, spec.imaging, noise_seed(0xA0u + label, f, c));
           const fs::path dir = out_dir / "appearance" / std::to_string(label) / cameras[c].name;
           WritePng(dir / (Frame6(f) + ".png"), img);
           cv::Mat mask = (view.visible_label == label);  // 255 inside, 0 outside
@@ -411,6 +433,8 @@ SynthSummary GenerateDataset(const SynthSpec& spec_in, const fs::path& out_dir, 
   json cams_json = json::array();
   for (size_t c = 0; c < cameras.size(); ++c)
     cams_json.push_back({{"name", cameras[c].name}, {"gain_rgb", Vec(responses[c].gain_rgb)}, {"gamma", responses[c].gamma},
+                         {"wb_phase_rad", Vec(responses[c].wb_phase_rad)}, {"wb_period_s", Vec(responses[c].wb_period_s)},
+                         {"black_level", responses[c].black_level}, {"k1", cameras[c].dist[0]}, {"k2", cameras[c].dist[1]}, {"roll_deg", spec.cameras[c].roll_deg},
                          {"center", Vec(cameras[c].CenterInWorld())}});
   const json gt{{"version", 1}, {"generator", "obscura synth"}, {"source", spec.source}, {"name", spec.name},
                 {"seed", spec.seed}, {"fps", spec.fps}, {"frame_range", {0, spec.frames - 1}}, {"ground_z", 0.0},

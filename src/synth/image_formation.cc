@@ -36,6 +36,15 @@ const std::vector<float>& GaussTable() {
 
 }  // namespace
 
+Eigen::Vector3d GainAt(const CameraResponse& r, const ImagingSpec& im, double t) {
+  Eigen::Vector3d g = r.gain_rgb;
+  if (im.wb_drift <= 0) return g;
+  for (int c = 0; c < 3; ++c)
+    g[c] *= 1.0 + im.wb_drift * (std::sin(2.0 * 3.14159265358979323846 * t / r.wb_period_s[c] + r.wb_phase_rad[c]) -
+                                 std::sin(r.wb_phase_rad[c]));
+  return g;
+}
+
 cv::Mat FormImage(const cv::Mat& radiance_rgb, const CameraResponse& response, const ImagingSpec& im,
                   std::uint32_t noise_seed) {
   cv::Mat blurred = radiance_rgb;
@@ -46,17 +55,23 @@ cv::Mat FormImage(const cv::Mat& radiance_rgb, const CameraResponse& response, c
   // A 4096-entry table of the encoding curve per channel keeps the pow() out of the pixel loop.
   constexpr int kLut = 4096;
   std::vector<float> lut(kLut + 1);
-  for (int i = 0; i <= kLut; ++i) lut[i] = static_cast<float>(255.0 * std::pow(static_cast<double>(i) / kLut, inv_gamma));
+  const double b = response.black_level;
+  for (int i = 0; i <= kLut; ++i)
+    lut[i] = static_cast<float>(b > 0 ? b + (255.0 - b) * std::pow(static_cast<double>(i) / kLut, inv_gamma)
+                                      : 255.0 * std::pow(static_cast<double>(i) / kLut, inv_gamma));
   const Eigen::Vector3d k = im.exposure * response.gain_rgb;
   const std::vector<float>& gauss = GaussTable();
+  const double cu = 0.5 * (w - 1), cv = 0.5 * (h - 1), inv_r2_corner = 1.0 / (cu * cu + cv * cv);
   tbb::parallel_for(tbb::blocked_range<int>(0, h, 8), [&](const tbb::blocked_range<int>& r) {
     for (int v = r.begin(); v < r.end(); ++v) {
       const float* in = blurred.ptr<float>(v);
       std::uint8_t* px = out.ptr<std::uint8_t>(v);
       for (int u = 0; u < w; ++u) {
         const std::uint32_t pix = static_cast<std::uint32_t>(v) * static_cast<std::uint32_t>(w) + u;
+        const double vignette =
+            im.vignetting > 0 ? 1.0 - im.vignetting * ((u - cu) * (u - cu) + (v - cv) * (v - cv)) * inv_r2_corner : 1.0;
         for (int c = 0; c < 3; ++c) {
-          const double x = std::clamp(k[c] * in[3 * u + c], 0.0, 1.0) * kLut;
+          const double x = std::clamp(k[c] * vignette * in[3 * u + c], 0.0, 1.0) * kLut;
           const int i = std::min(static_cast<int>(x), kLut - 1);
           double value = lut[i] + (x - i) * (lut[i + 1] - lut[i]);
           if (im.noise_sigma > 0) value += im.noise_sigma * gauss[texture::Hash(noise_seed ^ texture::Hash(pix * 3u + c)) & kGaussMask];

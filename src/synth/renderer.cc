@@ -145,6 +145,15 @@ Eigen::Vector3d BodyAlbedo(const Body& b, const BodyCapsule& c, const Eigen::Vec
   return b.shirt;
 }
 
+// Cloud cover in [0, 1] over ground point (x, y): smoothstep of a value-noise field of cells of
+// cloud_size_m that has drifted by cloud_offset_m (sharp enough to read as cloud edges).
+double CloudCover(const Lighting& l, const Eigen::Vector3d& p, std::uint32_t seed) {
+  const Eigen::Vector3d q(p.x() - l.cloud_offset_m.x(), p.y() - l.cloud_offset_m.y(), 0.0);
+  const double n = texture::ValueNoise(q, l.cloud_size_m, seed ^ 0x5bd1e995U);
+  const double t = std::clamp((n - 0.4) / 0.25, 0.0, 1.0);
+  return t * t * (3 - 2 * t);
+}
+
 }  // namespace
 
 Occluder MakeOccluder(const std::string& name, const std::vector<Primitive>& parts, const Eigen::Vector3d& albedo) {
@@ -297,6 +306,7 @@ RenderedView RenderView(const CameraRays& rays, const StaticLayer& layer, const 
               ++n_rays;
               if (Blocked(s, p + kShadowOffsetM * normal, to_sun)) direct = 0.0;
             }
+            if (s.light.clouds > 0 && direct > 0) direct *= 1.0 - s.light.clouds * CloudCover(s.light, p, s.texture_seed);
           }
           // Hemispherical ambient: surfaces facing up see more sky.
           const double sky_view = 0.65 + 0.35 * normal.z();

@@ -178,7 +178,7 @@ class SpecParser {
           spec->cameras.push_back(cam);
         }
       } else {
-        Keys(n, where, {"name", "position", "target", "width", "height", "hfov_deg"});
+        Keys(n, where, {"name", "position", "target", "width", "height", "hfov_deg", "roll_deg", "k1", "k2"});
         CameraSpec cam;
         if (!n["position"]) Fail(where, "expected position [x, y, z] (or a ring: {...})");
         cam.position_m = Vec3(n["position"], where + ".position");
@@ -186,6 +186,9 @@ class SpecParser {
         Opt(n, "width", where, &cam.width);
         Opt(n, "height", where, &cam.height);
         Opt(n, "hfov_deg", where, &cam.hfov_deg);
+        Opt(n, "roll_deg", where, &cam.roll_deg);
+        if (n["k1"]) cam.k1 = Num(n["k1"], Path(where, "k1"));
+        if (n["k2"]) cam.k2 = Num(n["k2"], Path(where, "k2"));
         char name[32];
         std::snprintf(name, sizeof(name), "cam%02d", index++);
         cam.name = n["name"] ? Str(n["name"], where + ".name") : std::string(name);
@@ -205,6 +208,8 @@ bool LightSpec::Check(std::string* error) const {
   if (sun_intensity < 0 || ambient < 0) { *error = "light.sun_intensity and light.ambient must be >= 0"; return false; }
   if (intensity_drift < 0 || intensity_drift >= 1) { *error = "light.intensity_drift must be in [0, 1)"; return false; }
   if (intensity_period_s <= 0) { *error = "light.intensity_period_s must be > 0"; return false; }
+  if (clouds < 0 || clouds > 1) { *error = "light.clouds must be in [0, 1]"; return false; }
+  if (cloud_size_m <= 0 || cloud_speed_mps < 0) { *error = "light.cloud_size_m must be > 0 and cloud_speed_mps >= 0"; return false; }
   return true;
 }
 
@@ -215,6 +220,9 @@ bool ImagingSpec::Check(std::string* error) const {
   if (blur_sigma_px < 0 || noise_sigma < 0) { *error = "imaging.blur_sigma_px and noise_sigma must be >= 0"; return false; }
   if (jpeg_quality < 0 || jpeg_quality > 100) { *error = "imaging.jpeg_quality must be 0 (off) or 1..100"; return false; }
   if (principal_jitter_px < 0) { *error = "imaging.principal_jitter_px must be >= 0"; return false; }
+  if (wb_drift < 0 || wb_drift >= 0.5 || wb_drift_period_s <= 0) { *error = "imaging.wb_drift must be in [0, 0.5) and wb_drift_period_s > 0"; return false; }
+  if (vignetting < 0 || vignetting >= 1) { *error = "imaging.vignetting must be in [0, 1)"; return false; }
+  if (black_level < 0 || black_level > 64) { *error = "imaging.black_level must be in [0, 64] levels"; return false; }
   return true;
 }
 
@@ -290,7 +298,8 @@ SynthSpec ParseSynthSpec(const std::string& text, const std::string& source) {
   if (root["light"]) {
     const YAML::Node l = root["light"];
     p.Keys(l, "light", {"sun_azimuth_deg", "sun_elevation_deg", "sun_intensity", "ambient",
-                        "azimuth_drift_deg_per_s", "intensity_drift", "intensity_period_s"});
+                        "azimuth_drift_deg_per_s", "intensity_drift", "intensity_period_s", "clouds",
+                        "cloud_size_m", "cloud_speed_mps", "cloud_heading_deg"});
     p.Opt(l, "sun_azimuth_deg", "light", &s.light.sun_azimuth_deg);
     p.Opt(l, "sun_elevation_deg", "light", &s.light.sun_elevation_deg);
     p.Opt(l, "sun_intensity", "light", &s.light.sun_intensity);
@@ -298,11 +307,16 @@ SynthSpec ParseSynthSpec(const std::string& text, const std::string& source) {
     p.Opt(l, "azimuth_drift_deg_per_s", "light", &s.light.azimuth_drift_deg_per_s);
     p.Opt(l, "intensity_drift", "light", &s.light.intensity_drift);
     p.Opt(l, "intensity_period_s", "light", &s.light.intensity_period_s);
+    p.Opt(l, "clouds", "light", &s.light.clouds);
+    p.Opt(l, "cloud_size_m", "light", &s.light.cloud_size_m);
+    p.Opt(l, "cloud_speed_mps", "light", &s.light.cloud_speed_mps);
+    p.Opt(l, "cloud_heading_deg", "light", &s.light.cloud_heading_deg);
   }
   if (root["imaging"]) {
     const YAML::Node m = root["imaging"];
     p.Keys(m, "imaging", {"gain_jitter", "gamma", "gamma_jitter", "exposure", "blur_sigma_px", "noise_sigma",
-                          "jpeg_quality", "k1", "k2", "principal_jitter_px"});
+                          "jpeg_quality", "k1", "k2", "principal_jitter_px", "wb_drift", "wb_drift_period_s",
+                          "vignetting", "black_level"});
     p.Opt(m, "gain_jitter", "imaging", &s.imaging.gain_jitter);
     p.Opt(m, "gamma", "imaging", &s.imaging.gamma);
     p.Opt(m, "gamma_jitter", "imaging", &s.imaging.gamma_jitter);
@@ -313,6 +327,10 @@ SynthSpec ParseSynthSpec(const std::string& text, const std::string& source) {
     p.Opt(m, "k1", "imaging", &s.imaging.k1);
     p.Opt(m, "k2", "imaging", &s.imaging.k2);
     p.Opt(m, "principal_jitter_px", "imaging", &s.imaging.principal_jitter_px);
+    p.Opt(m, "wb_drift", "imaging", &s.imaging.wb_drift);
+    p.Opt(m, "wb_drift_period_s", "imaging", &s.imaging.wb_drift_period_s);
+    p.Opt(m, "vignetting", "imaging", &s.imaging.vignetting);
+    p.Opt(m, "black_level", "imaging", &s.imaging.black_level);
   }
   if (root["occluders"]) {
     const YAML::Node list = root["occluders"];

@@ -26,6 +26,7 @@ namespace obscura::synth {
 struct SynthOptions {
   std::optional<unsigned> seed;  // overrides spec.seed
   std::optional<int> frames;     // overrides spec.frames
+  std::optional<int> background_frames;  // overrides spec.background_frames
   bool contact_sheet = true;     // write <out>/contact_sheet.png
   bool progress = true;          // draw a progress bar (obscura/core/progress.h)
 

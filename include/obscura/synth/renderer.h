@@ -53,6 +53,10 @@ struct Lighting {
   Eigen::Vector3d to_sun = Eigen::Vector3d(0.5, 0.3, 0.8).normalized();  // unit, world
   double sun_intensity = 1.6;
   double ambient = 0.45;
+  // Passing clouds (LightSpec): direct light *= 1 - clouds * CloudCover(x - offset) (0: clear sky).
+  double clouds = 0.0;
+  double cloud_size_m = 8.0;
+  Eigen::Vector2d cloud_offset_m = Eigen::Vector2d::Zero();  // how far the cloud field has drifted
 };
 
 struct WorldScene {

@@ -11,6 +11,7 @@
 
 #include <Eigen/Core>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -27,6 +28,8 @@ struct CameraSpec {
   int width = 640;
   int height = 480;
   double hfov_deg = 65.0;  // horizontal field of view
+  double roll_deg = 0.0;   // rotation of the image about the optical axis (clockwise in the image)
+  std::optional<double> k1, k2;  // radial distortion of this camera; unset: imaging.k1 / k2
 };
 
 /// A static occluder: a named union of primitives (non-convex unions allowed: arch, bench).
@@ -57,6 +60,12 @@ struct LightSpec {
   double azimuth_drift_deg_per_s = 0.8;  // sun moves (shadows rotate) over the sequence
   double intensity_drift = 0.12;     // relative amplitude of the slow sun intensity change
   double intensity_period_s = 23.0;  // its period
+  // Passing clouds: the direct light is dimmed by up to `clouds` (0: none) under a value-noise
+  // cloud field of `cloud_size_m` cells drifting at `cloud_speed_mps` towards `cloud_heading_deg`.
+  double clouds = 0.0;
+  double cloud_size_m = 8.0;
+  double cloud_speed_mps = 2.0;
+  double cloud_heading_deg = 0.0;
 
   bool Check(std::string* error) const;
 };
@@ -72,6 +81,12 @@ struct ImagingSpec {
   int jpeg_quality = 0;          // 1..100: add JPEG artefacts at this quality; 0: off
   double k1 = 0.0, k2 = 0.0;     // radial distortion of every camera (written into cameras.yaml dist)
   double principal_jitter_px = 2.0;  // principal point offset U(-j, j) per camera
+  // White balance drift: per camera and channel, gain *= 1 + wb_drift * sin(2 pi t / period + phase)
+  // with a period drawn in [0.5, 1.5] * wb_drift_period_s and a random phase (0: off).
+  double wb_drift = 0.0;
+  double wb_drift_period_s = 6.0;
+  double vignetting = 0.0;  // radiance *= 1 - vignetting * (r / r_corner)^2, r from the image centre
+  double black_level = 0.0;  // per camera U(0, black_level) 8-bit levels: v = b + (255 - b) / 255 * v
 
   bool Check(std::string* error) const;
 };
