@@ -54,6 +54,7 @@ struct ReconstructArgs {
   bool no_masks = false;
   bool no_report = false;
   bool no_relit = false;
+  int shadow_texture = -1;  // -1: the options' default
   double p_detect = 0.9;
   double prior = 0.5;
   double coarsest = 0;
@@ -101,6 +102,10 @@ void SetupReconstruct(CLI::App& root) {
   cmd->add_flag("--no-relit", a->no_relit,
                 "Background path: brighter copies of the background (a static shadow the sun left) stay "
                 "foreground (shadow.relit off; docs/appearance.md \"Shadows\")");
+  cmd->add_option("--shadow-texture", a->shadow_texture,
+                  "Background path: 1 refuses the shadow/relit explanation where the frame's texture contradicts "
+                  "the background's, 0 does not (shadow.texture_gate; docs/appearance.md \"Shadows\")")
+      ->check(CLI::Range(0, 1));
   cmd->add_option("--fusion", a->fusion,
                   "View fusion rule: auto, independent (eq. 24 as printed), consistent, robust "
                   "(fixed p_view_miss) or adaptive (robust with the miss probability estimated per "
@@ -151,6 +156,7 @@ void SetupReconstruct(CLI::App& root) {
     o.meshes = a->meshes;
     o.evidence.compensation.enabled = !a->no_gain;
     if (a->no_relit) o.evidence.shadow.relit = false;
+    if (a->shadow_texture >= 0) o.evidence.shadow.texture_gate = a->shadow_texture == 1;
     o.use_masks = !a->no_masks;
     o.report = !a->no_report;
     o.evidence.sensor.p_detect = a->p_detect;

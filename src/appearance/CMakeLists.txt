@@ -5,6 +5,7 @@ obscura_add_library(appearance
     background_model.cc
     color_compensation.cc
     shadow_model.cc
+    shadow_texture.cc
     color_gmm.cc
     model_file.cc
     pixel_footprint.cc

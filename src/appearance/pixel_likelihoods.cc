@@ -4,11 +4,13 @@
 #include "obscura/appearance/pixel_likelihoods.h"
 
 #include <algorithm>
+#include <limits>
 #include <cmath>
 #include <opencv2/core/utility.hpp>
 #include <stdexcept>
 
 #include "appearance/evidence_kernels.h"
+#include "obscura/appearance/shadow_texture.h"
 
 namespace obscura {
 
@@ -41,10 +43,14 @@ cv::Mat BackgroundLogLikelihood(const cv::Mat& bgr, const BackgroundModel& backg
   // Where the Gaussian alone beats every foreground model by the margin, adding the shadow term
   // cannot change the evidence: skipped (same rule as the window search).
   const float skip_at = accept - static_cast<float>(std::log1p(-options.shadow.prior));
-  const cv::Mat log_shadow =
+  cv::Mat log_shadow =
       per_pixel ? ShadowLogLikelihood(bgr, background, gain_bgr, options.shadow,
                                       log_gauss - max_log_foreground_map, skip_at)
                 : ShadowLogLikelihood(bgr, background, gain_bgr, options.shadow, log_gauss, skip_at);
+  // Texture consistency (shadow_texture.h): no shadow or relit branch where the frame's texture
+  // contradicts the background's.
+  if (options.shadow.texture_gate)
+    log_shadow.setTo(-std::numeric_limits<float>::infinity(), ShadowTextureMismatch(bgr, background, options.shadow));
   // L_∅ = (1 - p_s) L_gauss + p_s L_sh, by log-sum-exp.
   const float log_keep = static_cast<float>(std::log1p(-options.shadow.prior));
   const float log_ps = static_cast<float>(std::log(options.shadow.prior));

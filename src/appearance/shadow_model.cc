@@ -21,6 +21,11 @@ bool ShadowModelOptions::Check(std::string* error) const {
     *error = "shadow.prior must be in (0, 1), got " + std::to_string(prior);
     return false;
   }
+  if (texture_window_px < 1 || texture_window_px > 10 || !(texture_min_snr > 0) ||
+      !(texture_min_ncc > -1 && texture_min_ncc < 1)) {
+    *error = "shadow: need texture_window_px in [1, 10], texture_min_snr > 0, texture_min_ncc in (-1, 1)";
+    return false;
+  }
   if (!(extra_sigma >= 0)) {
     *error = "shadow.extra_sigma must be >= 0 (8-bit levels)";
     return false;

@@ -146,7 +146,11 @@ nlohmann::json ToJson(const ReconstructOptions& o) {
                      {"max_attenuation", o.evidence.shadow.max_attenuation},
                      {"prior", o.evidence.shadow.prior},
                      {"extra_sigma", o.evidence.shadow.extra_sigma},
-                     {"relit", o.evidence.shadow.relit}}}};
+                     {"relit", o.evidence.shadow.relit},
+                     {"texture_gate", o.evidence.shadow.texture_gate},
+                     {"texture_window_px", o.evidence.shadow.texture_window_px},
+                     {"texture_min_snr", o.evidence.shadow.texture_min_snr},
+                     {"texture_min_ncc", o.evidence.shadow.texture_min_ncc}}}};
   const ColorGmmOptions& gmm = o.appearance.gmm;
   j["appearance"] = {{"reuse", o.appearance.reuse},
                      {"background",

@@ -487,7 +487,17 @@ SynthSummary GenerateDataset(const SynthSpec& spec_in, const fs::path& out_dir, 
   summary.mrays_per_cpu_s = summary.cpu_s > 0 ? total_rays / summary.cpu_s / 1e6 : 0.0;
   const json info{{"source", spec.source}, {"seed", spec.seed}, {"frames", spec.frames}, {"cameras", n_cams},
                   {"images_written", summary.images_written}, {"rays", summary.rays},
-                  {"occluder_voxels", summary.occluder_voxels}};
+                  {"occluder_voxels", summary.occluder_voxels},
+                  {"light", {{"sun_azimuth_deg", spec.light.sun_azimuth_deg}, {"sun_elevation_deg", spec.light.sun_elevation_deg},
+                             {"sun_intensity", spec.light.sun_intensity}, {"ambient", spec.light.ambient},
+                             {"azimuth_drift_deg_per_s", spec.light.azimuth_drift_deg_per_s},
+                             {"clouds", spec.light.clouds}, {"cloud_size_m", spec.light.cloud_size_m},
+                             {"cloud_speed_mps", spec.light.cloud_speed_mps}}},
+                  {"imaging", {{"gain_jitter", spec.imaging.gain_jitter}, {"gamma_jitter", spec.imaging.gamma_jitter},
+                               {"exposure", spec.imaging.exposure}, {"blur_sigma_px", spec.imaging.blur_sigma_px},
+                               {"noise_sigma", spec.imaging.noise_sigma}, {"jpeg_quality", spec.imaging.jpeg_quality},
+                               {"wb_drift", spec.imaging.wb_drift}, {"vignetting", spec.imaging.vignetting},
+                               {"black_level", spec.imaging.black_level}}}};
   // Timings are not written to files (they would break byte-for-byte determinism); the CLI prints them.
   WriteTextFileAtomically(out_dir / "synth.json", info.dump(2) + "\n");
   return summary;

@@ -56,6 +56,15 @@ struct ShadowModelOptions {
   /// Also explain brightening by β ∈ [1/max_attenuation, 1/min_attenuation] as background (a
   /// static shadow of the background frames that the sun has left; see the file comment).
   bool relit = true;
+  /// Texture consistency (shadow_texture.h, issue #21): the shadow and relit branches are refused
+  /// where the background is textured (local luminance variance >= texture_min_snr x its noise)
+  /// and the frame's texture does not correlate with it (ncc < texture_min_ncc) over a
+  /// (2 texture_window_px + 1)² window. Keeps grey and dark clothes that are darker copies of the
+  /// background's colour from reading as shadow.
+  bool texture_gate = false;
+  int texture_window_px = 2;
+  double texture_min_snr = 4.0;
+  double texture_min_ncc = 0.5;
   bool Check(std::string* error) const;
 };
 
