@@ -55,6 +55,7 @@ struct ReconstructArgs {
   bool no_report = false;
   bool no_relit = false;
   int shadow_texture = -1;  // -1: the options' default
+  double background_prior_frames = -1;  // < 0: the options' default
   double p_detect = 0.9;
   double prior = 0.5;
   double coarsest = 0;
@@ -106,6 +107,10 @@ void SetupReconstruct(CLI::App& root) {
                   "Background path: 1 refuses the shadow/relit explanation where the frame's texture contradicts "
                   "the background's, 0 does not (shadow.texture_gate; docs/appearance.md \"Shadows\")")
       ->check(CLI::Range(0, 1));
+  cmd->add_option("--background-prior-frames", a->background_prior_frames,
+                  "Background path: weight (in frames) of the variance prior of the background model, 0 = off "
+                  "(background.variance_prior_frames; docs/appearance.md \"Background model\")")
+      ->check(CLI::NonNegativeNumber);
   cmd->add_option("--fusion", a->fusion,
                   "View fusion rule: auto, independent (eq. 24 as printed), consistent, robust "
                   "(fixed p_view_miss) or adaptive (robust with the miss probability estimated per "
@@ -157,6 +162,7 @@ void SetupReconstruct(CLI::App& root) {
     o.evidence.compensation.enabled = !a->no_gain;
     if (a->no_relit) o.evidence.shadow.relit = false;
     if (a->shadow_texture >= 0) o.evidence.shadow.texture_gate = a->shadow_texture == 1;
+    if (a->background_prior_frames >= 0) o.appearance.background.variance_prior_frames = a->background_prior_frames;
     o.use_masks = !a->no_masks;
     o.report = !a->no_report;
     o.evidence.sensor.p_detect = a->p_detect;

@@ -3,6 +3,7 @@ obscura_add_library(appearance
     silhouette_sensor.cc
     view_miss_estimation.cc
     background_model.cc
+    background_variance_prior.cc
     color_compensation.cc
     shadow_model.cc
     shadow_texture.cc

@@ -15,6 +15,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "appearance/likelihood_kernels.h"
+#include "obscura/appearance/background_variance_prior.h"
 #include "appearance/model_file.h"
 #include "obscura/core/atomic_file.h"
 #include "obscura/core/error.h"
@@ -36,6 +37,10 @@ bool BackgroundModelOptions::Check(std::string* error) const {
   }
   if (min_frames < 1) {
     *error = "background.min_frames must be >= 1, got " + std::to_string(min_frames);
+    return false;
+  }
+  if (!(variance_prior_frames >= 0) || !std::isfinite(variance_prior_frames)) {
+    *error = "background.variance_prior_frames must be >= 0";
     return false;
   }
   if (frame_stride < 1) {
@@ -130,7 +135,10 @@ BackgroundModel LearnBackgroundModel(const std::function<cv::Mat(int frame)>& re
                      std::to_string(options.min_frames) + " are needed");
   BackgroundModelSource src = source;
   src.frame_stride = stride;
-  return BackgroundModel(src, acc.Mean(), acc.Variance(), acc.Count(), options.variance_floor);
+  cv::Mat variance = acc.Variance();
+  if (options.variance_prior_frames > 0)
+    variance = PredictiveBackgroundVariance(variance, acc.Count(), options.variance_prior_frames);
+  return BackgroundModel(src, acc.Mean(), variance, acc.Count(), options.variance_floor);
 }
 
 cv::Mat BackgroundModel::LogLikelihood(const cv::Mat& bgr, const cv::Vec3f& gain_bgr,

@@ -155,6 +155,7 @@ nlohmann::json ToJson(const ReconstructOptions& o) {
   j["appearance"] = {{"reuse", o.appearance.reuse},
                      {"background",
                       {{"variance_floor", o.appearance.background.variance_floor},
+                       {"variance_prior_frames", o.appearance.background.variance_prior_frames},
                        {"min_frames", o.appearance.background.min_frames},
                        {"frame_stride", o.appearance.background.frame_stride}}},
                      {"gmm",

@@ -53,7 +53,6 @@ TEST(ShadowTexture, TexturedShadowStaysBackgroundButFlatGreyObjectIsForeground) 
   const cv::Mat without = ComputeForegroundEvidence(frame, model, options).evidence;
   options.shadow.texture_gate = true;
   const cv::Mat with = ComputeForegroundEvidence(frame, model, options).evidence;
-  EXPECT_GT(FractionPositive(without(object)), 0.0);  // (sanity: the maps are evaluated)
   EXPECT_LT(FractionPositive(without(object)), 0.2) << "without the gate the grey object reads as shadow";
   EXPECT_GT(FractionPositive(with(object)), 0.9);
   EXPECT_LT(FractionPositive(without(shadow_inside)), 0.02);

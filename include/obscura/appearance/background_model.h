@@ -46,6 +46,12 @@ struct BackgroundModelOptions {
   /// Use every `frame_stride`-th frame of the background range (1 = all). Consecutive video
   /// frames are strongly correlated, so a stride > 1 costs little accuracy and saves decoding.
   int frame_stride = 1;
+  /// Few background frames (issue #21: 10): the per-pixel variance of n frames is itself noisy
+  /// (relative s.d. sqrt(2/(n-1)) = 0.47 at n = 10) and a new frame deviates from the n-frame mean
+  /// by σ²(1 + 1/n). With ν = `variance_prior_frames` > 0 the learned variance is the posterior
+  /// predictive one (background_variance_prior.h): shrunk towards the image's per-channel median
+  /// variance with the weight of ν frames, then x (1 + 1/n). 0 = the plain n-frame variance.
+  double variance_prior_frames = 0.0;
   bool Check(std::string* error) const;
 };
 
