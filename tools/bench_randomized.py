@@ -59,7 +59,7 @@ def scene_dir_name(s):
     return "%s-%d-f%d-x%g-v%g" % (s["preset"], s["seed"], s["frames"], s.get("image_scale", 1), s.get("voxel_size", 0))
 
 
-def bench_scene(obscura, s, work, extra, resynth, tag):
+def bench_scene(obscura, s, work, extra, resynth, tag, reuse=False):
     data = os.path.join(work, "data", scene_dir_name(s))
     log = os.path.join(work, "logs", scene_dir_name(s) + ".log")
     os.makedirs(os.path.dirname(log), exist_ok=True)
@@ -78,7 +78,10 @@ def bench_scene(obscura, s, work, extra, resynth, tag):
              "--no-occluder"], log)
     ceil = eval_json(obscura, data, ceiling, log)
     res = os.path.join(work, "runs", tag, scene_dir_name(s))
-    wall = run([obscura, "-q", "reconstruct", os.path.join(data, "scene.yaml"), "--out", res, "--no-report"] + extra, log)
+    wall = None
+    if not (reuse and os.path.exists(os.path.join(res, "run.json"))):
+        wall = run([obscura, "-q", "reconstruct", os.path.join(data, "scene.yaml"), "--out", res, "--no-report"] + extra,
+                   log)
     ev = eval_json(obscura, data, res, log)
     rj = json.load(open(os.path.join(res, "run.json")))
     ppf = people_per_frame(data)
@@ -88,13 +91,15 @@ def bench_scene(obscura, s, work, extra, resynth, tag):
         "ratio": ev["foreground_iou"] / ceil["foreground_iou"] if ceil["foreground_iou"] else 0.0,
         "ghost": ev["ghost_m3_per_frame"] / ppf,
         "s_per_frame": rj["timing"]["per_frame_median_s"], "rss_gb": rj["peak_rss_mb"] / 1024.0,
+        "total_s": rj["timing"].get("total_s"),
         "wall_s": wall, "people_per_frame": ppf,
         "occluder_voxels_updated_median": (rj.get("occluder") or {}).get("voxels_updated_median"),
     }
     if s.get("multi_object"):
         mres = res + "-mo"
-        run([obscura, "-q", "reconstruct", os.path.join(data, "scene.yaml"), "--out", mres, "--no-report",
-             "--multi-object"] + extra, log)
+        if not (reuse and os.path.exists(os.path.join(mres, "run.json"))):
+            run([obscura, "-q", "reconstruct", os.path.join(data, "scene.yaml"), "--out", mres, "--no-report",
+                 "--multi-object"] + extra, log)
         mev = eval_json(obscura, data, mres, log)
         row["mo_acc"] = mev["label_accuracy_on_objects"]
         row["mo_iou"] = mev["foreground_iou"]
@@ -142,6 +147,8 @@ def main():
     ap.add_argument("--only", default="", help="comma-separated presets to run (default: all)")
     ap.add_argument("--resynth", action="store_true", help="re-render datasets that exist")
     ap.add_argument("--json", default="", help="also write the rows and the summary here")
+    ap.add_argument("--reuse", action="store_true",
+                    help="only tabulate: evaluate the runs that have a run.json, skip scenes without one")
     ap.add_argument("--tag", default="default", help="names the runs folder <work>/runs/<tag> (datasets are shared)")
     ap.add_argument("extra", nargs="*", help="extra reconstruct options (after --)")
     a = ap.parse_args()
@@ -154,7 +161,10 @@ def main():
     rows, t0 = [], time.time()
     for s in scenes:
         t = time.time()
-        row = bench_scene(a.obscura, s, a.work, a.extra, a.resynth, a.tag)
+        if a.reuse and not os.path.exists(os.path.join(a.work, "runs", a.tag, scene_dir_name(s), "run.json")):
+            print("%s %d: no run in %s, skipped (--reuse)" % (s["preset"], s["seed"], a.tag), flush=True)
+            continue
+        row = bench_scene(a.obscura, s, a.work, a.extra, a.resynth, a.tag, a.reuse)
         rows.append(row)
         print("%s %d: iou %.3f ceil %.3f ratio %.3f ghost %.4f m3/person-frame, %.2f s/frame, %.2f GB (%.0f s)" %
               (s["preset"], s["seed"], row["iou"], row["ceil"], row["ratio"], row["ghost"], row["s_per_frame"],
