@@ -59,11 +59,16 @@ evidence:                    # ForegroundEvidenceOptions (appearance/foreground_
     prior: 0.05              # p_s
     extra_sigma: 4.0         # levels
     relit: true              # --no-relit: brightening by 1/0.9..1/0.5 (a static shadow the sun left) is background too
+    texture_gate: false          # refuse shadow/relit where the frame's texture contradicts the background's (--shadow-texture)
+    texture_window_px: 2         # (2r+1)^2 window of the texture test
+    texture_min_snr: 4.0         # background texture: local luminance variance >= this x its noise
+    texture_min_ncc: 0.5         # frame/background texture correlation below this: not a shadow
 appearance:                  # AppearanceStoreOptions (appearance/appearance_store.h)
   reuse: true
   skip_outside_volume: true  # likelihood maps only on each camera's footprint of the volume
   background:                # BackgroundModelOptions
     variance_floor: 16.0
+    variance_prior_frames: 0.0  # ν: variance shrunk to the image median with ν frames' weight, x(1+1/n); 0 = off (--background-prior-frames)
     min_frames: 2
     frame_stride: 1
   gmm:                       # ColorGmmOptions

@@ -59,6 +59,8 @@ struct ReconstructArgs {
   bool no_masks = false;
   bool no_report = false;
   bool no_relit = false;
+  int shadow_texture = -1;  // -1: the options' default
+  double background_prior_frames = -1;  // < 0: the options' default
   double p_detect = 0.9;
   double prior = 0.5;
   double coarsest = 0;
@@ -109,6 +111,14 @@ void SetupReconstruct(CLI::App& root) {
   cmd->add_flag("--no-relit", a->no_relit,
                 "Background path: brighter copies of the background (a static shadow the sun left) stay "
                 "foreground (shadow.relit off; docs/appearance.md \"Shadows\")");
+  cmd->add_option("--shadow-texture", a->shadow_texture,
+                  "Background path: 1 refuses the shadow/relit explanation where the frame's texture contradicts "
+                  "the background's, 0 does not (shadow.texture_gate; docs/appearance.md \"Shadows\")")
+      ->check(CLI::Range(0, 1));
+  cmd->add_option("--background-prior-frames", a->background_prior_frames,
+                  "Background path: weight (in frames) of the variance prior of the background model, 0 = off "
+                  "(background.variance_prior_frames; docs/appearance.md \"Background model\")")
+      ->check(CLI::NonNegativeNumber);
   cmd->add_option("--fusion", a->fusion,
                   "View fusion rule: auto, independent (eq. 24 as printed), consistent, robust "
                   "(fixed p_view_miss) or adaptive (robust with the miss probability estimated per "
@@ -166,6 +176,9 @@ void SetupReconstruct(CLI::App& root) {
     if (given("--meshes")) o.meshes = a->meshes;
     if (given("--no-gain-compensation")) o.evidence.compensation.enabled = !a->no_gain;
     if (given("--no-relit")) o.evidence.shadow.relit = !a->no_relit;
+    if (given("--shadow-texture")) o.evidence.shadow.texture_gate = a->shadow_texture == 1;
+    if (given("--background-prior-frames"))
+      o.appearance.background.variance_prior_frames = a->background_prior_frames;
     if (given("--no-masks")) o.use_masks = !a->no_masks;
     if (given("--no-report")) o.report = !a->no_report;
     if (given("--p-detect")) o.evidence.sensor.p_detect = a->p_detect;

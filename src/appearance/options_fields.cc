@@ -39,6 +39,10 @@ void VisitOptions(OptionsVisitor& v, ShadowModelOptions& o) {
   v.Value("prior", o.prior);
   v.Value("extra_sigma", o.extra_sigma);
   v.Value("relit", o.relit);
+  v.Value("texture_gate", o.texture_gate);
+  v.Value("texture_window_px", o.texture_window_px);
+  v.Value("texture_min_snr", o.texture_min_snr);
+  v.Value("texture_min_ncc", o.texture_min_ncc);
 }
 
 void VisitOptions(OptionsVisitor& v, ViewMissEstimationOptions& o) {
@@ -71,6 +75,7 @@ void VisitOptions(OptionsVisitor& v, ForegroundEvidenceOptions& o) {
 
 void VisitOptions(OptionsVisitor& v, BackgroundModelOptions& o) {
   v.Value("variance_floor", o.variance_floor);
+  v.Value("variance_prior_frames", o.variance_prior_frames);
   v.Value("min_frames", o.min_frames);
   v.Value("frame_stride", o.frame_stride);
 }
