@@ -31,6 +31,7 @@ find_package(nlohmann_json REQUIRED)
 find_package(spdlog REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(octomap REQUIRED)
+find_package(Ceres REQUIRED)
 find_package(Threads REQUIRED)
 
 include(cmake/ObscuraHelpers.cmake)

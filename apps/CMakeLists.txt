@@ -2,7 +2,7 @@
 file(GLOB OBSCURA_COMMAND_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/obscura/cmd_*.cc)
 add_executable(obscura obscura/main.cc obscura/command_registry.cc ${OBSCURA_COMMAND_SOURCES})
 target_link_libraries(obscura PRIVATE CLI11::CLI11 spdlog::spdlog)
-foreach(module core appearance volume occluder multiobject synth eval pipeline)
+foreach(module core appearance volume occluder multiobject synth eval calibration pipeline)
   if(TARGET obscura_${module})
     target_link_libraries(obscura PRIVATE obscura_${module})
   endif()

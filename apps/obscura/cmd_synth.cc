@@ -1,11 +1,14 @@
 // SPDX-License-Identifier: Apache-2.0
 /// @file cmd_synth.cc
-/// @brief `obscura synth <preset | spec.yaml> <out-dir> [--seed N] [--frames N]`: synthetic datasets.
+/// @brief `obscura synth <preset | spec.yaml> <out-dir> [--seed N] [--frames N] [--perturb-calibration D,M[,S]]`:
+///        synthetic datasets.
 #include <iostream>
+#include <optional>
 
 #include "command_registry.h"
 #include "obscura/core/error.h"
 #include "obscura/synth/generator.h"
+#include "obscura/synth/perturb_calibration.h"
 #include "obscura/synth/synth_spec.h"
 
 namespace {
@@ -19,24 +22,35 @@ void SetupSynth(CLI::App& root) {
   auto frames = std::make_shared<int>(0);
   auto print_spec = std::make_shared<bool>(false);
   auto no_sheet = std::make_shared<bool>(false);
+  auto perturb = std::make_shared<std::string>();
   cmd->add_option("spec", *spec, "Preset name or spec YAML file (docs/synth.md)")->required();
   cmd->add_option("out", *out, "Output dataset folder (required unless --print-spec)");
   cmd->add_option("--seed", *seed, "Random seed (default: the spec's seed)")->check(CLI::NonNegativeNumber);
   cmd->add_option("--frames", *frames, "Number of frames (default: the spec's frames)")->check(CLI::PositiveNumber);
   cmd->add_flag("--print-spec", *print_spec, "Print the preset's spec YAML and exit");
   cmd->add_flag("--no-contact-sheet", *no_sheet, "Do not write contact_sheet.png");
+  cmd->add_option("--perturb-calibration", *perturb,
+                  "DEG,METRES[,SEED]: write calib/cameras.yaml with every camera but the first rotated by DEG and "
+                  "moved by METRES (random directions); the truth goes to gt/cameras.yaml");
   cmd->callback([=] {
     if (*print_spec) {
       std::cout << obscura::synth::PresetYaml(*spec);
       return;
     }
     if (out->empty()) throw obscura::UsageError("synth: an output folder is required");
+    std::optional<obscura::synth::CalibrationPerturbation> perturbation;
+    if (!perturb->empty()) perturbation = obscura::synth::ParseCalibrationPerturbation(*perturb);
     const obscura::synth::SynthSpec s = obscura::synth::LoadSynthSpec(*spec);
     obscura::synth::SynthOptions options;
     if (*seed >= 0) options.seed = static_cast<unsigned>(*seed);
     if (*frames > 0) options.frames = *frames;
     options.contact_sheet = !*no_sheet;
     const auto summary = obscura::synth::GenerateDataset(s, *out, options);
+    if (perturbation) {
+      obscura::synth::PerturbDatasetCalibration(*out, *perturbation);
+      std::cout << "synth: calib/cameras.yaml perturbed by " << perturbation->rotation_deg << " deg and "
+                << perturbation->translation_m << " m (seed " << perturbation->seed << "); truth in gt/cameras.yaml\n";
+    }
     std::cout << "synth: wrote " << *out << ": " << summary.frames << " frames x " << summary.cameras << " cameras, "
               << summary.images_written << " images in " << summary.total_s << " s (CPU " << summary.cpu_s << " s)\n"
               << "synth: " << summary.rays / 1e6 << " Mrays (pixel + shadow rays) in " << summary.render_wall_s

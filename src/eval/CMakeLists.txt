@@ -1,6 +1,7 @@
 # SPDX-License-Identifier: Apache-2.0
 obscura_add_library(eval
   SOURCES
+    calibration_score.cc
     discovery_score.cc
     evaluate.cc
     frame_counts.cc

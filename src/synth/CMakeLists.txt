@@ -6,6 +6,7 @@ obscura_add_library(synth
     ground_truth_vdb.cc
     image_formation.cc
     mesh_ply.cc
+    perturb_calibration.cc
     presets.cc
     primitive.cc
     renderer.cc
