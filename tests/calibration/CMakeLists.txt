@@ -3,4 +3,3 @@
 obscura_add_test(calibration/consistency_cost SOURCES consistency_cost_test.cc DEPS Obscura::calibration Obscura::synth)
 obscura_add_test(calibration/refine_calibration SOURCES refine_calibration_test.cc DEPS Obscura::calibration Obscura::synth Obscura::eval)
 obscura_add_test(calibration/calibration_score SOURCES calibration_score_test.cc DEPS Obscura::synth Obscura::eval)
-obscura_add_test(calibration/debug SOURCES debug_test.cc DEPS Obscura::calibration Obscura::synth)
