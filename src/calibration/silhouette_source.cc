@@ -34,10 +34,19 @@ bool SilhouetteLoadOptions::Check(std::string* error) const {
   return samples.Check(error);
 }
 
+void MaskAndLevel(const cv::Mat& probability, cv::Mat* mask, cv::Mat* level) {
+  *mask = probability > 127;
+  probability.convertTo(*level, CV_32F, 1.0 / 255.0, -127.5 / 255.0);
+}
+
 FrameSilhouettes MakeFrameSilhouettes(int frame, const std::vector<cv::Mat>& masks, double far_px) {
   FrameSilhouettes out;
   out.frame = frame;
-  for (const cv::Mat& m : masks) out.fields.emplace_back(m, far_px);
+  for (const cv::Mat& m : masks) {
+    cv::Mat mask, level;
+    MaskAndLevel(m, &mask, &level);
+    out.fields.emplace_back(mask, far_px, level);
+  }
   return out;
 }
 
@@ -45,7 +54,7 @@ namespace {
 
 struct Candidate {
   int frame = 0;
-  std::vector<std::vector<unsigned char>> masks_png;  // kept compressed: 80 frames x 9 views of masks
+  std::vector<std::vector<unsigned char>> masks_png;  // 0..255 probabilities, kept compressed (80 frames x 9 views)
   std::vector<ContourSample> samples;
 
   std::vector<cv::Mat> Masks() const {
@@ -90,19 +99,30 @@ LoadedSilhouettes LoadSilhouettes(const Scene& scene, const SilhouetteLoadOption
     for (int c = 0; c < n_views; ++c) inputs[c] = source.Read(c, cand.frame);  // readers are not shared across threads
     tbb::parallel_for(0, n_views, [&](int c) {
       const cv::Mat& input = inputs[c];
-      cv::Mat mask;
-      if (use_masks) mask = input > 127;
+      // A 0..255 probability: the masks as given, or 255 sigmoid(log-odds) of the evidence.
+      cv::Mat probability;
+      if (use_masks) probability = input;
       else {
-        mask = ComputeForegroundEvidence(input, backgrounds.at(c), evidence).evidence > 0.0f;  // log-odds > 0
-        if (options.close_px > 0) cv::morphologyEx(mask, mask, cv::MORPH_CLOSE, kernel);
+        const cv::Mat e = ComputeForegroundEvidence(input, backgrounds.at(c), evidence).evidence;
+        cv::Mat sigmoid;
+        cv::exp(-e, sigmoid);
+        sigmoid = 255.0 / (1.0 + sigmoid);
+        sigmoid.convertTo(probability, CV_8U);
+        if (options.close_px > 0) {  // closing fills pin holes; what it adds is just inside
+          cv::Mat mask = probability > 127, closed;
+          cv::morphologyEx(mask, closed, cv::MORPH_CLOSE, kernel);
+          probability.setTo(128, closed & ~mask);
+        }
       }
-      masks[c] = mask;
-      cv::imencode(".png", mask, cand.masks_png[c], {cv::IMWRITE_PNG_COMPRESSION, 1});
+      cv::imencode(".png", probability, cand.masks_png[c], {cv::IMWRITE_PNG_COMPRESSION, 1});
+      masks[c] = probability;
     });
     // Samples are counted now (frame selection) and made for real on the kept frames.
     for (int c = 0; c < n_views; ++c) {
-      const SilhouetteField field(masks[c], options.far_px);
-      const auto s = SampleContours(masks[c], field, 0, c, options.samples);
+      cv::Mat mask, level;
+      MaskAndLevel(masks[c], &mask, &level);
+      const SilhouetteField field(mask, options.far_px, level);
+      const auto s = SampleContours(mask, field, 0, c, options.samples);
       cand.samples.insert(cand.samples.end(), s.begin(), s.end());
     }
   }
@@ -130,7 +150,8 @@ LoadedSilhouettes LoadSilhouettes(const Scene& scene, const SilhouetteLoadOption
     if (cand.samples.size() > best_samples) {
       best_samples = cand.samples.size();
       out.figure_slot = slot;
-      out.figure_masks = masks;
+      out.figure_masks.clear();
+      for (const cv::Mat& m : masks) out.figure_masks.push_back(m > 127);
     }
   }
   out.load_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

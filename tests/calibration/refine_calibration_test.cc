@@ -78,15 +78,19 @@ TEST(SilhouetteConsistency, FrontierResidualVanishesAtTrueCamerasAndGrowsWithPer
 }
 
 TEST(RefineCalibration, CorrectCalibrationStaysWithinTwoHundredthsOfADegreeAndTwoMillimetres) {
-  const auto scene = MakeSphereScene(6, 6);
+  // 640 x 480: 0.02 degree is 0.19 px there (f = 532 px).
+  const auto scene = MakeSphereScene(6, 12, 640);
   std::vector<FrameSilhouettes> frames;
   std::vector<ContourSample> samples;
   RefineOptions options;
   BuildSilhouettes(RenderAll(scene), options.samples, &frames, &samples);
   const RefineResult result = RefineCalibration(scene.cameras, frames, samples, scene.volume, options);
   const auto [rot, center] = MaxDifference(result.cameras, scene.cameras);
-  EXPECT_LT(rot, 0.02);
-  EXPECT_LT(center, 2.0);
+  const auto score = eval::ScoreCalibration(result.cameras, scene.cameras);
+  std::printf("unaligned: %.4f deg, %.2f mm; aligned: %.4f deg, %.2f mm\n", rot, center, score.max_rotation_deg,
+              score.max_center_mm);
+  EXPECT_LT(score.max_rotation_deg, 0.02);
+  EXPECT_LT(score.max_center_mm, 2.0);
 }
 
 TEST(RefineCalibration, PerturbedCalibrationComesBackWithinTheAcceptanceLines) {

@@ -20,7 +20,10 @@ class SilhouetteField {
  public:
   SilhouetteField() = default;
   /// `mask`: 8UC1, non-zero = silhouette. Distances are clamped to [-far_px, far_px].
-  SilhouetteField(const cv::Mat& mask, double far_px);
+  /// `level` (optional, CV_32FC1, > 0 inside): a continuous map whose zero crossing is the boundary
+  /// (a soft mask minus one half, an evidence map's log-odds): next to the boundary the distance is
+  /// taken from it to a fraction of a pixel (eq. C1b), where its sign agrees with the mask.
+  SilhouetteField(const cv::Mat& mask, double far_px, const cv::Mat& level = cv::Mat());
   SilhouetteField(const SilhouetteField&) = delete;
   SilhouetteField& operator=(const SilhouetteField&) = delete;
   SilhouetteField(SilhouetteField&&) = default;

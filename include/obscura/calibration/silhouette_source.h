@@ -45,7 +45,10 @@ struct LoadedSilhouettes {
 /// most contour samples, and samples their contours. InputError on unreadable frames.
 LoadedSilhouettes LoadSilhouettes(const Scene& scene, const SilhouetteLoadOptions& options);
 
-/// One frame's silhouettes from masks (8UC1 per view), for callers that have them in memory.
+/// One frame's silhouettes from masks (8UC1 per view, 0..255 = probability, silhouette > 127; the
+/// soft values locate the boundary to a fraction of a pixel), for callers that have them in memory.
 FrameSilhouettes MakeFrameSilhouettes(int frame, const std::vector<cv::Mat>& masks, double far_px);
+/// Silhouette mask and boundary level (> 0 inside) of a 0..255 probability mask.
+void MaskAndLevel(const cv::Mat& probability, cv::Mat* mask, cv::Mat* level);
 
 }  // namespace obscura::calibration
