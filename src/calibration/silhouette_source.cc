@@ -52,6 +52,24 @@ FrameSilhouettes MakeFrameSilhouettes(int frame, const std::vector<cv::Mat>& mas
 
 namespace {
 
+/// Blobs smaller than min_area_px (noise specks of background subtraction) are not silhouettes:
+/// they would pull the epipolar tangents of eq. C4 (they are not sampled either).
+void RemoveSmallBlobs(cv::Mat* probability, double min_area_px) {
+  cv::Mat labels, stats, centroids;
+  const int n = cv::connectedComponentsWithStats(*probability > 127, labels, stats, centroids, 8, CV_32S);
+  std::vector<unsigned char> small(n, 0);
+  bool any = false;
+  for (int k = 1; k < n; ++k)
+    if (stats.at<int>(k, cv::CC_STAT_AREA) < min_area_px) small[k] = 1, any = true;
+  if (!any) return;
+  for (int r = 0; r < labels.rows; ++r) {
+    const int* l = labels.ptr<int>(r);
+    unsigned char* p = probability->ptr<unsigned char>(r);
+    for (int c = 0; c < labels.cols; ++c)
+      if (small[l[c]]) p[c] = 0;
+  }
+}
+
 struct Candidate {
   int frame = 0;
   std::vector<std::vector<unsigned char>> masks_png;  // 0..255 probabilities, kept compressed (80 frames x 9 views)
@@ -114,6 +132,7 @@ LoadedSilhouettes LoadSilhouettes(const Scene& scene, const SilhouetteLoadOption
           probability.setTo(128, closed & ~mask);
         }
       }
+      RemoveSmallBlobs(&probability, options.samples.min_blob_area_px);
       cv::imencode(".png", probability, cand.masks_png[c], {cv::IMWRITE_PNG_COMPRESSION, 1});
       masks[c] = probability;
     });
