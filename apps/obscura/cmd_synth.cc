@@ -1,13 +1,15 @@
 // SPDX-License-Identifier: Apache-2.0
 /// @file cmd_synth.cc
-/// @brief `obscura synth <preset | spec.yaml> <out-dir> [--seed N] [--frames N] [--randomize SEED]`:
-/// synthetic datasets.
+/// @brief `obscura synth <preset | spec.yaml> <out-dir> [--seed N] [--frames N] [--randomize SEED]
+///        [--perturb-calibration D,M[,S]]`: synthetic datasets.
 #include <iostream>
+#include <optional>
 
 #include "command_registry.h"
 #include "obscura/core/error.h"
 #include "obscura/synth/generator.h"
 #include "obscura/synth/randomize.h"
+#include "obscura/synth/perturb_calibration.h"
 #include "obscura/synth/synth_spec.h"
 
 namespace {
@@ -25,6 +27,7 @@ void SetupSynth(CLI::App& root) {
   auto background_frames = std::make_shared<int>(0);
   auto image_scale = std::make_shared<double>(1.0);
   auto voxel_size = std::make_shared<double>(0.0);
+  auto perturb = std::make_shared<std::string>();
   cmd->add_option("spec", *spec, "Preset name or spec YAML file (docs/synth.md)")->required();
   cmd->add_option("out", *out, "Output dataset folder (required unless --print-spec)");
   cmd->add_option("--seed", *seed, "Random seed (default: the spec's seed)")->check(CLI::NonNegativeNumber);
@@ -39,12 +42,17 @@ void SetupSynth(CLI::App& root) {
   cmd->add_option("--image-scale", *image_scale, "Scale every camera's image size (default 1)")->check(CLI::PositiveNumber);
   cmd->add_option("--voxel-size", *voxel_size, "Ground-truth voxel size in metres (default: the spec's)")
       ->check(CLI::PositiveNumber);
+  cmd->add_option("--perturb-calibration", *perturb,
+                  "DEG,METRES[,SEED]: write calib/cameras.yaml with every camera but the first rotated by DEG and "
+                  "moved by METRES (random directions); the truth goes to gt/cameras.yaml");
   cmd->callback([=] {
     if (*print_spec) {
       std::cout << obscura::synth::PresetYaml(*spec);
       return;
     }
     if (out->empty()) throw obscura::UsageError("synth: an output folder is required");
+    std::optional<obscura::synth::CalibrationPerturbation> perturbation;
+    if (!perturb->empty()) perturbation = obscura::synth::ParseCalibrationPerturbation(*perturb);
     obscura::synth::SynthSpec s = obscura::synth::LoadSynthSpec(*spec);
     if (*randomize >= 0 && *seed >= 0) throw obscura::UsageError("synth: give --seed or --randomize, not both");
     if (*voxel_size > 0) s.volume.voxel_size_m = *voxel_size;
@@ -56,6 +64,11 @@ void SetupSynth(CLI::App& root) {
     if (*seed >= 0) options.seed = static_cast<unsigned>(*seed);
     options.contact_sheet = !*no_sheet;
     const auto summary = obscura::synth::GenerateDataset(s, *out, options);
+    if (perturbation) {
+      obscura::synth::PerturbDatasetCalibration(*out, *perturbation);
+      std::cout << "synth: calib/cameras.yaml perturbed by " << perturbation->rotation_deg << " deg and "
+                << perturbation->translation_m << " m (seed " << perturbation->seed << "); truth in gt/cameras.yaml\n";
+    }
     std::cout << "synth: wrote " << *out << ": " << summary.frames << " frames x " << summary.cameras << " cameras, "
               << summary.images_written << " images in " << summary.total_s << " s (CPU " << summary.cpu_s << " s)\n"
               << "synth: " << summary.rays / 1e6 << " Mrays (pixel + shadow rays) in " << summary.render_wall_s
