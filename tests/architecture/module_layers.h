@@ -20,7 +20,7 @@ namespace obscura::testing {
 
 /// Lowest first. A module may include and link only modules before it (docs/architecture.md).
 inline const std::vector<std::string> kModuleOrder = {"core",  "appearance", "volume", "occluder",
-                                                      "multiobject", "synth", "eval", "report",
+                                                      "multiobject", "synth", "eval", "calibration", "report",
                                                       "pipeline"};
 
 /// The modules src/CMakeLists.txt adds, in its order.

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 /// @file module_layers_test.cc
 /// @brief No header or source of a lower module includes one of a higher module (order:
-///        core < appearance < volume < occluder < multiobject < synth < eval < report <
+///        core < appearance < volume < occluder < multiobject < synth < eval < calibration < report <
 ///        pipeline), each include is backed by a declared link, and pipeline/ holds no plotting
 ///        code. The checker is shown to fail on a small tree that breaks each rule.
 #include <gtest/gtest.h>
