@@ -2,7 +2,7 @@
 # Defaults of the synth spec YAML (include/obscura/synth/synth_spec.h: SynthSpec, CameraSpec,
 # LightSpec, ImagingSpec, OccluderSpec, PersonSpec). Every key below may be omitted from a spec;
 # `volume` and `cameras` are required. The built-in presets are printed by
-#   obscura synth --print-spec <tiny|single-pillar|plaza|cluster|courtyard>
+#   obscura synth --print-spec <tiny|single-pillar|demo|plaza|cluster|courtyard>
 name: synth
 seed: 1                     # std::mt19937 seed of all scene randomness (override: --seed)
 frames: 60                  # frames 0..frames-1 (override: --frames)

@@ -58,6 +58,30 @@ people:
     speed: 1.1
 )";
 
+const char* kDemo = R"(# demo: tools/demo.sh's scene: single-pillar at a resolution that keeps it short (320x240 images,
+# 4 cm voxels, 5 fps), one lap of the person around the pillar (36 frames = 7.2 s; the lap takes
+# 6.6 s), so every camera sees them pass behind it and the occluder map finds the pillar.
+name: demo
+seed: 1
+frames: 36
+background_frames: 6
+appearance_frames: 0
+fps: 5
+volume: {min: [-2.0, -2.0, 0.0], max: [2.0, 2.0, 2.2]}
+voxel_size: 0.04
+far_background: {radius: 30, height: 12}
+cameras:
+  - ring: {count: 8, radius: 5.5, z: 2.5, target: [0, 0, 0.9], start_deg: 10, width: 320, height: 240, hfov_deg: 66}
+occluders:
+  - name: pillar
+    albedo: [0.62, 0.6, 0.56]
+    parts:
+      - {type: cylinder, center: [0.0, 0.0], z: [0, 2.6], radius: 0.3}
+people:
+  - circle: {center: [0, 0], radius: 1.15, start_deg: 180}
+    speed: 1.1
+)";
+
 const char* kPlaza = R"(# plaza: 3 people entering over time among pillars, an arch, a bench and a lamp post.
 name: plaza
 seed: 1
@@ -184,14 +208,15 @@ people:
 
 const std::map<std::string, const char*>& Presets() {
   static const std::map<std::string, const char*> presets = {
-      {"tiny", kTiny}, {"single-pillar", kSinglePillar}, {"plaza", kPlaza}, {"cluster", kCluster}, {"courtyard", kCourtyard}};
+      {"tiny", kTiny},         {"single-pillar", kSinglePillar}, {"demo", kDemo},
+      {"plaza", kPlaza},       {"cluster", kCluster},            {"courtyard", kCourtyard}};
   return presets;
 }
 
 }  // namespace
 
 std::vector<std::string> PresetNames() {
-  return {"tiny", "single-pillar", "plaza", "cluster", "courtyard"};
+  return {"tiny", "single-pillar", "demo", "plaza", "cluster", "courtyard"};
 }
 
 std::string PresetYaml(const std::string& name) {
