@@ -37,6 +37,7 @@ include(cmake/ObscuraHelpers.cmake)
 
 add_subdirectory(src)
 add_subdirectory(apps)
+include(cmake/ReportAssets.cmake)
 
 if(OBSCURA_BUILD_TESTS)
   enable_testing()

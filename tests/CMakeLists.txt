@@ -1,4 +1,4 @@
-foreach(module core cli appearance volume occluder multiobject synth eval pipeline)
+foreach(module core cli appearance volume occluder multiobject synth eval pipeline demo)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
     add_subdirectory(${module})
   endif()

@@ -7,6 +7,7 @@
 #include "obscura/core/atomic_file.h"
 #include "obscura/core/error.h"
 #include "obscura/eval/evaluate.h"
+#include "obscura/pipeline/plot_run_summary.h"
 
 namespace {
 
@@ -51,7 +52,11 @@ void SetupEval(CLI::App& root) {
     if (!args->frames.empty()) options.frames = ParseFrames(args->frames);
     const obscura::eval::EvalSummary summary = obscura::eval::EvaluateResult(args->dataset, args->result_dir, options);
     if (!args->csv.empty()) obscura::WriteTextFileAtomically(args->csv, obscura::eval::PerFrameCsv(summary));
-    if (args->json) std::cout << obscura::eval::ToJson(summary).dump(2) << "\n";
+    const nlohmann::json json = obscura::eval::ToJson(summary);
+    // The result's report shows the scores in its summary (report/eval_summary.js).
+    const std::filesystem::path report_dir = std::filesystem::path(args->result_dir) / "report";
+    if (std::filesystem::is_directory(report_dir)) obscura::WriteEvalSummary(report_dir, json);
+    if (args->json) std::cout << json.dump(2) << "\n";
     else std::cout << obscura::eval::ToText(summary);
   });
 }

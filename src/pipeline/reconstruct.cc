@@ -25,6 +25,8 @@
 #include "obscura/multiobject/tracks_csv.h"
 #include "obscura/occluder/foreground_share.h"
 #include "obscura/pipeline/frame_selection.h"
+#include "obscura/pipeline/plot_run_summary.h"
+#include "obscura/pipeline/plot_scene3d.h"
 #include "obscura/pipeline/report.h"
 #include "obscura/volume/dynamic_vdb.h"
 #include "obscura/volume/label_grid.h"
@@ -297,6 +299,8 @@ ReconstructSummary RunReconstruction(const Scene& scene, const ReconstructOption
   if (options.report && run_count > 0)
     report_frames = ReportFrames(FrameRange{run_frames.first, run_frames.last}, options.report_frames);
   std::vector<std::shared_ptr<FrameWork>> kept;  // report frames
+  std::unique_ptr<Scene3dRecorder> scene3d;      // the report's 3D view: every frame's people
+  if (options.report) scene3d = std::make_unique<Scene3dRecorder>();
   std::vector<FrameRecord> records;
   std::vector<multiobject::TrackRecord> tracks;
   if (resumed && mo_stage && fs::exists(options.out_dir / "tracks.csv"))  // the rows up to the checkpoint
@@ -485,6 +489,7 @@ ReconstructSummary RunReconstruction(const Scene& scene, const ReconstructOption
                   grids.label = BuildLabelGrid(objects, grids.p_unknown, options.label_threshold);
                 }
                 WriteDynamicVdb(dir / "dynamic.vdb", grids, scene.volume.voxel_size_m);
+                if (scene3d) scene3d->AddFrame(w->frame, *grids.label);
                 if (options.meshes)
                   for (size_t k = 0; k < grids.p_object.size(); ++k)
                     if (grids.p_object[k])
@@ -596,6 +601,7 @@ ReconstructSummary RunReconstruction(const Scene& scene, const ReconstructOption
     if (occluder) report.occluder = &occluder->map();
     report.occluder_volume = occluder_volume;
     report.tracks = tracks;
+    report.scene3d = scene3d.get();
     ReportOptions report_options;
     report_options.sheet.thumbnail_width = options.report_thumbnail_width;
     report_options.threshold = static_cast<float>(options.label_threshold);
@@ -610,13 +616,16 @@ ReconstructSummary RunReconstruction(const Scene& scene, const ReconstructOption
     nlohmann::json per_frame = nlohmann::json::array();
     std::vector<std::vector<double>> by_view(n_views);
     for (const auto& rec : rr.reprojection) {
-      nlohmann::json iou, coverage;
+      nlohmann::json iou, coverage, iou_visible, occluded;
       for (size_t v = 0; v < n_views; ++v) {
         iou[scene.cameras[v].name] = rec.iou_per_view[v];
+        iou_visible[scene.cameras[v].name] = rec.iou_visible_per_view[v];
+        occluded[scene.cameras[v].name] = rec.occluded_fraction_per_view[v];
         coverage[scene.cameras[v].name] = rec.coverage_per_view[v];
         by_view[v].push_back(rec.iou_per_view[v]);
       }
-      per_frame.push_back({{"frame", rec.frame}, {"iou", iou}, {"coverage", coverage}});
+      per_frame.push_back({{"frame", rec.frame}, {"iou", iou}, {"coverage", coverage}, {"iou_visible", iou_visible},
+                           {"occluded_fraction", occluded}});
     }
     reprojection_json["frames"] = per_frame;
     nlohmann::json mean = nlohmann::json::object();
@@ -742,6 +751,7 @@ ReconstructSummary RunReconstruction(const Scene& scene, const ReconstructOption
                   {"report_index", summary.report_index.string()},
                   {"contact_sheet", summary.contact_sheet.string()}};
   j["warnings"] = summary.warnings;
+  if (options.report) WriteRunSummary(options.out_dir / "report", j);  // the report's summary section
   summary.run_json = options.out_dir / "run.json";
   WriteTextFileAtomically(summary.run_json, j.dump(2) + "\n");
   summary.json = std::move(j);

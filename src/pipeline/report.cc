@@ -10,6 +10,8 @@
 
 #include "obscura/core/atomic_file.h"
 #include "obscura/pipeline/plot_label_overlay.h"
+#include "obscura/pipeline/plot_run_summary.h"
+#include "obscura/pipeline/plot_view_occlusion.h"
 #include "obscura/pipeline/reprojection.h"
 
 namespace obscura {
@@ -62,20 +64,34 @@ ReportResult WriteReport(const fs::path& report_dir, const std::vector<Camera>& 
   if (!options.Check(&error)) throw std::invalid_argument("report options: " + error);
   ReportResult result;
   std::vector<ContactSheetCell> cells;
+  // The known occluder: what hides the reconstruction in a view is not scored (plot_view_occlusion.h).
+  OcclusionPriorOptions reliable;
+  reliable.reliability_min = options.occluder_slices.reliability_min;
+  const std::vector<FrontOccluderBuffer> front =
+      input.occluder ? FrontOccluderBuffer::Build(*input.occluder, cameras, reliable) : std::vector<FrontOccluderBuffer>{};
   for (const ReportFrame& f : input.frames) {
     if (!f.p_object) continue;
     const std::vector<cv::Mat> reprojected = ReprojectOccupancy(*f.p_object, options.threshold, cameras);
+    const std::vector<cv::Mat> occluded = front.empty() ? std::vector<cv::Mat>(cameras.size())
+                                                        : OccludedReprojection(*f.p_object, options.threshold, cameras, front);
     ReprojectionRecord rec;
     rec.frame = f.frame;
     for (size_t v = 0; v < cameras.size(); ++v) {
       const double iou = MaskIoU(reprojected[v], f.reference[v]);
+      const double iou_visible = MaskIoUOutside(reprojected[v], f.reference[v], occluded[v]);
+      const double reprojected_px = cv::countNonZero(reprojected[v] >= 128);
+      const double occluded_fraction =
+          occluded[v].empty() || reprojected_px == 0 ? 0.0 : cv::countNonZero(occluded[v] >= 128) / reprojected_px;
       rec.iou_per_view.push_back(iou);
+      rec.iou_visible_per_view.push_back(iou_visible);
+      rec.occluded_fraction_per_view.push_back(occluded_fraction);
       rec.coverage_per_view.push_back(MaskCoverage(reprojected[v], f.reference[v]));
       ContactSheetCell cell;
-      cell.image_bgr = f.images[v];
+      cell.image_bgr = occluded_fraction > 0 ? DrawOccludedPart(f.images[v], occluded[v]) : f.images[v];
       cell.silhouette = reprojected[v];
       cell.reference = f.reference[v];
-      cell.caption = "frame " + std::to_string(f.frame) + "  " + cameras[v].name + "  IoU " + Fixed(iou, 3);
+      cell.caption = "frame " + std::to_string(f.frame) + "  " + cameras[v].name + "  IoU " +
+                     Fixed(occluded_fraction > 0 ? iou_visible : iou, 3) + (occluded_fraction > 0 ? " (visible)" : "");
       cells.push_back(std::move(cell));
     }
     result.reprojection.push_back(std::move(rec));
@@ -134,11 +150,16 @@ ReportResult WriteReport(const fs::path& report_dir, const std::vector<Camera>& 
               "Each frame's label grid reprojected in every view: one colour per label (as in the plots above), "
               "U in grey; the label nearer the camera is drawn on top."});
 
+  OccluderThresholds thresholds;
+  thresholds.reliability_min = options.occluder_slices.reliability_min;
+  const std::string scene3d =
+      Scene3dReportSection(report_dir, input.scene3d, input.volume, cameras, input.occluder, thresholds);
   std::ostringstream html;
   html << "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>Obscura report: "
        << HtmlEscape(input.title) << "</title>\n<style>body{font-family:sans-serif;background:#202020;color:#ddd}"
        << "table{border-collapse:collapse}td,th{border:1px solid #555;padding:2px 6px;text-align:right}"
-       << "img{max-width:100%}</style></head><body>\n<h1>" << HtmlEscape(input.title) << "</h1>\n"
+       << "img{max-width:100%}" << RunSummaryCss() << "</style></head><body>\n<h1>" << HtmlEscape(input.title)
+       << "</h1>\n" << RunSummaryHtml() << scene3d << "<h2>Camera views</h2>\n"
        << "<p>Reconstruction (p &ge; " << Fixed(options.threshold, 2)
        << ") reprojected on the camera images: magenta fill, yellow contour. The green contour is the "
        << "reference the IoU is measured against: "
@@ -149,10 +170,11 @@ ReportResult WriteReport(const fs::path& report_dir, const std::vector<Camera>& 
   html << "</tr>\n";
   for (const auto& rec : result.reprojection) {
     html << "<tr><td>" << rec.frame << "</td>";
-    for (double iou : rec.iou_per_view) html << "<td>" << Fixed(iou, 3) << "</td>";
+    for (size_t v = 0; v < rec.iou_per_view.size(); ++v)
+      html << ReprojectionCellHtml(rec.iou_per_view[v], rec.iou_visible_per_view[v], rec.occluded_fraction_per_view[v]);
     html << "</tr>\n";
   }
-  html << "</table>\n";
+  html << "</table>\n" << ReprojectionTableNoteHtml();
   for (const PlotEntry& e : entries)
     html << "<h2>" << HtmlEscape(e.heading) << "</h2>\n<p>" << e.caption << "</p>\n<img src=\"" << e.file
          << "\" alt=\"" << HtmlEscape(e.heading) << "\">\n";

@@ -162,6 +162,10 @@ struct ReprojectionRecord {
   int frame = 0;
   std::vector<double> iou_per_view;       // in scene camera order
   std::vector<double> coverage_per_view;  // fraction of the reference silhouette covered
+  /// With an occluder map: IoU on the part not hidden by the reliable occluder, and the fraction of
+  /// the reprojection hidden (plot_view_occlusion.h); without one, equal to iou_per_view and 0.
+  std::vector<double> iou_visible_per_view;
+  std::vector<double> occluded_fraction_per_view;
 };
 
 struct ReconstructSummary {

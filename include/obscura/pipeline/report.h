@@ -29,6 +29,7 @@
 #include "obscura/pipeline/plot_label_volume.h"
 #include "obscura/pipeline/plot_occluder_slices.h"
 #include "obscura/pipeline/plot_occluder_volume.h"
+#include "obscura/pipeline/plot_scene3d.h"
 #include "obscura/pipeline/plot_tracks.h"
 #include "obscura/pipeline/reconstruct.h"
 
@@ -62,6 +63,9 @@ struct ReportInput {
   /// Optional (multi-object runs): volume of the unidentified label U per frame, the grey curve
   /// of the per-label volume plot (Fig. 14: U rises when a person enters, before discovery).
   std::vector<VolumeSample> unknown_volume;
+  /// Optional: the people of every frame, for the 3D view (plot_scene3d.h), with the occluder and
+  /// the cameras. Without the report assets (three.js) index.html says why there is no 3D view.
+  const Scene3dRecorder* scene3d = nullptr;
 };
 
 struct ReportOptions {
