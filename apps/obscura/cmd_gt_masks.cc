@@ -3,6 +3,7 @@
 /// @brief `obscura gt-masks <dataset> [--out DIR]`: true silhouettes as 0/255 masks plus
 ///        scene_ceiling.yaml (the visual hull of the true silhouettes; docs/report.md).
 #include <iostream>
+#include <nlohmann/json.hpp>
 
 #include "command_registry.h"
 #include "obscura/core/error.h"
@@ -15,12 +16,26 @@ void SetupGtMasks(CLI::App& root) {
       "gt-masks", "Write a synthetic dataset's true silhouettes as masks and scene_ceiling.yaml that uses them");
   auto dataset = std::make_shared<std::string>();
   auto out = std::make_shared<std::string>();
+  auto json = std::make_shared<bool>(false);
   cmd->add_option("dataset", *dataset, "Dataset folder (or its scene.yaml) with gt/silhouettes/")->required();
   cmd->add_option("--out", *out, "Folder of the masks (default: <dataset>/gt_masks)");
+  cmd->add_flag("--json", *json, "Print the summary as JSON");
   cmd->callback([=] {
     obscura::GtMasksOptions options;
     options.out_dir = *out;
     const obscura::GtMasksSummary s = obscura::WriteGtMasks(*dataset, options);
+    if (*json) {
+      std::cout << nlohmann::json{{"masks_written", s.masks_written},
+                                  {"cameras", s.cameras},
+                                  {"frames", s.frames},
+                                  {"mean_foreground_fraction", s.mean_foreground_fraction},
+                                  {"masks_dir", s.masks_dir.string()},
+                                  {"ceiling_scene", s.ceiling_scene.string()},
+                                  {"total_s", s.total_s}}
+                       .dump(2)
+                << "\n";
+      return;
+    }
     std::cout << "gt-masks: " << s.masks_written << " masks (" << s.cameras << " cameras x " << s.frames
               << " frames, mean foreground " << s.mean_foreground_fraction * 100 << " % of the pixels) in "
               << s.total_s << " s\n"

@@ -100,25 +100,30 @@ void SetupOccluder(CLI::App& root) {
   auto exp_in = std::make_shared<std::string>();
   auto exp_out = std::make_shared<std::string>();
   auto exp_reliable = std::make_shared<bool>(false);
+  auto exp_json = std::make_shared<bool>(false);
   auto exp_t = std::make_shared<ThresholdArgs>();
   exp->add_option("map", *exp_in, "occluder.ot")->required();
   exp->add_option("output", *exp_out, "OUT.bt, OUT.vdb or OUT.ot")->required();
   exp->add_flag("--reliable-only", *exp_reliable, "Export only voxels with R > --reliability-min");
+  exp->add_flag("--json", *exp_json, "Print what was written as JSON");
   AddThresholds(exp, exp_t.get());
-  exp->callback([exp_in, exp_out, exp_reliable, exp_t] {
+  exp->callback([exp_in, exp_out, exp_reliable, exp_t, exp_json] {
     const obscura::OccluderMap map = obscura::OccluderMap::Load(*exp_in);
     obscura::OccluderExportOptions options;
     options.reliable_only = *exp_reliable;
     options.thresholds = exp_t->Get();
     obscura::ExportOccluder(map, *exp_out, options);
-    std::cout << "wrote " << *exp_out << " (" << map.NumVoxels() << " voxels)\n";
+    if (*exp_json) std::cout << nlohmann::json{{"output", *exp_out}, {"voxels", map.NumVoxels()}}.dump(2) << "\n";
+    else std::cout << "wrote " << *exp_out << " (" << map.NumVoxels() << " voxels)\n";
   });
 
   auto* merge = cmd->add_subcommand(
       "merge", "Sum the evidence of maps over disjoint frame ranges: merge A.ot B.ot [...] OUT.ot");
   auto merge_paths = std::make_shared<std::vector<std::string>>();
+  auto merge_json = std::make_shared<bool>(false);
   merge->add_option("maps", *merge_paths, "input maps, then the output map")->required()->expected(3, -1);
-  merge->callback([merge_paths] {
+  merge->add_flag("--json", *merge_json, "Print what was written as JSON");
+  merge->callback([merge_paths, merge_json] {
     const std::vector<std::string>& p = *merge_paths;
     const std::string& out = p.back();
     if (std::filesystem::path(out).extension() != ".ot")
@@ -132,8 +137,12 @@ void SetupOccluder(CLI::App& root) {
       }
     }
     merged.Save(out);
-    std::cout << "wrote " << out << " (" << merged.frames().size() << " frames, "
-              << merged.NumVoxels() << " voxels)\n";
+    if (*merge_json)
+      std::cout << nlohmann::json{{"output", out}, {"frames", merged.frames().size()}, {"voxels", merged.NumVoxels()}}.dump(2)
+                << "\n";
+    else
+      std::cout << "wrote " << out << " (" << merged.frames().size() << " frames, " << merged.NumVoxels()
+                << " voxels)\n";
   });
 }
 

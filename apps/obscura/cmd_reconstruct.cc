@@ -72,6 +72,7 @@ struct ReconstructArgs {
   bool multi_object = false;
   int checkpoint_every = 25;
   bool resume = false;
+  bool json = false;
 };
 
 void SetupReconstruct(CLI::App& root) {
@@ -141,6 +142,7 @@ void SetupReconstruct(CLI::App& root) {
   cmd->add_option("--checkpoint-every", a->checkpoint_every,
                   "Write checkpoint/ every N frames (0: never)")->capture_default_str();
   cmd->add_flag("--resume", a->resume, "Continue after the last checkpoint in <out>/checkpoint (same options)");
+  cmd->add_flag("--json", a->json, "Print the run.json document instead of the text summary");
   cmd->callback([a] {
     const obscura::Scene scene = obscura::LoadScene(a->scene);
     obscura::ReconstructOptions o;
@@ -185,6 +187,10 @@ void SetupReconstruct(CLI::App& root) {
     o.resume = a->resume;
     KeepFreedFrameBuffersInTheHeap();
     const obscura::ReconstructSummary s = obscura::RunReconstruction(scene, o, CommandLine());
+    if (a->json) {
+      std::cout << s.json.dump(2) << "\n";
+      return;
+    }
     std::cout << "reconstructed frames " << s.frames.first << ".." << s.frames.last << " ("
               << s.per_frame.size() << " frames, silhouettes from " << s.evidence_source << ") in "
               << s.total_s << " s; per frame (median) " << s.per_frame_median_s << " s; peak RSS "

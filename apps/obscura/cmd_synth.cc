@@ -2,6 +2,7 @@
 /// @file cmd_synth.cc
 /// @brief `obscura synth <preset | spec.yaml> <out-dir> [--seed N] [--frames N]`: synthetic datasets.
 #include <iostream>
+#include <nlohmann/json.hpp>
 
 #include "command_registry.h"
 #include "obscura/core/error.h"
@@ -12,19 +13,21 @@ namespace {
 
 void SetupSynth(CLI::App& root) {
   auto* cmd = root.add_subcommand(
-      "synth", "Render a synthetic dataset with ground truth (presets: tiny, single-pillar, plaza, cluster, courtyard)");
+      "synth", "Render a synthetic dataset with ground truth (presets: tiny, single-pillar, demo, plaza, cluster, courtyard)");
   auto spec = std::make_shared<std::string>();
   auto out = std::make_shared<std::string>();
   auto seed = std::make_shared<long>(-1);
   auto frames = std::make_shared<int>(0);
   auto print_spec = std::make_shared<bool>(false);
   auto no_sheet = std::make_shared<bool>(false);
+  auto json = std::make_shared<bool>(false);
   cmd->add_option("spec", *spec, "Preset name or spec YAML file (docs/synth.md)")->required();
   cmd->add_option("out", *out, "Output dataset folder (required unless --print-spec)");
   cmd->add_option("--seed", *seed, "Random seed (default: the spec's seed)")->check(CLI::NonNegativeNumber);
   cmd->add_option("--frames", *frames, "Number of frames (default: the spec's frames)")->check(CLI::PositiveNumber);
   cmd->add_flag("--print-spec", *print_spec, "Print the preset's spec YAML and exit");
   cmd->add_flag("--no-contact-sheet", *no_sheet, "Do not write contact_sheet.png");
+  cmd->add_flag("--json", *json, "Print the summary as JSON");
   cmd->callback([=] {
     if (*print_spec) {
       std::cout << obscura::synth::PresetYaml(*spec);
@@ -37,6 +40,22 @@ void SetupSynth(CLI::App& root) {
     if (*frames > 0) options.frames = *frames;
     options.contact_sheet = !*no_sheet;
     const auto summary = obscura::synth::GenerateDataset(s, *out, options);
+    if (*json) {
+      std::cout << nlohmann::json{{"out", *out},
+                                  {"frames", summary.frames},
+                                  {"cameras", summary.cameras},
+                                  {"images_written", summary.images_written},
+                                  {"occluder_voxels", summary.occluder_voxels},
+                                  {"rays", summary.rays},
+                                  {"total_s", summary.total_s},
+                                  {"cpu_s", summary.cpu_s},
+                                  {"render_wall_s", summary.render_wall_s},
+                                  {"mrays_per_s", summary.mrays_per_s},
+                                  {"mrays_per_cpu_s", summary.mrays_per_cpu_s}}
+                       .dump(2)
+                << "\n";
+      return;
+    }
     std::cout << "synth: wrote " << *out << ": " << summary.frames << " frames x " << summary.cameras << " cameras, "
               << summary.images_written << " images in " << summary.total_s << " s (CPU " << summary.cpu_s << " s)\n"
               << "synth: " << summary.rays / 1e6 << " Mrays (pixel + shadow rays) in " << summary.render_wall_s

@@ -88,9 +88,11 @@ Scene3dFrame DownsampleLabelGrid(int frame, const openvdb::FloatGrid& label, con
   // Per cell: voxel counts per label (labels are small integers; U = -1).
   std::unordered_map<std::int64_t, std::pair<Eigen::Vector3i, std::map<int, long>>> cells;
   const openvdb::math::Transform& xf = label.transform();
+  long unknown_voxels = 0;
   auto add = [&](const openvdb::Coord& ijk, float value) {
     const int k = static_cast<int>(std::lround(value));
     if (k == 0) return;
+    unknown_voxels += k == -1;
     const openvdb::Vec3d p = xf.indexToWorld(ijk);
     const Eigen::Vector3i c(static_cast<int>(std::floor(p.x() / options.cell_size_m + 0.5)),
                             static_cast<int>(std::floor(p.y() / options.cell_size_m + 0.5)),
@@ -109,6 +111,7 @@ Scene3dFrame DownsampleLabelGrid(int frame, const openvdb::FloatGrid& label, con
   }
   Scene3dFrame out;
   out.frame = frame;
+  out.unknown_volume_m3 = unknown_voxels * std::pow(label.voxelSize()[0], 3);
   std::vector<std::pair<Eigen::Vector3i, int>> surface;
   for (const auto& [key, entry] : cells) {
     const Eigen::Vector3i& c = entry.first;
@@ -149,6 +152,12 @@ Scene3dRecorder::Scene3dRecorder(const Scene3dOptions& options) : options_(optio
 
 void Scene3dRecorder::AddFrame(int frame, const openvdb::FloatGrid& label) {
   frames_.push_back(DownsampleLabelGrid(frame, label, options_));
+}
+
+std::vector<VolumeSample> Scene3dRecorder::UnknownVolume() const {
+  std::vector<VolumeSample> out;
+  for (const Scene3dFrame& f : frames_) out.push_back({f.frame, f.unknown_volume_m3});
+  return out;
 }
 
 nlohmann::json Scene3dRecorder::ToJson(const VolumeSpec& volume, const std::vector<Camera>& cameras,

@@ -602,6 +602,7 @@ ReconstructSummary RunReconstruction(const Scene& scene, const ReconstructOption
     report.occluder_volume = occluder_volume;
     report.tracks = tracks;
     report.scene3d = scene3d.get();
+    if (mo_stage) report.unknown_volume = scene3d->UnknownVolume();  // U's curve of Fig. 14
     ReportOptions report_options;
     report_options.sheet.thumbnail_width = options.report_thumbnail_width;
     report_options.threshold = static_cast<float>(options.label_threshold);

@@ -66,6 +66,7 @@ TEST(Scene3dData, SurfaceCellsOfALabelGridEqualABruteForceOverItsVoxels) {
     EXPECT_EQ(f.labels[n], cells.at(c));  // the blocks are far apart: one label per cell
   }
   EXPECT_NE(std::find(f.labels.begin(), f.labels.end(), -1), f.labels.end()) << "U is kept";
+  EXPECT_NEAR(f.unknown_volume_m3, 10 * 10 * 10 * std::pow(0.02, 3), 1e-12) << "U's exact volume, all voxels";
 }
 
 TEST(Scene3dData, AFrameKeepsAtMostMaxCellsSpreadOverTheSurface) {

@@ -28,6 +28,7 @@
 #include "obscura/core/camera.h"
 #include "obscura/core/volume_spec.h"
 #include "obscura/occluder/occluder_map.h"
+#include "obscura/pipeline/plot_label_volume.h"
 
 namespace obscura {
 
@@ -48,6 +49,9 @@ struct Scene3dFrame {
   int frame = 0;
   std::vector<Eigen::Vector3i> cells;
   std::vector<int> labels;  // k >= 1, or -1 for U; one per cell
+  /// Exact volume of the grid's U voxels (label -1), m^3: the grey curve of the per-label volume
+  /// plot (Fig. 14), counted in the same pass.
+  double unknown_volume_m3 = 0;
 };
 
 /// The corners of a camera's frustum, world metres: centre, then the image corners (0,0), (w,0),
@@ -64,6 +68,8 @@ class Scene3dRecorder {
   explicit Scene3dRecorder(const Scene3dOptions& options = {});
   void AddFrame(int frame, const openvdb::FloatGrid& label);
   const std::vector<Scene3dFrame>& frames() const { return frames_; }
+  /// Per recorded frame, the volume of U (report input `unknown_volume`).
+  std::vector<VolumeSample> UnknownVolume() const;
   const Scene3dOptions& options() const { return options_; }
 
   /// The data as JSON: volume, cell size, frames, occluder (when given), cameras.
