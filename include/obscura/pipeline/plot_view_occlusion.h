@@ -39,7 +39,7 @@ double MaskIoUOutside(const cv::Mat& a, const cv::Mat& b, const cv::Mat& exclude
 /// The camera image with the occluded part hatched (diagonal lines in `colour_bgr`, every 6 px,
 /// and its outline), so the contact sheet shows what the IoU leaves out. Returns a copy.
 cv::Mat DrawOccludedPart(const cv::Mat& image_bgr, const cv::Mat& occluded,
-                         const cv::Scalar& colour_bgr = cv::Scalar(255, 200, 0));
+                         const cv::Scalar& colour_bgr = cv::Scalar(255, 255, 0));
 
 /// One cell of index.html's IoU table: the plain IoU, or, where the occluder hides part of the
 /// reconstruction, the visible-part IoU with the plain one and the hidden share beside it.
