@@ -35,6 +35,9 @@ constexpr const char* kRenderer = R"JS(<script>
     if (Array.isArray(v)) return v.map(x => fmt(x, digits)).join(', ');
     return String(v);
   }
+  function span(r) {  // [first, last] -> "first to last (n frames)"
+    return Array.isArray(r) && r.length === 2 ? r[0] + ' to ' + r[1] + ' (' + (r[1] - r[0] + 1) + ' frames)' : fmt(r);
+  }
   function table(rows, head) {
     const t = el('table');
     if (head) t.append(el('tr', {}, head.map(h => el('th', {}, [h]))));
@@ -58,7 +61,7 @@ constexpr const char* kRenderer = R"JS(<script>
   box.append(table([
     ['scene', fmt(inp.scene) + (inp.name ? ' (' + inp.name + ')' : '')],
     ['cameras', fmt(inp.cameras) + ': ' + fmt(inp.camera_names)],
-    ['frames', fmt(inp.frames) + ' at ' + fmt(inp.fps) + ' fps'],
+    ['frames', span(inp.frames) + ' at ' + fmt(inp.fps) + ' fps'],
     ['silhouettes from', inp.evidence_source === 'masks' ? 'the given masks' : 'background subtraction'],
     ['volume', 'from ' + fmt(vol.min_m, 2) + ' to ' + fmt(vol.max_m, 2) + ' m, voxel ' + fmt(vol.voxel_size_m) +
                ' m (' + fmt(vol.dims) + ' = ' + fmt(vol.voxels) + ' voxels)'],
@@ -94,7 +97,7 @@ constexpr const char* kRenderer = R"JS(<script>
   const ev = window.OBSCURA_EVAL;
   if (ev) {
     box.append(el('h3', {}, ['Against ground truth (obscura eval)']));
-    const rows = [['foreground IoU (mean over frames)', fmt(ev.foreground_iou)], ['frames scored', fmt(ev.frames)]];
+    const rows = [['foreground IoU (mean over frames)', fmt(ev.foreground_iou)], ['frames scored', span(ev.frames)]];
     if (ev.objects_true !== undefined) rows.push(['people matched', fmt(ev.objects_matched) + ' of ' + fmt(ev.objects_true)]);
     if (ev.label_precision !== undefined) rows.push(['label precision', fmt(ev.label_precision)]);
     if (ev.ghost_m3_per_frame !== undefined) rows.push(['ghost volume per frame', fmt(ev.ghost_m3_per_frame, 4) + ' m³']);

@@ -91,7 +91,8 @@ ReportResult WriteReport(const fs::path& report_dir, const std::vector<Camera>& 
       cell.silhouette = reprojected[v];
       cell.reference = f.reference[v];
       cell.caption = "frame " + std::to_string(f.frame) + "  " + cameras[v].name + "  IoU " +
-                     Fixed(occluded_fraction > 0 ? iou_visible : iou, 3) + (occluded_fraction > 0 ? " (visible)" : "");
+                     Fixed(occluded_fraction > 0 ? iou_visible : iou, 3) +
+                     (occluded_fraction > 0 ? " (" + Fixed(100 * occluded_fraction, 0) + "% hidden)" : "");
       cells.push_back(std::move(cell));
     }
     result.reprojection.push_back(std::move(rec));
