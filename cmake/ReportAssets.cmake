@@ -24,3 +24,8 @@ if(EXISTS ${_esbuild} AND EXISTS ${OBSCURA_REPORT3D_DIR}/node_modules/three/pack
 else()
   message(STATUS "Report 3D view: off (no ${OBSCURA_REPORT3D_DIR}/node_modules; run tools/setup.sh)")
 endif()
+# Installed binaries look in <prefix>/share/obscura/report_assets (ReportAssetsDir, plot_scene3d.h).
+if(TARGET report_assets)
+  install(FILES ${OBSCURA_REPORT_ASSETS_DIR}/three_bundle.js ${OBSCURA_REPORT_ASSETS_DIR}/scene3d_view.js
+          DESTINATION share/obscura/report_assets)
+endif()

@@ -5,3 +5,6 @@ obscura_add_test(cli/info SOURCES info_test.cc DEPS Obscura::core yaml-cpp nlohm
 find_program(OBSCURA_PYTHON3_CLI python3 PATHS /usr/bin NO_DEFAULT_PATH)
 add_test(NAME cli_docs COMMAND ${OBSCURA_PYTHON3_CLI} ${CMAKE_CURRENT_SOURCE_DIR}/cli_docs_test.py $<TARGET_FILE:obscura>
          ${PROJECT_SOURCE_DIR}/docs/cli.md)
+# --json on every command that reports something prints one JSON document (tests/cli/cli_json_test.py).
+add_test(NAME cli_json COMMAND ${OBSCURA_PYTHON3_CLI} ${CMAKE_CURRENT_SOURCE_DIR}/cli_json_test.py $<TARGET_FILE:obscura>
+         ${CMAKE_BINARY_DIR}/cli-json-test)

@@ -82,6 +82,9 @@ TEST(WriteReport, WithoutOptionalInputsWritesNoPlots) {
   for (const char* name : kPlots) EXPECT_FALSE(fs::exists(dir.path() / "report" / name)) << name;
   ASSERT_EQ(r.reprojection.size(), 1u);
   EXPECT_DOUBLE_EQ(r.reprojection[0].iou_per_view[0], 0.0);  // the reference is empty, the reprojection is not
+  // Without an occluder map nothing is hidden: the visible-part IoU is the plain one.
+  EXPECT_DOUBLE_EQ(r.reprojection[0].iou_visible_per_view[0], r.reprojection[0].iou_per_view[0]);
+  EXPECT_DOUBLE_EQ(r.reprojection[0].occluded_fraction_per_view[0], 0.0);
   // No stray temporaries.
   int files = 0;
   for (const auto& e : fs::directory_iterator(dir.path() / "report")) ++files, (void)e;
