@@ -4,6 +4,7 @@
 ///        [--perturb-calibration D,M[,S]]`: synthetic datasets.
 #include <iostream>
 #include <optional>
+#include <nlohmann/json.hpp>
 
 #include "command_registry.h"
 #include "obscura/core/error.h"
@@ -16,7 +17,7 @@ namespace {
 
 void SetupSynth(CLI::App& root) {
   auto* cmd = root.add_subcommand(
-      "synth", "Render a synthetic dataset with ground truth (presets: tiny, single-pillar, plaza, cluster, courtyard)");
+      "synth", "Render a synthetic dataset with ground truth (presets: tiny, single-pillar, demo, plaza, cluster, courtyard)");
   auto spec = std::make_shared<std::string>();
   auto out = std::make_shared<std::string>();
   auto seed = std::make_shared<long>(-1);
@@ -28,6 +29,7 @@ void SetupSynth(CLI::App& root) {
   auto image_scale = std::make_shared<double>(1.0);
   auto voxel_size = std::make_shared<double>(0.0);
   auto perturb = std::make_shared<std::string>();
+  auto json = std::make_shared<bool>(false);
   cmd->add_option("spec", *spec, "Preset name or spec YAML file (docs/synth.md)")->required();
   cmd->add_option("out", *out, "Output dataset folder (required unless --print-spec)");
   cmd->add_option("--seed", *seed, "Random seed (default: the spec's seed)")->check(CLI::NonNegativeNumber);
@@ -45,6 +47,7 @@ void SetupSynth(CLI::App& root) {
   cmd->add_option("--perturb-calibration", *perturb,
                   "DEG,METRES[,SEED]: write calib/cameras.yaml with every camera but the first rotated by DEG and "
                   "moved by METRES (random directions); the truth goes to gt/cameras.yaml");
+  cmd->add_flag("--json", *json, "Print the summary as JSON");
   cmd->callback([=] {
     if (*print_spec) {
       std::cout << obscura::synth::PresetYaml(*spec);
@@ -64,11 +67,26 @@ void SetupSynth(CLI::App& root) {
     if (*seed >= 0) options.seed = static_cast<unsigned>(*seed);
     options.contact_sheet = !*no_sheet;
     const auto summary = obscura::synth::GenerateDataset(s, *out, options);
-    if (perturbation) {
-      obscura::synth::PerturbDatasetCalibration(*out, *perturbation);
+    if (perturbation) obscura::synth::PerturbDatasetCalibration(*out, *perturbation);
+    if (*json) {
+      std::cout << nlohmann::json{{"out", *out},
+                                  {"frames", summary.frames},
+                                  {"cameras", summary.cameras},
+                                  {"images_written", summary.images_written},
+                                  {"occluder_voxels", summary.occluder_voxels},
+                                  {"rays", summary.rays},
+                                  {"total_s", summary.total_s},
+                                  {"cpu_s", summary.cpu_s},
+                                  {"render_wall_s", summary.render_wall_s},
+                                  {"mrays_per_s", summary.mrays_per_s},
+                                  {"mrays_per_cpu_s", summary.mrays_per_cpu_s}}
+                       .dump(2)
+                << "\n";
+      return;
+    }
+    if (perturbation)
       std::cout << "synth: calib/cameras.yaml perturbed by " << perturbation->rotation_deg << " deg and "
                 << perturbation->translation_m << " m (seed " << perturbation->seed << "); truth in gt/cameras.yaml\n";
-    }
     std::cout << "synth: wrote " << *out << ": " << summary.frames << " frames x " << summary.cameras << " cameras, "
               << summary.images_written << " images in " << summary.total_s << " s (CPU " << summary.cpu_s << " s)\n"
               << "synth: " << summary.rays / 1e6 << " Mrays (pixel + shadow rays) in " << summary.render_wall_s

@@ -11,6 +11,7 @@
 
 #include "obscura/core/atomic_file.h"
 #include "obscura/core/progress.h"
+#include "obscura/report/plot_run_summary.h"
 #include "stages.h"
 
 namespace obscura {
@@ -103,6 +104,7 @@ ReconstructSummary RunReconstruction(const Scene& scene, const ReconstructOption
   ctx.summary.peak_rss_mb = PeakRssMb();
   // run.json, written last and atomically (outputs.md).
   nlohmann::json j = pipeline_internal::BuildRunJson(ctx);
+  if (ctx.options.report) WriteRunSummary(ctx.options.out_dir / "report", j);  // the report's summary section
   ctx.summary.run_json = ctx.options.out_dir / "run.json";
   WriteTextFileAtomically(ctx.summary.run_json, j.dump(2) + "\n");
   ctx.summary.json = std::move(j);

@@ -27,6 +27,7 @@
 #include "obscura/occluder/occluder_volume_sample.h"
 #include "obscura/pipeline/multi_object_stage.h"
 #include "obscura/pipeline/reconstruct.h"
+#include "obscura/report/plot_scene3d.h"
 #include "obscura/volume/dynamic_vdb.h"
 #include "occluder_stage.h"
 #include "view_evidence.h"
@@ -111,6 +112,7 @@ struct RunContext {
   std::unique_ptr<FrameSource> color_frames;
   std::unique_ptr<FrameSource> mask_frames;  // null unless masks are used
   std::vector<int> report_frames;             // sorted
+  std::unique_ptr<Scene3dRecorder> scene3d;   // the report's 3D view: every frame's people (null without report)
 
   // Appended by the write stage, in frame order.
   std::vector<std::shared_ptr<FrameWork>> kept;  // report frames

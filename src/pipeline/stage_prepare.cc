@@ -165,6 +165,7 @@ void OpenInputs(RunContext& ctx) {
     ctx.mask_frames = std::make_unique<FrameSource>(scene, *scene.masks, "masks", FrameSource::Kind::kMask);
   if (options.report && ctx.run_count > 0)
     ctx.report_frames = ReportFrames(FrameRange{ctx.run_frames.first, ctx.run_frames.last}, options.report_frames);
+  if (options.report) ctx.scene3d = std::make_unique<Scene3dRecorder>();
   const fs::path tracks_csv = options.out_dir / "tracks.csv";
   if (ctx.resumed && ctx.mo_stage && fs::exists(tracks_csv))  // the rows up to the checkpoint
     for (const multiobject::TrackRecord& row : multiobject::ReadTracksCsv(tracks_csv))

@@ -36,6 +36,8 @@ ReportInput BuildReportInput(const RunContext& ctx) {
   if (ctx.occluder) report.occluder = &ctx.occluder->map();
   report.occluder_volume = ctx.occluder_volume;
   report.tracks = ctx.tracks;
+  report.scene3d = ctx.scene3d.get();
+  if (ctx.mo_stage) report.unknown_volume = ctx.scene3d->UnknownVolume();  // U's curve of Fig. 14
   return report;
 }
 
@@ -49,13 +51,16 @@ nlohmann::json ReprojectionJson(const RunContext& ctx, const std::string& refere
   nlohmann::json per_frame = nlohmann::json::array();
   std::vector<std::vector<double>> by_view(ctx.n_views);
   for (const auto& rec : records) {
-    nlohmann::json iou, coverage;
+    nlohmann::json iou, coverage, iou_visible, occluded;
     for (size_t v = 0; v < ctx.n_views; ++v) {
       iou[cameras[v].name] = rec.iou_per_view[v];
+      iou_visible[cameras[v].name] = rec.iou_visible_per_view[v];
+      occluded[cameras[v].name] = rec.occluded_fraction_per_view[v];
       coverage[cameras[v].name] = rec.coverage_per_view[v];
       by_view[v].push_back(rec.iou_per_view[v]);
     }
-    per_frame.push_back({{"frame", rec.frame}, {"iou", iou}, {"coverage", coverage}});
+    per_frame.push_back({{"frame", rec.frame}, {"iou", iou}, {"coverage", coverage}, {"iou_visible", iou_visible},
+                         {"occluded_fraction", occluded}});
   }
   j["frames"] = per_frame;
   nlohmann::json mean = nlohmann::json::object();

@@ -49,6 +49,7 @@ void WriteFrame(RunContext& ctx, const std::shared_ptr<FrameWork>& w) {
     grids.label = BuildLabelGrid(objects, grids.p_unknown, options.label_threshold);
   }
   WriteDynamicVdb(dir / "dynamic.vdb", grids, ctx.scene.volume.voxel_size_m);
+  if (ctx.scene3d) ctx.scene3d->AddFrame(w->frame, *grids.label);
   if (options.meshes)
     for (size_t k = 0; k < grids.p_object.size(); ++k)
       if (grids.p_object[k])
