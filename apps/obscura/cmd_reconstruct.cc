@@ -12,11 +12,12 @@
 
 #include "command_registry.h"
 #include "obscura/core/error.h"
+#include "reconstruct_cli.h"
 #include "obscura/core/scene.h"
 #include "obscura/pipeline/frame_selection.h"
 #include "obscura/pipeline/reconstruct.h"
 
-namespace {
+namespace obscura::cli {
 
 /// Per-frame buffers (images, likelihood and evidence maps, pyramids: 0.3-11 MB each) are freed and
 /// reallocated every frame. glibc serves such blocks with mmap or returns the heap top to the
@@ -74,8 +75,9 @@ struct ReconstructArgs {
   bool resume = false;
 };
 
-void SetupReconstruct(CLI::App& root) {
-  auto* cmd = root.add_subcommand("reconstruct", "Reconstruct a scene: per-frame probabilistic visual hull, static occluder map, optionally several labelled people (docs/reconstruct.md)");
+const std::string& SceneArg(const ReconstructArgs& a) { return a.scene; }
+
+std::shared_ptr<ReconstructArgs> AddReconstructOptions(CLI::App* cmd, bool with_resume) {
   auto a = std::make_shared<ReconstructArgs>();
   const obscura::ReconstructOptions defaults;
   a->p_detect = defaults.evidence.sensor.p_detect;
@@ -140,9 +142,13 @@ void SetupReconstruct(CLI::App& root) {
                 "Labels 1..m and U, tracking, discovery (Algorithm 1); needs the scene's background");
   cmd->add_option("--checkpoint-every", a->checkpoint_every,
                   "Write checkpoint/ every N frames (0: never)")->capture_default_str();
-  cmd->add_flag("--resume", a->resume, "Continue after the last checkpoint in <out>/checkpoint (same options)");
-  cmd->callback([a] {
-    const obscura::Scene scene = obscura::LoadScene(a->scene);
+  if (with_resume)
+    cmd->add_flag("--resume", a->resume, "Continue after the last checkpoint in <out>/checkpoint (same options)");
+  return a;
+}
+
+obscura::ReconstructOptions ToReconstructOptions(const ReconstructArgs& args, const obscura::Scene& scene) {
+    const ReconstructArgs* a = &args;
     obscura::ReconstructOptions o;
     o.out_dir = a->out;
     if (!a->frames.empty()) o.frames = obscura::ParseFrameRange(a->frames);
@@ -183,8 +189,10 @@ void SetupReconstruct(CLI::App& root) {
     o.multi_object.enabled = a->multi_object;
     o.checkpoint_every = a->checkpoint_every;
     o.resume = a->resume;
-    KeepFreedFrameBuffersInTheHeap();
-    const obscura::ReconstructSummary s = obscura::RunReconstruction(scene, o, CommandLine());
+    return o;
+}
+
+void PrintReconstructSummary(const obscura::ReconstructSummary& s) {
     std::cout << "reconstructed frames " << s.frames.first << ".." << s.frames.last << " ("
               << s.per_frame.size() << " frames, silhouettes from " << s.evidence_source << ") in "
               << s.total_s << " s; per frame (median) " << s.per_frame_median_s << " s; peak RSS "
@@ -198,6 +206,20 @@ void SetupReconstruct(CLI::App& root) {
       std::cout << "contact sheet: " << s.contact_sheet.string() << "\n";
       std::cout << "report:        " << s.report_index.string() << "\n";
     }
+}
+
+}  // namespace obscura::cli
+
+namespace {
+
+void SetupReconstruct(CLI::App& root) {
+  auto* cmd = root.add_subcommand("reconstruct", "Reconstruct a scene: per-frame probabilistic visual hull, static occluder map, optionally several labelled people (docs/reconstruct.md)");
+  auto a = obscura::cli::AddReconstructOptions(cmd, /*with_resume=*/true);
+  cmd->callback([a] {
+    const obscura::Scene scene = obscura::LoadScene(obscura::cli::SceneArg(*a));
+    const obscura::ReconstructOptions o = obscura::cli::ToReconstructOptions(*a, scene);
+    obscura::cli::KeepFreedFrameBuffersInTheHeap();
+    obscura::cli::PrintReconstructSummary(obscura::RunReconstruction(scene, o, obscura::cli::CommandLine()));
   });
 }
 

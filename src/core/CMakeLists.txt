@@ -10,6 +10,7 @@ obscura_add_library(core
     progress.cc
     scene.cc
     scene_info.cc
+    test_kill_point.cc
     volume_spec.cc
   DEPS
     PUBLIC Eigen3::Eigen opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio nlohmann_json::nlohmann_json spdlog::spdlog TBB::tbb

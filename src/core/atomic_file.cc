@@ -7,6 +7,7 @@
 #include <fstream>
 
 #include "obscura/core/error.h"
+#include "obscura/core/test_kill_point.h"
 
 namespace obscura {
 namespace fs = std::filesystem;
@@ -20,6 +21,7 @@ void WriteFileAtomically(const fs::path& path, const std::function<void(const fs
   try {
     write(tmp);
     if (!fs::exists(tmp)) throw std::runtime_error("writer produced no file for " + path.string());
+    TestKillPoint("rename:" + path.filename().string());  // crash-safety tests only
     fs::rename(tmp, path);
   } catch (...) {
     std::error_code ec;

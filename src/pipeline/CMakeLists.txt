@@ -2,6 +2,7 @@
 # the report writer (src/report); nothing below it includes a pipeline header.
 obscura_add_library(pipeline
   SOURCES
+    batch.cc
     checkpoint.cc
     frame_selection.cc
     multi_object_stage.cc

@@ -43,24 +43,29 @@ std::string OptionsHash(const nlohmann::json& parameters) {
   return buf;
 }
 
-std::string DifferingKeys(const nlohmann::json& a, const nlohmann::json& b) {
-  std::string out;
-  auto add = [&](const std::string& k) { out += (out.empty() ? "" : ", ") + k; };
-  for (auto it = a.begin(); it != a.end(); ++it) {
-    if (!b.contains(it.key())) {
-      add(it.key());
-    } else if (it.value() != b.at(it.key())) {
-      const nlohmann::json& v = b.at(it.key());
-      if (it.value().is_object() && v.is_object()) {
-        for (auto jt = it.value().begin(); jt != it.value().end(); ++jt)
-          if (!v.contains(jt.key()) || v.at(jt.key()) != jt.value()) add(it.key() + "." + jt.key());
-      } else {
-        add(it.key());
-      }
-    }
+namespace {
+/// Dotted paths under `prefix` whose values differ between a and b (objects recursively).
+void AddDifferingKeys(const nlohmann::json& a, const nlohmann::json& b, const std::string& prefix,
+                      std::vector<std::string>* out) {
+  if (a == b) return;
+  if (!a.is_object() || !b.is_object()) {
+    out->push_back(prefix);
+    return;
   }
+  const std::string dot = prefix.empty() ? "" : prefix + ".";
+  for (auto it = a.begin(); it != a.end(); ++it)
+    if (!b.contains(it.key())) out->push_back(dot + it.key());
+    else AddDifferingKeys(it.value(), b.at(it.key()), dot + it.key(), out);
   for (auto it = b.begin(); it != b.end(); ++it)
-    if (!a.contains(it.key())) add(it.key());
+    if (!a.contains(it.key())) out->push_back(dot + it.key());
+}
+}  // namespace
+
+std::string DifferingKeys(const nlohmann::json& a, const nlohmann::json& b) {
+  std::vector<std::string> keys;
+  AddDifferingKeys(a, b, "", &keys);
+  std::string out;
+  for (const std::string& k : keys) out += (out.empty() ? "" : ", ") + k;
   return out;
 }
 

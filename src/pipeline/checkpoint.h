@@ -41,7 +41,7 @@ nlohmann::json ResumeRelevantParameters(const ReconstructOptions& options, const
                                         const FrameRange& frames);
 /// FNV-1a 64 of the canonical dump of `parameters`, as 16 hex digits.
 std::string OptionsHash(const nlohmann::json& parameters);
-/// Top-level keys (dotted paths one level down) whose values differ, for the error message.
+/// The dotted paths of the leaves whose values differ (or exist in one only), for the error message.
 std::string DifferingKeys(const nlohmann::json& a, const nlohmann::json& b);
 
 /// Map file name of the checkpoint after `frame`.

@@ -7,6 +7,7 @@
 
 #include <cstdio>
 
+#include "obscura/core/test_kill_point.h"
 #include "obscura/volume/label_grid.h"
 #include "obscura/volume/mesh_export.h"
 #include "stages.h"
@@ -24,6 +25,7 @@ std::string FrameDirName(int frame) {
 /// Every frame <= w.frame is on disk now: commit the checkpoint.
 void CommitCheckpoint(RunContext& ctx, const FrameWork& w) {
   const auto tc = Clock::now();
+  TestKillPoint("checkpoint");  // crash-safety tests only
   if (ctx.mo_stage) multiobject::WriteTracksCsv(ctx.options.out_dir / "tracks.csv", ctx.tracks);
   Checkpoint c;
   c.last_frame = w.frame;
@@ -53,6 +55,7 @@ void WriteFrame(RunContext& ctx, const std::shared_ptr<FrameWork>& w) {
     for (size_t k = 0; k < grids.p_object.size(); ++k)
       if (grids.p_object[k])
         WriteIsoSurfacePly(dir / ("object_" + std::to_string(k + 1) + ".ply"), *grids.p_object[k], options.mesh);
+  TestKillPoint("frame_written");  // crash-safety tests only
   FrameRecord& r = w->record;
   r.write_s = Since(t0);
   r.active_voxels = w->hull.stats.active_voxels;

@@ -5,3 +5,4 @@ obscura_add_test(pipeline/reconstruct_occluder_test SOURCES reconstruct_occluder
 obscura_add_test(pipeline/occluder_voxel_prior_test SOURCES occluder_voxel_prior_test.cc DEPS obscura_pipeline)
 obscura_add_test(pipeline/unoccluded_views_test SOURCES unoccluded_views_test.cc DEPS obscura_pipeline)
 obscura_add_test(pipeline/multi_object_stage_test SOURCES multi_object_stage_test.cc DEPS obscura_pipeline)
+obscura_add_test(pipeline/batch_crash_test SOURCES batch_crash_test.cc DEPS obscura_pipeline)
