@@ -32,6 +32,12 @@ find_package(spdlog REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(octomap REQUIRED)
 find_package(Threads REQUIRED)
+# `mpirun -np K obscura batch` (docs/cluster.md): on when MPI is found.
+find_package(MPI COMPONENTS CXX QUIET)
+option(OBSCURA_MPI "Distributed obscura batch over MPI ranks" ${MPI_CXX_FOUND})
+if(OBSCURA_MPI AND NOT MPI_CXX_FOUND)
+  message(FATAL_ERROR "OBSCURA_MPI=ON but MPI (C++) was not found: install libopenmpi-dev or set OBSCURA_MPI=OFF")
+endif()
 
 include(cmake/ObscuraHelpers.cmake)
 

@@ -2,12 +2,14 @@
 /// @file cmd_batch.cc
 /// @brief `obscura batch <scene.yaml> --out <dir> [--frames a:b] [reconstruct's options]`: the
 ///        restartable offline job (pipeline/batch.h, docs/batch.md). Rerunning the same command
-///        resumes; a changed option is refused with the keys named.
+///        resumes; a changed option is refused with the keys named. `mpirun -np K obscura batch`
+///        splits the frames across K ranks (batch_distributed.h, docs/cluster.md).
 #include <iostream>
 
 #include "command_registry.h"
 #include "obscura/core/scene.h"
 #include "obscura/pipeline/batch.h"
+#include "obscura/pipeline/batch_distributed.h"
 #include "reconstruct_cli.h"
 
 namespace {
@@ -20,7 +22,10 @@ void SetupBatch(CLI::App& root) {
     const obscura::Scene scene = obscura::LoadScene(obscura::cli::SceneArg(*a));
     const obscura::ReconstructOptions o = obscura::cli::ToReconstructOptions(*a, scene);
     obscura::cli::KeepFreedFrameBuffersInTheHeap();
-    const obscura::BatchSummary s = obscura::RunBatch(scene, o, obscura::cli::CommandLine());
+    // Under mpirun / srun the frames are split across the ranks (docs/cluster.md).
+    const obscura::BatchSummary s = obscura::LaunchedUnderMpi()
+                                        ? obscura::RunDistributedBatch(scene, o, obscura::cli::CommandLine())
+                                        : obscura::RunBatch(scene, o, obscura::cli::CommandLine());
     if (s.already_complete) {
       std::cout << "job complete: " << s.batch_json.string() << " (nothing to do)\n";
       return;

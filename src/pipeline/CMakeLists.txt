@@ -3,6 +3,7 @@
 obscura_add_library(pipeline
   SOURCES
     batch.cc
+    batch_split.cc
     checkpoint.cc
     frame_selection.cc
     multi_object_stage.cc
@@ -23,3 +24,10 @@ obscura_add_library(pipeline
   DEPS
     PUBLIC obscura_core obscura_appearance obscura_volume obscura_occluder obscura_multiobject obscura_report OpenVDB::openvdb TBB::tbb nlohmann_json::nlohmann_json
     PRIVATE spdlog::spdlog opencv_imgproc opencv_imgcodecs)
+# `mpirun -np K obscura batch`: with MPI (OBSCURA_MPI), else a clear error (docs/cluster.md).
+if(OBSCURA_MPI)
+  target_sources(obscura_pipeline PRIVATE batch_mpi.cc)
+  target_link_libraries(obscura_pipeline PRIVATE MPI::MPI_CXX)
+else()
+  target_sources(obscura_pipeline PRIVATE batch_mpi_off.cc)
+endif()

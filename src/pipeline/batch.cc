@@ -64,22 +64,34 @@ nlohmann::json BatchParameters(const Scene& scene, const ReconstructOptions& opt
   return pipeline_internal::ResumeRelevantParameters(options, scene, frames);
 }
 
+bool OpenBatchJob(const fs::path& batch_json, const nlohmann::json& parameters, const std::string& command_line) {
+  if (!fs::exists(batch_json)) {
+    WriteBatchJson(batch_json, parameters, command_line, false);
+    return false;
+  }
+  const nlohmann::json job = ReadBatchJson(batch_json);
+  if (job.at("parameters") != parameters)
+    throw UsageError("batch: " + batch_json.string() + " is a job with other options (" +
+                     pipeline_internal::DifferingKeys(job.at("parameters"), parameters) +
+                     "); rerun it with the same options, or give another --out for a new job");
+  return job.value("completed", false);
+}
+
+void CompleteBatchJob(const fs::path& batch_json, const nlohmann::json& parameters, const std::string& command_line,
+                      const nlohmann::json& extra) {
+  nlohmann::json j = {{"version", kBatchVersion},
+                      {"parameters", parameters},
+                      {"command_line", command_line},
+                      {"completed", true}};
+  for (auto it = extra.begin(); it != extra.end(); ++it) j[it.key()] = it.value();
+  WriteTextFileAtomically(batch_json, j.dump(2) + "\n");
+}
+
 BatchSummary RunBatch(const Scene& scene, ReconstructOptions options, const std::string& command_line) {
   BatchSummary summary;
   summary.batch_json = options.out_dir / "batch.json";
   const nlohmann::json parameters = BatchParameters(scene, options);
-  bool completed = false;
-  if (fs::exists(summary.batch_json)) {
-    const nlohmann::json job = ReadBatchJson(summary.batch_json);
-    if (job.at("parameters") != parameters)
-      throw UsageError("batch: " + summary.batch_json.string() + " is a job with other options (" +
-                       pipeline_internal::DifferingKeys(job.at("parameters"), parameters) +
-                       "); rerun it with the same options, or give another --out for a new job");
-    completed = job.value("completed", false);
-  } else {
-    WriteBatchJson(summary.batch_json, parameters, command_line, false);
-  }
-  if (completed) {
+  if (OpenBatchJob(summary.batch_json, parameters, command_line)) {
     summary.already_complete = true;
     spdlog::info("batch: {} is complete; nothing to do", options.out_dir.string());
     return summary;
@@ -89,7 +101,7 @@ BatchSummary RunBatch(const Scene& scene, ReconstructOptions options, const std:
   options.resume = fs::exists(options.out_dir / "checkpoint" / "checkpoint.json");
   summary.reconstruct = RunReconstruction(scene, options, command_line);
   summary.resumed_after_frame = summary.reconstruct.resumed_after_frame;
-  WriteBatchJson(summary.batch_json, parameters, command_line, true);
+  CompleteBatchJob(summary.batch_json, parameters, command_line, nlohmann::json::object());
   return summary;
 }
 

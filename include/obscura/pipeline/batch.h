@@ -38,6 +38,14 @@ struct BatchSummary {
 /// The parameters batch.json records for `options` (resume and checkpoint cadence excluded).
 nlohmann::json BatchParameters(const Scene& scene, const ReconstructOptions& options);
 
+/// Steps 1-2 of RunBatch for the job file `batch_json`: writes it when missing, UsageError naming
+/// the keys when its parameters differ; returns its "completed".
+bool OpenBatchJob(const std::filesystem::path& batch_json, const nlohmann::json& parameters,
+                  const std::string& command_line);
+/// Marks the job complete (atomically), with `extra` keys added to batch.json.
+void CompleteBatchJob(const std::filesystem::path& batch_json, const nlohmann::json& parameters,
+                      const std::string& command_line, const nlohmann::json& extra);
+
 /// Runs or resumes the job in options.out_dir (options.resume is ignored: decided from the folder).
 BatchSummary RunBatch(const Scene& scene, ReconstructOptions options, const std::string& command_line);
 
