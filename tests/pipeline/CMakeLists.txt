@@ -6,6 +6,7 @@ obscura_add_test(pipeline/occluder_voxel_prior_test SOURCES occluder_voxel_prior
 obscura_add_test(pipeline/unoccluded_views_test SOURCES unoccluded_views_test.cc DEPS obscura_pipeline)
 obscura_add_test(pipeline/multi_object_stage_test SOURCES multi_object_stage_test.cc DEPS obscura_pipeline)
 obscura_add_test(pipeline/batch_crash_test SOURCES batch_crash_test.cc DEPS obscura_pipeline)
+obscura_add_test(pipeline/batch_split_test SOURCES batch_split_test.cc DEPS obscura_pipeline)
 if(OBSCURA_MPI)
   obscura_add_test(pipeline/batch_mpi_test SOURCES batch_mpi_test.cc DEPS obscura_pipeline)
   target_compile_definitions(test_pipeline_batch_mpi_test PRIVATE OBSCURA_MPIEXEC="${MPIEXEC_EXECUTABLE}")
