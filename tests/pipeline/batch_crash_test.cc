@@ -101,6 +101,21 @@ INSTANTIATE_TEST_SUITE_P(KillPoints, BatchCrash,
                            return name;
                          });
 
+TEST_F(BatchCrash, TheComparisonSeesOneChangedVoxel) {
+  // Negative control of SameOutputs: a copy of the uninterrupted outputs with one voxel of one
+  // frame's p_object_1 changed must not compare equal.
+  const fs::path copy = out_.path() / "copy";
+  fs::copy(Uninterrupted(), copy, fs::copy_options::recursive);
+  ASSERT_TRUE(testing::SameOutputs(Uninterrupted(), copy, 0, kFrames - 1));
+  DynamicFrameGrids g = ReadDynamicVdb(testing::FrameVdbPath(copy, 3));
+  ASSERT_FALSE(g.p_object.empty());
+  auto it = g.p_object[0]->beginValueOn();
+  ASSERT_TRUE(bool(it));
+  it.setValue(*it + 0.01f);
+  WriteDynamicVdb(testing::FrameVdbPath(copy, 3), g, g.p_object[0]->voxelSize()[0]);
+  EXPECT_FALSE(testing::SameOutputs(Uninterrupted(), copy, 0, kFrames - 1));
+}
+
 TEST(BatchJob, RerunOfACompleteJobDoesNothingAndAChangedOptionIsRefusedWithItsKey) {
   TempDir dir;
   ASSERT_EQ(RunObscura({"-q", "synth", "tiny", (dir.path() / "tiny").string(), "--no-contact-sheet", "--frames", "2"})
