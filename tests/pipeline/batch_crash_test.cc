@@ -10,6 +10,7 @@
 #include <stdlib.h>
 
 #include <cctype>
+#include <ostream>
 #include <string>
 #include <vector>
 
@@ -31,6 +32,8 @@ struct KillPoint {
   std::string kill_at;
   int resumed_after = -1;
 };
+
+void PrintTo(const KillPoint& p, std::ostream* os) { *os << p.kill_at; }
 
 /// Files left by an interrupted atomic write (".tmp.*") anywhere under `dir`.
 int Temporaries(const fs::path& dir) {
