@@ -8,6 +8,7 @@ PACKAGES=(
   libceres-dev libgtest-dev libgmock-dev libbenchmark-dev libyaml-cpp-dev libcli11-dev
   nlohmann-json3-dev libspdlog-dev
   nodejs chromium
+  openmpi-bin libopenmpi-dev
 )
 missing=()
 for p in "${PACKAGES[@]}"; do

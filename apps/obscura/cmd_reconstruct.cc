@@ -14,13 +14,14 @@
 
 #include "command_registry.h"
 #include "obscura/core/error.h"
+#include "reconstruct_cli.h"
 #include "obscura/core/scene.h"
 #include "obscura/core/options_tree.h"
 #include "obscura/pipeline/frame_selection.h"
 #include "obscura/pipeline/options_fields.h"
 #include "obscura/pipeline/reconstruct.h"
 
-namespace {
+namespace obscura::cli {
 
 /// Per-frame buffers (images, likelihood and evidence maps, pyramids: 0.3-11 MB each) are freed and
 /// reallocated every frame. glibc serves such blocks with mmap or returns the heap top to the
@@ -82,8 +83,11 @@ struct ReconstructArgs {
   bool json = false;
 };
 
-void SetupReconstruct(CLI::App& root) {
-  auto* cmd = root.add_subcommand("reconstruct", "Reconstruct a scene: per-frame probabilistic visual hull, static occluder map, optionally several labelled people (docs/reconstruct.md)");
+const std::string& SceneArg(const ReconstructArgs& a) { return a.scene; }
+
+bool JsonArg(const ReconstructArgs& a) { return a.json; }
+
+std::shared_ptr<ReconstructArgs> AddReconstructOptions(CLI::App* cmd, bool with_resume) {
   auto a = std::make_shared<ReconstructArgs>();
   const obscura::ReconstructOptions defaults;
   a->p_detect = defaults.evidence.sensor.p_detect;
@@ -159,91 +163,113 @@ void SetupReconstruct(CLI::App& root) {
                 "Labels 1..m and U, tracking, discovery (Algorithm 1); needs the scene's background");
   cmd->add_option("--checkpoint-every", a->checkpoint_every,
                   "Write checkpoint/ every N frames (0: never)")->capture_default_str();
-  cmd->add_flag("--resume", a->resume, "Continue after the last checkpoint in <out>/checkpoint (same options)");
+  if (with_resume)
+    cmd->add_flag("--resume", a->resume, "Continue after the last checkpoint in <out>/checkpoint (same options)");
   cmd->add_flag("--json", a->json, "Print the run.json document instead of the text summary");
+  return a;
+}
+
+obscura::ReconstructOptions ToReconstructOptions(const ReconstructArgs& args, const CLI::App& cmd,
+                                                 const obscura::Scene& scene) {
+  const ReconstructArgs* a = &args;
+  obscura::ReconstructOptions o;
+  nlohmann::json file_tree = nlohmann::json::object();
+  if (!a->config.empty()) {
+    file_tree = obscura::LoadYamlTree(a->config);
+    obscura::ApplyOptionsTree(file_tree, &o, a->config);
+  }
+  // A flag overrides the file only when it is given.
+  auto given = [&cmd](const char* flag) { return cmd.count(flag) > 0; };
+  o.out_dir = a->out;
+  if (given("--frames")) o.frames = obscura::ParseFrameRange(a->frames);
+  if (given("--models")) o.models_dir = a->models;
+  if (given("--dense")) o.hull.dense = a->dense;
+  if (given("--meshes")) o.meshes = a->meshes;
+  if (given("--no-gain-compensation")) o.evidence.compensation.enabled = !a->no_gain;
+  if (given("--no-relit")) o.evidence.shadow.relit = !a->no_relit;
+  if (given("--shadow-texture")) o.evidence.shadow.texture_gate = a->shadow_texture == 1;
+  if (given("--background-prior-frames"))
+    o.appearance.background.variance_prior_frames = a->background_prior_frames;
+  if (given("--no-masks")) o.use_masks = !a->no_masks;
+  if (given("--no-report")) o.report = !a->no_report;
+  if (given("--p-detect")) o.evidence.sensor.p_detect = a->p_detect;
+  if (given("--view-miss-frames")) o.evidence.view_miss_sample_frames = a->view_miss_frames;
+  if (given("--view-miss-max-scale")) o.evidence.view_miss.max_scale = a->view_miss_max_scale;
+  if (given("--view-miss-max")) o.evidence.view_miss.max_p_view_miss = a->view_miss_max;
+  // auto: the rule that measured best for the evidence source (docs/reconstruct.md, "Fusion
+  // rule"): given masks are trusted (consistent = their visual hull); background subtraction
+  // misses people in some views, how often depends on the view and the image region
+  // (adaptive: robust fusion with ε estimated from the data). The multi-object stage labels only
+  // voxels of this hull, so it gets the same rule (docs/multiobject.md, "Session 7: where the ghost voxels are").
+  // A file that sets evidence.sensor.fusion or evidence.estimate_view_miss keeps its rule unless
+  // --fusion is given.
+  const nlohmann::json& file_evidence = file_tree.is_object() && file_tree.contains("evidence") ? file_tree["evidence"] : nlohmann::json();
+  const bool file_sets_fusion =
+      file_evidence.is_object() && (file_evidence.contains("estimate_view_miss") ||
+                                    (file_evidence.contains("sensor") && file_evidence["sensor"].is_object() &&
+                                     file_evidence["sensor"].contains("fusion")));
+  if (given("--fusion") || !file_sets_fusion) {
+    const bool masks_used = o.use_masks && scene.masks.has_value();
+    std::string fusion = a->fusion != "auto" ? a->fusion : masks_used ? "consistent" : "adaptive";
+    o.evidence.estimate_view_miss = fusion == "adaptive";
+    if (fusion == "adaptive") fusion = "robust";
+    if (!obscura::ParseViewFusion(fusion, &o.evidence.sensor.fusion))
+      throw obscura::UsageError("--fusion '" + a->fusion +
+                                "': expected 'auto', 'independent', 'consistent', 'robust' or 'adaptive'");
+  }
+  if (given("--prior")) {
+    o.evidence.sensor.p_object_prior = a->prior;
+    o.hull.p_object_prior = a->prior;
+  }
+  if (given("--coarsest-voxel")) o.hull.coarsest_voxel_size_m = a->coarsest;
+  if (given("--frames-in-flight")) o.max_frames_in_flight = a->in_flight;
+  if (given("--report-frames")) o.report_frames = a->report_frames;
+  if (given("--no-occluder")) o.occluder.enabled = !a->no_occluder;
+  if (given("--occluder-prior")) o.occluder.use_prior = true;
+  if (given("--no-occluder-prior")) o.occluder.use_prior = false;
+  if (given("--occluder-prior-soft")) o.occluder.prior.soft_reliability = a->occluder_prior_soft;
+  if (given("--occluder-every")) o.occluder.every = a->occluder_every;
+  if (given("--occluder-resolution")) o.occluder.map.resolution_m = a->occluder_resolution;
+  if (given("--occluder-map")) o.occluder.continue_from = a->occluder_map;
+  if (given("--multi-object")) o.multi_object.enabled = a->multi_object;
+  if (given("--checkpoint-every")) o.checkpoint_every = a->checkpoint_every;
+  if (given("--resume")) o.resume = a->resume;
+  return o;
+}
+
+void PrintReconstructSummary(const obscura::ReconstructSummary& s, bool json) {
+  if (json) {
+    std::cout << s.json.dump(2) << "\n";
+    return;
+  }
+  std::cout << "reconstructed frames " << s.frames.first << ".." << s.frames.last << " ("
+            << s.per_frame.size() << " frames, silhouettes from " << s.evidence_source << ") in "
+            << s.total_s << " s; per frame (median) " << s.per_frame_median_s << " s; peak RSS "
+            << s.peak_rss_mb << " MB\n";
+  for (const auto& w : s.warnings) std::cout << "warning: " << w << "\n";
+  std::cout << "run.json:      " << s.run_json.string() << "\n";
+  if (s.resumed_after_frame >= 0) std::cout << "resumed after frame " << s.resumed_after_frame << "\n";
+  for (const auto& f : s.occluder_files) std::cout << "occluder:      " << f.string() << "\n";
+  if (!s.tracks_csv.empty()) std::cout << "tracks:        " << s.tracks_csv.string() << "\n";
+  if (!s.contact_sheet.empty()) {
+    std::cout << "contact sheet: " << s.contact_sheet.string() << "\n";
+    std::cout << "report:        " << s.report_index.string() << "\n";
+  }
+}
+
+}  // namespace obscura::cli
+
+namespace {
+
+void SetupReconstruct(CLI::App& root) {
+  auto* cmd = root.add_subcommand("reconstruct", "Reconstruct a scene: per-frame probabilistic visual hull, static occluder map, optionally several labelled people (docs/reconstruct.md)");
+  auto a = obscura::cli::AddReconstructOptions(cmd, /*with_resume=*/true);
   cmd->callback([a, cmd] {
-    const obscura::Scene scene = obscura::LoadScene(a->scene);
-    obscura::ReconstructOptions o;
-    nlohmann::json file_tree = nlohmann::json::object();
-    if (!a->config.empty()) {
-      file_tree = obscura::LoadYamlTree(a->config);
-      obscura::ApplyOptionsTree(file_tree, &o, a->config);
-    }
-    // A flag overrides the file only when it is given.
-    auto given = [cmd](const char* flag) { return cmd->count(flag) > 0; };
-    o.out_dir = a->out;
-    if (given("--frames")) o.frames = obscura::ParseFrameRange(a->frames);
-    if (given("--models")) o.models_dir = a->models;
-    if (given("--dense")) o.hull.dense = a->dense;
-    if (given("--meshes")) o.meshes = a->meshes;
-    if (given("--no-gain-compensation")) o.evidence.compensation.enabled = !a->no_gain;
-    if (given("--no-relit")) o.evidence.shadow.relit = !a->no_relit;
-    if (given("--shadow-texture")) o.evidence.shadow.texture_gate = a->shadow_texture == 1;
-    if (given("--background-prior-frames"))
-      o.appearance.background.variance_prior_frames = a->background_prior_frames;
-    if (given("--no-masks")) o.use_masks = !a->no_masks;
-    if (given("--no-report")) o.report = !a->no_report;
-    if (given("--p-detect")) o.evidence.sensor.p_detect = a->p_detect;
-    if (given("--view-miss-frames")) o.evidence.view_miss_sample_frames = a->view_miss_frames;
-    if (given("--view-miss-max-scale")) o.evidence.view_miss.max_scale = a->view_miss_max_scale;
-    if (given("--view-miss-max")) o.evidence.view_miss.max_p_view_miss = a->view_miss_max;
-    // auto: the rule that measured best for the evidence source (docs/reconstruct.md, "Fusion
-    // rule"): given masks are trusted (consistent = their visual hull); background subtraction
-    // misses people in some views, how often depends on the view and the image region
-    // (adaptive: robust fusion with ε estimated from the data). The multi-object stage labels only
-    // voxels of this hull, so it gets the same rule (docs/multiobject.md, "Session 7: where the ghost voxels are").
-    // A file that sets evidence.sensor.fusion or evidence.estimate_view_miss keeps its rule unless
-    // --fusion is given.
-    const nlohmann::json& file_evidence = file_tree.is_object() && file_tree.contains("evidence") ? file_tree["evidence"] : nlohmann::json();
-    const bool file_sets_fusion =
-        file_evidence.is_object() && (file_evidence.contains("estimate_view_miss") ||
-                                      (file_evidence.contains("sensor") && file_evidence["sensor"].is_object() &&
-                                       file_evidence["sensor"].contains("fusion")));
-    if (given("--fusion") || !file_sets_fusion) {
-      const bool masks_used = o.use_masks && scene.masks.has_value();
-      std::string fusion = a->fusion != "auto" ? a->fusion : masks_used ? "consistent" : "adaptive";
-      o.evidence.estimate_view_miss = fusion == "adaptive";
-      if (fusion == "adaptive") fusion = "robust";
-      if (!obscura::ParseViewFusion(fusion, &o.evidence.sensor.fusion))
-        throw obscura::UsageError("--fusion '" + a->fusion +
-                                  "': expected 'auto', 'independent', 'consistent', 'robust' or 'adaptive'");
-    }
-    if (given("--prior")) {
-      o.evidence.sensor.p_object_prior = a->prior;
-      o.hull.p_object_prior = a->prior;
-    }
-    if (given("--coarsest-voxel")) o.hull.coarsest_voxel_size_m = a->coarsest;
-    if (given("--frames-in-flight")) o.max_frames_in_flight = a->in_flight;
-    if (given("--report-frames")) o.report_frames = a->report_frames;
-    if (given("--no-occluder")) o.occluder.enabled = !a->no_occluder;
-    if (given("--occluder-prior")) o.occluder.use_prior = true;
-    if (given("--no-occluder-prior")) o.occluder.use_prior = false;
-    if (given("--occluder-prior-soft")) o.occluder.prior.soft_reliability = a->occluder_prior_soft;
-    if (given("--occluder-every")) o.occluder.every = a->occluder_every;
-    if (given("--occluder-resolution")) o.occluder.map.resolution_m = a->occluder_resolution;
-    if (given("--occluder-map")) o.occluder.continue_from = a->occluder_map;
-    if (given("--multi-object")) o.multi_object.enabled = a->multi_object;
-    if (given("--checkpoint-every")) o.checkpoint_every = a->checkpoint_every;
-    if (given("--resume")) o.resume = a->resume;
-    KeepFreedFrameBuffersInTheHeap();
-    const obscura::ReconstructSummary s = obscura::RunReconstruction(scene, o, CommandLine());
-    if (a->json) {
-      std::cout << s.json.dump(2) << "\n";
-      return;
-    }
-    std::cout << "reconstructed frames " << s.frames.first << ".." << s.frames.last << " ("
-              << s.per_frame.size() << " frames, silhouettes from " << s.evidence_source << ") in "
-              << s.total_s << " s; per frame (median) " << s.per_frame_median_s << " s; peak RSS "
-              << s.peak_rss_mb << " MB\n";
-    for (const auto& w : s.warnings) std::cout << "warning: " << w << "\n";
-    std::cout << "run.json:      " << s.run_json.string() << "\n";
-    if (s.resumed_after_frame >= 0) std::cout << "resumed after frame " << s.resumed_after_frame << "\n";
-    for (const auto& f : s.occluder_files) std::cout << "occluder:      " << f.string() << "\n";
-    if (!s.tracks_csv.empty()) std::cout << "tracks:        " << s.tracks_csv.string() << "\n";
-    if (!s.contact_sheet.empty()) {
-      std::cout << "contact sheet: " << s.contact_sheet.string() << "\n";
-      std::cout << "report:        " << s.report_index.string() << "\n";
-    }
+    const obscura::Scene scene = obscura::LoadScene(obscura::cli::SceneArg(*a));
+    const obscura::ReconstructOptions o = obscura::cli::ToReconstructOptions(*a, *cmd, scene);
+    obscura::cli::KeepFreedFrameBuffersInTheHeap();
+    obscura::cli::PrintReconstructSummary(obscura::RunReconstruction(scene, o, obscura::cli::CommandLine()),
+                                          obscura::cli::JsonArg(*a));
   });
 }
 
