@@ -185,6 +185,7 @@ std::vector<int> DiscoveryTracker::Update(int frame, const std::vector<LabelComp
   };
   std::vector<Candidate> next;
   std::vector<std::pair<int, bool>> ready;  // component, by the start criteria
+  std::vector<Candidate> ready_cands;       // their candidates
   for (size_t k = 0; k < candidates_.size(); ++k) {
     const int c = comp_of_candidate[k];
     if (c < 0) continue;  // not seen this frame: the track is broken (criterion 4)
@@ -200,16 +201,36 @@ std::vector<int> DiscoveryTracker::Update(int frame, const std::vector<LabelComp
     const bool tracked = cand.frames >= options_.min_track_frames;                                // 4
     if (big && inside && tracked && cand.entered_at_boundary) {
       ready.emplace_back(c, false);
+      ready_cands.push_back(cand);
       continue;
     }
     // A start-window candidate that is no label by the end of the second window is an ordinary one.
     if (cand.present_at_start && frame - *run_start_frame_ >= 2 * options_.start_window_frames)
       cand.present_at_start = false;
     update_appearance(cand, c, false);
-    if (inside && tracked && cand.present_at_start && MeetsStartCriteria(cand, comp))
+    if (inside && tracked && cand.present_at_start && MeetsStartCriteria(cand, comp)) {
       ready.emplace_back(c, true);
-    else
+      ready_cands.push_back(cand);
+    } else
       next.push_back(cand);
+  }
+  // Small start-window candidates (largest volume < min_volume_m3) wait until no label has been
+  // created for min_track_frames - 1 frames: a hull ghost between people present at the start is U
+  // like them until they have labels, and the labels' inference then carves it (its track breaks).
+  {
+    auto small = [&](size_t j) { return ready[j].second && ready_cands[j].max_volume_m3 < options_.min_volume_m3; };
+    bool created = false;
+    for (size_t j = 0; j < ready.size(); ++j) created |= !small(j);
+    const bool waited = !created && (!last_label_frame_ || frame - *last_label_frame_ >= options_.min_track_frames - 1);
+    std::vector<std::pair<int, bool>> kept;
+    for (size_t j = 0; j < ready.size(); ++j) {
+      if (small(j) && !waited)
+        next.push_back(ready_cands[j]);
+      else
+        kept.push_back(ready[j]);
+    }
+    ready = std::move(kept);
+    if (!ready.empty()) last_label_frame_ = frame;
   }
   for (size_t c = 0; c < components.size(); ++c) {
     if (candidate_of_comp[c] >= 0 || components[c].volume_m3 < options_.track_min_volume_m3) continue;
@@ -221,7 +242,9 @@ std::vector<int> DiscoveryTracker::Update(int frame, const std::vector<LabelComp
     cand.entered_at_boundary =  // criterion 2
         DistanceToSideFaces(volume_, components[c].min_xy_m, components[c].max_xy_m) <=
         options_.boundary_margin_m;
-    cand.present_at_start = InStartWindow(frame);
+    // A blob first seen near a side face is treated as entering (criterion 2, with criterion 1's
+    // volume), also in the start window: ghosts of people outside the volume hug its faces.
+    cand.present_at_start = InStartWindow(frame) && !cand.entered_at_boundary;
     update_appearance(cand, static_cast<int>(c), true);
     next.push_back(cand);
   }

@@ -56,6 +56,7 @@ void MultiObjectTracker::SaveState(const std::filesystem::path& dir) const {
   fs << "]";
   // Issue 22: the start window's origin (a resumed run keeps its window).
   if (discovery_.run_start_frame()) fs << "run_start_frame" << *discovery_.run_start_frame();
+  if (discovery_.last_label_frame()) fs << "last_label_frame" << *discovery_.last_label_frame();
   WriteTextFileAtomically(dir / "state.yml", fs.releaseAndGetString());
 }
 
@@ -141,11 +142,12 @@ void MultiObjectTracker::LoadState(const std::filesystem::path& dir) {
   }
   // Without the key (a state from before issue 22, or from a run that never ran discovery): the
   // window is over, so a resumed run creates labels only at the boundary.
-  const cv::FileNode start = fs["run_start_frame"];
+  const cv::FileNode start = fs["run_start_frame"], last_label = fs["last_label_frame"];
   objects_ = std::move(objects);
   discovery_.set_candidates(std::move(candidates));
   discovery_.set_run_start_frame(start.empty() ? std::optional<int>(std::numeric_limits<int>::min() / 2)
                                                : std::optional<int>(static_cast<int>(start)));
+  discovery_.set_last_label_frame(last_label.empty() ? std::nullopt : std::optional<int>(static_cast<int>(last_label)));
 }
 
 }  // namespace obscura::multiobject

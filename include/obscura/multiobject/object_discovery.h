@@ -22,7 +22,8 @@
 ///
 /// People already present when the run starts (issue 22: a batch or a chunk starts at any frame,
 /// e.g. `--frames 50:`) never cross the boundary. A candidate first seen within the **start
-/// window**, the first `start_window_frames` frames of the run (frames run_start ..
+/// window** and farther than boundary_margin_m from every side face (nearer, it is an entering
+/// one: ghosts of people outside the volume hug its faces), the first `start_window_frames` frames of the run (frames run_start ..
 /// run_start + start_window_frames - 1, run_start = the first frame given to Update, kept by the
 /// tracker state), replaces criteria 1 and 2 by three that a person meets and floor shadows, low
 /// objects, noise and merged groups do not (criteria 3 and 4 still apply). A hull ghost with a
@@ -39,6 +40,9 @@
 ///      seen in both frames, 8-bit BGR distance) in each of its last min_track_frames - 1 steps:
 ///      the same surface seen again, not a blob whose pixels come from different things in
 ///      different frames.
+/// A start-window candidate below min_volume_m3 becomes a label only after min_track_frames - 1
+/// frames without a new label: a hull ghost between the people present at the start is U like them
+/// until they have labels, and then the labels' inference carves it.
 /// A start-window candidate keeps these criteria until frame run_start + 2 start_window_frames - 1
 /// (a person hidden at first); then it is an ordinary candidate. Candidates first seen after the
 /// start window need criterion 2 (the boundary), as in the paper.
@@ -155,6 +159,9 @@ class DiscoveryTracker {
   /// The run's first frame (the start window's origin); nullopt before the first Update.
   std::optional<int> run_start_frame() const { return run_start_frame_; }
   void set_run_start_frame(std::optional<int> frame) { run_start_frame_ = frame; }
+  /// The last frame in which Update returned a label (small start-window candidates wait on it).
+  std::optional<int> last_label_frame() const { return last_label_frame_; }
+  void set_last_label_frame(std::optional<int> frame) { last_label_frame_ = frame; }
   /// True when `frame` lies in the start window.
   bool InStartWindow(int frame) const;
 
@@ -164,6 +171,7 @@ class DiscoveryTracker {
   DiscoveryOptions options_;
   std::vector<Candidate> candidates_;
   std::optional<int> run_start_frame_;
+  std::optional<int> last_label_frame_;  ///< last frame that returned a label (small start candidates wait)
 };
 
 }  // namespace obscura::multiobject
