@@ -15,8 +15,6 @@
 #include <map>
 
 #include "obscura/core/error.h"
-#include <spdlog/spdlog.h>
-#include <cstdlib>
 #include "obscura/multiobject/analytic_scene.h"
 
 namespace obscura::multiobject {
@@ -526,7 +524,6 @@ int NearestPerson(const std::vector<AnalyticPerson>& persons, double x, double y
 }
 
 StartRun RunFrom(int first_frame, int frames, bool distractor) {
-  if (std::getenv("DISCO_DEBUG")) spdlog::set_level(spdlog::level::debug);
   const Rig rig = SmallRig();
   MultiObjectTracker tracker(rig.cameras, rig.volume, FastOptions());
   StartRun out;

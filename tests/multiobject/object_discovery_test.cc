@@ -196,6 +196,25 @@ TEST(DiscoveryTracker, StartWindowRejectsShadowsLowObjectsGroupsAndInconsistentC
             1u);
 }
 
+// A hull ghost between the people present at the start (small, person-like, steady colours) is U
+// like them until they have labels; it waits min_track_frames - 1 frames after their labels, and
+// the labels' inference carves it meanwhile (here: it is gone from frame 3). A small person's torso
+// that stays U gets its label then.
+TEST(DiscoveryTracker, SmallStartCandidatesWaitUntilThePeoplesLabelsHadTheirFrames) {
+  const auto steady = [](int, int) { return Colour(40, 40, 200); };
+  const auto with_ghost = [](int f) {
+    std::vector<LabelComponent> c = {Blob(-1.0, -0.5, 0.25, 0.09), Blob(1.0, 0.5, 0.25, 0.08)};
+    if (f < 3) c.push_back(Blob(0.0, 0.0, 0.15, 0.015, 0.4, 1.27));  // ghost, carved from frame 3
+    return c;
+  };
+  EXPECT_EQ(RunDiscovery(DiscoveryOptions{}, 0, 10, with_ghost, steady), (std::vector<int>{2, 2}));
+  const auto with_torso = [](int) {
+    return std::vector<LabelComponent>{Blob(-1.0, -0.5, 0.25, 0.09), Blob(1.0, 0.5, 0.25, 0.08),
+                                       Blob(0.0, 0.0, 0.15, 0.015, 0.4, 1.27)};
+  };
+  EXPECT_EQ(RunDiscovery(DiscoveryOptions{}, 0, 10, with_torso, steady), (std::vector<int>{2, 2, 4}));
+}
+
 TEST(AppearanceChange, IsTheMedianOverViewsSeenInBoth) {
   ComponentAppearance a = Colour(0, 0, 0), b = Colour(0, 0, 0);
   for (int i = 0; i < 6; ++i) b.mean_bgr[i] = Eigen::Vector3f(3.f * i, 4.f * i, 0.f);  // |d| = 5 i
