@@ -7,6 +7,7 @@ appearance:
     skip_outside_volume: true       # likelihood maps only on each camera's footprint of the volume; "background" outside
     background:                     # BackgroundModelOptions (background_model.h)
       variance_floor: 16.0          # level^2 (σ >= 4): sensor noise + JPEG / codec error
+      variance_prior_frames: 0.0    # few background frames: shrinkage weight, frames (background_variance_prior.h); 0 = off
       min_frames: 2                 # fewest background frames accepted
       frame_stride: 1               # use every n-th frame of background_range
     gmm:                            # ColorGmmOptions (color_gmm.h): per view and object
@@ -43,6 +44,10 @@ appearance:
       prior: 0.05                   # p_s: prior of a background pixel being shadowed
       extra_sigma: 4.0              # levels: extra per-channel σ in shadow (ambient colour)
       relit: true                   # also brightening by 1/max..1/min attenuation (a static shadow the sun left)
+      texture_gate: false           # refuse shadow/relit where the texture contradicts the background's (shadow_texture.h)
+      texture_window_px: 2
+      texture_min_snr: 4.0
+      texture_min_ncc: 0.5
     uniform_weight: 0.5             # w_U of the foreground mixture when object GMMs exist
     estimate_view_miss: false       # --fusion adaptive (auto with background subtraction): ε per view and image region from the data
     view_miss_sample_frames: 12     # frames of the scene's frame_range (evenly spaced) the estimate uses

@@ -54,10 +54,15 @@ evidence:                    # ForegroundEvidenceOptions (appearance/foreground_
     prior: 0.05              # p_s
     extra_sigma: 4.0         # levels
     relit: true              # --no-relit: brightening by 1/0.9..1/0.5 (a static shadow the sun left) is background too
+    texture_gate: false      # --shadow-texture 1: no shadow/relit where the frame's texture contradicts the background's (shadow_texture.h)
+    texture_window_px: 2     # 5x5 window
+    texture_min_snr: 4.0     # background texture variance >= 4 x noise variance, else no test
+    texture_min_ncc: 0.5
 appearance:                  # AppearanceStoreOptions (appearance/appearance_store.h)
   reuse: true
   background:                # BackgroundModelOptions
     variance_floor: 16.0
+    variance_prior_frames: 0.0  # --background-prior-frames: weight of the variance prior (background_variance_prior.h); 0 = off
     min_frames: 2
     frame_stride: 1
   gmm:                       # ColorGmmOptions

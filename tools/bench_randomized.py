@@ -95,9 +95,9 @@ def bench_scene(obscura, s, work, extra, resynth, tag, reuse=False):
         "wall_s": wall, "people_per_frame": ppf,
         "occluder_voxels_updated_median": (rj.get("occluder") or {}).get("voxels_updated_median"),
     }
-    if s.get("multi_object"):
-        mres = res + "-mo"
-        if not (reuse and os.path.exists(os.path.join(mres, "run.json"))):
+    mres = res + "-mo"
+    if s.get("multi_object") and not (reuse and not os.path.exists(os.path.join(mres, "run.json"))):
+        if not reuse:
             run([obscura, "-q", "reconstruct", os.path.join(data, "scene.yaml"), "--out", mres, "--no-report",
                  "--multi-object"] + extra, log)
         mev = eval_json(obscura, data, mres, log)
