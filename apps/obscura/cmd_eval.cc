@@ -17,6 +17,7 @@ struct EvalArgs {
   std::string csv;
   std::string frames;  // "first:last"
   bool no_occluder = false;
+  bool no_occluded = false;
   double ghost_distance_m = 0.10;
 };
 
@@ -42,12 +43,15 @@ void SetupEval(CLI::App& root) {
   cmd->add_option("--csv", args->csv, "Write the per-frame table to this CSV file");
   cmd->add_option("--frames", args->frames, "Frames to score, FIRST:LAST (default: the scene's frame_range)");
   cmd->add_flag("--no-occluder", args->no_occluder, "Do not score the occluder map");
+  cmd->add_flag("--no-occluded", args->no_occluded,
+                "Do not score occluded_recall / occluded_recall_2 (they read gt/silhouettes and gt/masks)");
   cmd->add_option("--ghost-distance", args->ghost_distance_m,
                   "Ghost radius, metres: predicted volume farther than this from every true object")->capture_default_str();
   cmd->callback([args] {
     obscura::eval::EvalOptions options;
     options.ghost_distance_m = args->ghost_distance_m;
     options.score_occluder = !args->no_occluder;
+    options.score_occluded = !args->no_occluded;
     if (!args->frames.empty()) options.frames = ParseFrames(args->frames);
     const obscura::eval::EvalSummary summary = obscura::eval::EvaluateResult(args->dataset, args->result_dir, options);
     if (!args->csv.empty()) obscura::WriteTextFileAtomically(args->csv, obscura::eval::PerFrameCsv(summary));

@@ -15,10 +15,15 @@ void SetupGtMasks(CLI::App& root) {
       "gt-masks", "Write a synthetic dataset's true silhouettes as masks and scene_ceiling.yaml that uses them");
   auto dataset = std::make_shared<std::string>();
   auto out = std::make_shared<std::string>();
+  auto visible = std::make_shared<bool>(false);
   cmd->add_option("dataset", *dataset, "Dataset folder (or its scene.yaml) with gt/silhouettes/")->required();
   cmd->add_option("--out", *out, "Folder of the masks (default: <dataset>/gt_masks)");
+  cmd->add_flag("--visible", *visible,
+                "Convert the true visible masks (gt/masks: static occluders cut people) into gt_visible_masks/ "
+                "and scene_visible.yaml instead (a perfect segmentation of the images)");
   cmd->callback([=] {
     obscura::GtMasksOptions options;
+    options.visible = *visible;
     options.out_dir = *out;
     const obscura::GtMasksSummary s = obscura::WriteGtMasks(*dataset, options);
     std::cout << "gt-masks: " << s.masks_written << " masks (" << s.cameras << " cameras x " << s.frames

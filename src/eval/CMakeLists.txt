@@ -6,6 +6,7 @@ obscura_add_library(eval
     frame_counts.cc
     label_matching.cc
     lattice.cc
+    occluded_recall.cc
     occluder_concavity.cc
     occluder_score.cc
     object_depth_raster.cc

@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstdio>
 #include <mutex>
+#include <opencv2/imgcodecs.hpp>
 #include <set>
 #include <sstream>
 
@@ -19,6 +20,7 @@
 #include "obscura/eval/frame_counts.h"
 #include "obscura/eval/label_matching.h"
 #include "obscura/eval/lattice.h"
+#include "obscura/eval/occluded_recall.h"
 #include "obscura/eval/revealed_occluder.h"
 #include "obscura/eval/tracks_csv.h"
 #include "obscura/eval/truth_positions.h"
@@ -57,7 +59,20 @@ struct FrameData {
   double truth_voxel_size_m = 0;
   double result_voxel_size_m = 0;
   std::int64_t outside_volume = 0;
+  OccludedRecallCounts occluded;
 };
+
+/// gt/silhouettes or gt/masks image of camera `camera` at `frame`: 8UC1 of the camera's size.
+cv::Mat ReadGtLabelImage(const fs::path& file, const Camera& camera, int frame) {
+  const cv::Mat image = cv::imread(file.string(), cv::IMREAD_UNCHANGED);
+  if (image.empty())
+    throw InputError(file.string() + ": unreadable (camera " + camera.name + ", frame " + std::to_string(frame) + ")");
+  if (image.type() != CV_8UC1 || image.cols != camera.image_width || image.rows != camera.image_height)
+    throw InputError(file.string() + ": expected an 8-bit single-channel " + std::to_string(camera.image_width) + "x" +
+                     std::to_string(camera.image_height) + " image (camera " + camera.name + ", frame " +
+                     std::to_string(frame) + ")");
+  return image;
+}
 
 /// Overlap matrix among predicted labels >= 1 and true labels >= 1 of `counts` (one frame or the
 /// sum of all), with the label lists (sorted) that index its rows and columns.
@@ -115,6 +130,17 @@ EvalSummary EvaluateResult(const fs::path& dataset, const fs::path& result_dir, 
     for (const fs::path& p : {gt_dir / "occupancy" / (FrameName(f) + ".vdb"), result_dir / "frames" / FrameName(f) / "dynamic.vdb"})
       if (!fs::is_regular_file(p)) throw InputError(p.string() + ": file not found (frame " + std::to_string(f) + ")");
   }
+  // Occluded recall (occluded_recall.h) needs both true silhouettes and visible masks of every frame.
+  auto gt_image = [&](const char* kind, size_t camera, int f) {
+    return gt_dir / kind / scene.cameras[camera].name / (FrameName(f) + ".png");
+  };
+  bool score_occluded = options.score_occluded && fs::is_directory(gt_dir / "silhouettes") && fs::is_directory(gt_dir / "masks");
+  for (int f : frames)
+    for (size_t c = 0; c < scene.cameras.size() && score_occluded; ++c)
+      for (const char* kind : {"silhouettes", "masks"})
+        if (!fs::is_regular_file(gt_image(kind, c, f)))
+          throw InputError(gt_image(kind, c, f).string() + ": file not found (camera " + scene.cameras[c].name +
+                           ", frame " + std::to_string(f) + "; or score without --no-occluded)");
   const fs::path gt_occluder_file = gt_dir / "occluder.vdb";
   const fs::path occluder_file = result_dir / "occluder" / "occluder.vdb";
   if (options.score_occluder)
@@ -142,6 +168,14 @@ EvalSummary EvaluateResult(const fs::path& dataset, const fs::path& result_dir, 
       sampled = ResampleNearest(*predicted, d.truth_voxel_size_m, box);
     d.counts = CountFrame(*truth, *sampled, box, d.truth_voxel_size_m, options.ghost_distance_m);
     d.counts.frame = f;
+    if (score_occluded) {
+      std::vector<cv::Mat> silhouettes, visible;
+      for (size_t c = 0; c < scene.cameras.size(); ++c) {
+        silhouettes.push_back(ReadGtLabelImage(gt_image("silhouettes", c, f), scene.cameras[c], f));
+        visible.push_back(ReadGtLabelImage(gt_image("masks", c, f), scene.cameras[c], f));
+      }
+      d.occluded = CountOccludedRecall(*truth, *sampled, box, d.truth_voxel_size_m, scene.cameras, silhouettes, visible);
+    }
     if (options.score_occluder) {
       const openvdb::BoolGrid::Ptr mask = TrueForegroundMask(*truth, box);
       std::lock_guard<std::mutex> lock(union_mutex);
@@ -165,6 +199,10 @@ EvalSummary EvaluateResult(const fs::path& dataset, const fs::path& result_dir, 
       throw InputError((result_dir / "frames" / FrameName(frames[i]) / "dynamic.vdb").string() +
                        ": voxel size differs from the first frame's");
     summary.predicted_voxels_outside_volume += data[i].outside_volume;
+    if (score_occluded) {
+      if (!summary.occluded) summary.occluded.emplace();
+      *summary.occluded += data[i].occluded;
+    }
   }
   summary.truth_voxel_size_m = h;
   summary.result_voxel_size_m = data.empty() ? h : data[0].result_voxel_size_m;
@@ -480,6 +518,11 @@ nlohmann::json ToJson(const EvalSummary& s) {
   j["objects_true"] = s.objects_true;
   j["objects_matched"] = s.objects_matched;
   j["predicted_voxels_outside_volume"] = s.predicted_voxels_outside_volume;
+  // Recall on true voxels that a static occluder hides from >= 1 / >= 2 views (occluded_recall.h).
+  j["occluded_recall"] = s.occluded ? OptionalJson(s.occluded->Recall1()) : nlohmann::json(nullptr);
+  j["occluded_recall_2"] = s.occluded ? OptionalJson(s.occluded->Recall2()) : nlohmann::json(nullptr);
+  j["occluded_voxels"] = s.occluded ? nlohmann::json(s.occluded->hidden_1) : nlohmann::json(nullptr);
+  j["occluded_voxels_2"] = s.occluded ? nlohmann::json(s.occluded->hidden_2) : nlohmann::json(nullptr);
   nlohmann::json objects = nlohmann::json::array();
   for (const ObjectScore& o : s.objects)
     objects.push_back({{"truth_label", o.truth_label},
@@ -523,6 +566,12 @@ std::string ToText(const EvalSummary& s) {
   if (s.track_truth.empty()) out << "  (no tracks.csv)\n";
   else out << "  (" << s.track_samples << " samples, truth: " << s.track_truth << ")\n";
   out << "  id_switches         " << s.id_switches << "\n";
+  if (s.occluded)
+    out << "  occluded_recall     " << Fixed(s.occluded->Recall1(), 4) << "  (" << s.occluded->hidden_1
+        << " true voxels hidden from >= 1 view by a static occluder), occluded_recall_2 "
+        << Fixed(s.occluded->Recall2(), 4) << " (" << s.occluded->hidden_2 << " from >= 2)\n";
+  else
+    out << "  occluded_recall     not scored (no gt/silhouettes and gt/masks)\n";
   if (s.discovery) out << DiscoveryText(*s.discovery);
   for (const ObjectScore& o : s.objects) {
     out << "  object " << o.truth_label << " <- ";

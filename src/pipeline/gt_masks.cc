@@ -54,16 +54,16 @@ bool GtMasksOptions::Check(std::string* error) const {
     *error = "ceiling_scene_name must be a plain file name, got '" + ceiling_scene_name + "'";
     return false;
   }
-  if (ceiling_scene_name == "scene.yaml") {
+  if (ceiling_scene_name == "scene.yaml") {  // also with `visible`
     *error = "ceiling_scene_name must not overwrite scene.yaml";
     return false;
   }
   return true;
 }
 
-std::string CeilingSceneYaml(const std::string& scene_yaml, const std::string& masks_pattern) {
-  const std::string masks_line = "masks: " + YamlDoubleQuoted(masks_pattern) +
-                                 "  # gt-masks: true silhouettes (the visual-hull ceiling)";
+std::string CeilingSceneYaml(const std::string& scene_yaml, const std::string& masks_pattern,
+                             const std::string& comment) {
+  const std::string masks_line = "masks: " + YamlDoubleQuoted(masks_pattern) + "  # gt-masks: " + comment;
   std::istringstream in(scene_yaml);
   std::ostringstream out;
   std::string line;
@@ -93,16 +93,19 @@ GtMasksSummary WriteGtMasks(const fs::path& dataset, const GtMasksOptions& optio
   SceneLoadOptions load;
   load.check_images = false;
   const Scene scene = LoadScene(scene_file, load);
-  const fs::path silhouettes = scene.root_dir / "gt" / "silhouettes";
+  // The true silhouettes (occluders ignored), or with `visible` the visible labels (gt/masks).
+  const fs::path silhouettes = scene.root_dir / "gt" / (options.visible ? "masks" : "silhouettes");
   if (!fs::is_directory(silhouettes))
-    throw InputError(silhouettes.string() + ": no true silhouettes (gt/silhouettes/<camera>/NNNNNN.png); "
+    throw InputError(silhouettes.string() + ": no true silhouettes (gt/" + silhouettes.filename().string() +
+                     "/<camera>/NNNNNN.png); "
                      "gt-masks needs a dataset with ground truth, such as one from `obscura synth`");
   for (const Camera& cam : scene.cameras)
     if (!fs::is_directory(silhouettes / cam.name))
       throw InputError((silhouettes / cam.name).string() + ": missing, camera " + cam.name + " has no true silhouettes");
 
   GtMasksSummary summary;
-  summary.masks_dir = fs::absolute(options.out_dir.empty() ? scene.root_dir / "gt_masks" : options.out_dir);
+  summary.masks_dir = fs::absolute(!options.out_dir.empty() ? options.out_dir
+                                   : scene.root_dir / (options.visible ? "gt_visible_masks" : "gt_masks"));
   summary.cameras = static_cast<int>(scene.cameras.size());
   summary.frames = scene.frame_range.Count();
   const long total = static_cast<long>(summary.cameras) * summary.frames;
@@ -152,8 +155,12 @@ GtMasksSummary WriteGtMasks(const fs::path& dataset, const GtMasksOptions& optio
   std::stringstream text;
   text << in.rdbuf();
   const std::string pattern = PathForScene(summary.masks_dir, scene.root_dir) + "/{camera}/{frame:06d}.png";
-  summary.ceiling_scene = scene.root_dir / options.ceiling_scene_name;
-  WriteTextFileAtomically(summary.ceiling_scene, CeilingSceneYaml(text.str(), pattern));
+  const bool default_name = options.ceiling_scene_name == GtMasksOptions().ceiling_scene_name;
+  summary.ceiling_scene = scene.root_dir / (options.visible && default_name ? "scene_visible.yaml" : options.ceiling_scene_name);
+  WriteTextFileAtomically(summary.ceiling_scene,
+                          CeilingSceneYaml(text.str(), pattern,
+                                           options.visible ? "true visible masks (a perfect segmentation of the images)"
+                                                           : "true silhouettes (the visual-hull ceiling)"));
   LoadScene(summary.ceiling_scene);  // validates it, first masks included; throws InputError
   summary.total_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   summary.message = "wrote " + std::to_string(summary.masks_written) + " masks to " + summary.masks_dir.string() +

@@ -26,6 +26,8 @@
 /// - discovery (with tracks.csv): per true object its entry episodes, the frames from wholly
 ///   entering to its label, the labels it had, whether re-entry kept it; spurious label lifetimes
 ///   (discovery_score.h).
+/// - occluded_recall / occluded_recall_2: recall on the true voxels that a static occluder hides
+///   from >= 1 / >= 2 views (occluded_recall.h; needs gt/silhouettes and gt/masks).
 /// - occluder.raw / occluder.reliable: precision and recall (occluder_score.h) against the
 ///   revealed true occluder (revealed_occluder.h).
 /// - occluder.concavity: how much of the revealed free space inside the true occluders' bounding
@@ -41,6 +43,7 @@
 
 #include "obscura/core/scene.h"
 #include "obscura/eval/discovery_score.h"
+#include "obscura/eval/occluded_recall.h"
 #include "obscura/eval/occluder_concavity.h"
 #include "obscura/eval/occluder_score.h"
 
@@ -55,6 +58,9 @@ struct EvalOptions {
   std::optional<FrameRange> frames;
   /// Score the occluder map (needs gt/occluder.vdb and occluder/occluder.vdb).
   bool score_occluder = true;
+  /// Score occluded_recall / occluded_recall_2 when gt/silhouettes and gt/masks exist (then every
+  /// scored frame and camera needs both).
+  bool score_occluded = true;
   /// Use TBB over frames and occluder voxels; the numbers do not depend on it.
   bool threaded = true;
   bool Check(std::string* error) const;
@@ -105,6 +111,9 @@ struct EvalSummary {
   std::vector<int> unmatched_predicted_labels;
   std::int64_t predicted_voxels_outside_volume = 0;  // not scored
   std::optional<OccluderScore> occluder;
+  /// Voxels hidden by static occluders and how many of them are predicted (occluded_recall.h);
+  /// unset without gt/silhouettes and gt/masks.
+  std::optional<OccludedRecallCounts> occluded;
   std::optional<ConcavityScore> occluder_concavity;
   std::optional<DiscoveryScore> discovery;  // with tracks.csv (a multi-object run)  // free space inside the true occluders' boxes
   std::vector<FrameScore> per_frame;

@@ -24,6 +24,11 @@ struct GtMasksOptions {
   std::filesystem::path out_dir;
   /// Name of the scene file written next to scene.yaml.
   std::string ceiling_scene_name = "scene_ceiling.yaml";
+  /// Convert the true *visible* masks (gt/masks, labels of what each camera sees, static occluders
+  /// included) instead of the true silhouettes: what a perfect segmentation of the images gives.
+  /// Defaults then: out_dir `<dataset>/gt_visible_masks`, scene `scene_visible.yaml` (when
+  /// ceiling_scene_name is left at its default).
+  bool visible = false;
   /// Draw a progress bar (core/progress.h).
   bool progress = true;
   bool Check(std::string* error) const;
@@ -49,6 +54,7 @@ GtMasksSummary WriteGtMasks(const std::filesystem::path& dataset, const GtMasksO
 
 /// The text of the ceiling scene: `scene_yaml` with its top-level `masks:` line replaced by (or,
 /// if it has none, followed by) `masks: "<masks_pattern>"`.
-std::string CeilingSceneYaml(const std::string& scene_yaml, const std::string& masks_pattern);
+std::string CeilingSceneYaml(const std::string& scene_yaml, const std::string& masks_pattern,
+                             const std::string& comment = "true silhouettes (the visual-hull ceiling)");
 
 }  // namespace obscura
