@@ -15,6 +15,8 @@
 #include "obscura/core/error.h"
 #include "obscura/occluder/occluder_export.h"
 #include "obscura/occluder/occluder_map.h"
+#include "obscura/occluder/reliability_diagnosis.h"
+#include <openvdb/openvdb.h>
 
 namespace {
 
@@ -134,6 +136,30 @@ void SetupOccluder(CLI::App& root) {
     merged.Save(out);
     std::cout << "wrote " << out << " (" << merged.frames().size() << " frames, "
               << merged.NumVoxels() << " voxels)\n";
+  });
+
+  auto* diag = cmd->add_subcommand(
+      "diagnose", "Why voxels are (not) reliable: R's terms per voxel and view against a true occluder grid");
+  auto diag_map = std::make_shared<std::string>();
+  auto diag_truth = std::make_shared<std::string>();
+  auto diag_t = std::make_shared<ThresholdArgs>();
+  diag->add_option("map", *diag_map, "occluder.ot")->required();
+  diag->add_option("truth", *diag_truth, "gt/occluder.vdb (FloatGrid 'occluder', > 0.5 inside)")->required();
+  AddThresholds(diag, diag_t.get());
+  diag->callback([diag_map, diag_truth, diag_t] {
+    const obscura::OccluderMap map = obscura::OccluderMap::Load(*diag_map);
+    openvdb::initialize();
+    openvdb::FloatGrid::Ptr truth;
+    try {
+      openvdb::io::File file(*diag_truth);
+      file.open();
+      truth = openvdb::gridPtrCast<openvdb::FloatGrid>(file.readGrid("occluder"));
+    } catch (const std::exception& e) {
+      throw obscura::InputError(*diag_truth + ": cannot read FloatGrid 'occluder': " + e.what());
+    }
+    if (!truth) throw obscura::InputError(*diag_truth + ": 'occluder' is not a FloatGrid");
+    const double h = truth->transform().voxelSize()[0];
+    std::cout << obscura::ToText(obscura::DiagnoseReliability(map, *truth, h, diag_t->Get()));
   });
 }
 

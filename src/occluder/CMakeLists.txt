@@ -7,6 +7,7 @@ obscura_add_library(occluder
     occluder_model.cc
     occluder_octree.cc
     occlusion_prior.cc
+    reliability_diagnosis.cc
     view_depth_buffer.cc
     viewing_line_modes.cc
   DEPS

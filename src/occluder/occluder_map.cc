@@ -337,6 +337,16 @@ void OccluderMap::ForEachVoxel(
   });
 }
 
+void OccluderMap::ForEachVoxelWithViews(
+    const std::function<void(const Eigen::Vector3i&, const OccluderVoxelState&, const uint8_t*, const uint8_t*)>& fn)
+    const {
+  const double prior_logit = Logit(options_.model.p_occluder_prior);
+  tree_->ForEachLeaf([&](const octomap::OcTreeKey& key, const OccluderVoxelData& d) {
+    if (d.frames_with_evidence == 0) return;
+    fn(IjkOf(key), StateOf(d, prior_logit, options_.model.p_detect), d.view_reliability_max, d.view_see_through_max);
+  });
+}
+
 long OccluderMap::NumVoxels() const {
   long n = 0;
   tree_->ForEachLeaf([&](const octomap::OcTreeKey&, const OccluderVoxelData& d) {
