@@ -104,8 +104,8 @@ void SetupReconstruct(CLI::App& root) {
   cmd->add_option("--fusion", a->fusion,
                   "View fusion rule: auto, independent (eq. 24 as printed), consistent, robust "
                   "(fixed p_view_miss) or adaptive (robust with the miss probability estimated per "
-                  "view and image region from the sequence) (auto: consistent with masks, adaptive "
-                  "with background subtraction, also with --multi-object; docs/reconstruct.md)")
+                  "view and image region from the sequence) (auto: adaptive, for masks and background "
+                  "subtraction, also with --multi-object; docs/reconstruct.md)")
       ->capture_default_str();
   cmd->add_option("--view-miss-frames", a->view_miss_frames,
                   "Adaptive fusion: frames of the scene's frame_range (evenly spaced) that the per-view "
@@ -124,11 +124,11 @@ void SetupReconstruct(CLI::App& root) {
   cmd->add_option("--report-frames", a->report_frames, "Frames in the contact sheet (>= 1)")->capture_default_str();
   cmd->add_flag("--no-occluder", a->no_occluder, "No static-occluder map (method part A only)");
   auto* prior_on = cmd->add_flag("--occluder-prior", a->occluder_prior,
-                                 "Use the occluder map in the hull (Sect. 3.1.6; off by default, see docs/reconstruct.md)");
+                                 "Use the occluder map in the hull (Sect. 3.1.6; the default, see docs/reconstruct.md)");
   cmd->add_flag("--occluder-prior-soft", a->occluder_prior_soft,
                 "With --occluder-prior: weight each reliable voxel's p(O) by (R - 0.8) / 0.2 (docs/occluder.md)");
   cmd->add_flag("--no-occluder-prior", a->no_occluder_prior,
-                "Accumulate the occluder map but do not use it in the hull (the default)")
+                "Accumulate the occluder map but do not use it in the hull")
       ->excludes(prior_on);
   cmd->add_option("--occluder-every", a->occluder_every, "Update the occluder map on frames t with t % K == 0")
       ->capture_default_str();
@@ -157,13 +157,14 @@ void SetupReconstruct(CLI::App& root) {
     o.evidence.view_miss_sample_frames = a->view_miss_frames;
     o.evidence.view_miss.max_scale = a->view_miss_max_scale;
     o.evidence.view_miss.max_p_view_miss = a->view_miss_max;
-    // auto: the rule that measured best for the evidence source (docs/reconstruct.md, "Fusion
-    // rule"): given masks are trusted (consistent = their visual hull); background subtraction
-    // misses people in some views, how often depends on the view and the image region
-    // (adaptive: robust fusion with ε estimated from the data). The multi-object stage labels only
-    // voxels of this hull, so it gets the same rule (docs/multiobject.md, "Session 7: where the ghost voxels are").
-    const bool masks_used = !a->no_masks && scene.masks.has_value();
-    std::string fusion = a->fusion != "auto" ? a->fusion : masks_used ? "consistent" : "adaptive";
+    // auto: adaptive for every evidence source (docs/reconstruct.md, "Fusion rule"): masks and
+    // background subtraction alike miss people in some views (unknown occluders cut them, the
+    // segmentation misses them), how often depends on the view and the image region, so both are
+    // a sensor with rates estimated from the data (robust fusion with ε per view and region), not a
+    // veto (issue #20: with consistent fusion a mask cut by an occluder removed the person, and no
+    // occluder evidence could arise). The multi-object stage labels only voxels of this hull, so it
+    // gets the same rule (docs/multiobject.md, "Session 7: where the ghost voxels are").
+    std::string fusion = a->fusion != "auto" ? a->fusion : "adaptive";
     o.evidence.estimate_view_miss = fusion == "adaptive";
     if (fusion == "adaptive") fusion = "robust";
     if (!obscura::ParseViewFusion(fusion, &o.evidence.sensor.fusion))
@@ -175,7 +176,7 @@ void SetupReconstruct(CLI::App& root) {
     o.max_frames_in_flight = a->in_flight;
     o.report_frames = a->report_frames;
     o.occluder.enabled = !a->no_occluder;
-    o.occluder.use_prior = a->occluder_prior && !a->no_occluder_prior;
+    o.occluder.use_prior = !a->no_occluder_prior;  // the default (--occluder-prior says so explicitly)
     o.occluder.prior.soft_reliability = a->occluder_prior_soft;
     o.occluder.every = a->occluder_every;
     o.occluder.map.resolution_m = a->occluder_resolution;

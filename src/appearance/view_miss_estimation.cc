@@ -340,6 +340,8 @@ ViewMissEstimate EstimateViewMiss(const std::vector<Camera>& cameras, const Volu
   for (long f = static_cast<long>(evidence.size()) - 1; f >= 0; --f)
     frame_begin[f] = std::min(frame_begin[f], frame_begin[f + 1]);
   out.scale_scores.assign(steps + 1, 0.0);
+  // Per λ and view: pixels painted, decided foreground, both, and all (the sensor rates below).
+  std::vector<std::vector<ViewPixelAgreement>> agreement(steps + 1, std::vector<ViewPixelAgreement>(n));
   for (int s_i = 0; s_i <= steps; ++s_i) {
     std::vector<double> inter(n, 0.0), uni(n, 0.0);
     for (size_t f = 0; f < evidence.size(); ++f) {
@@ -355,8 +357,14 @@ ViewMissEstimate EstimateViewMiss(const std::vector<Camera>& cameras, const Volu
           cv::rectangle(painted, cv::Point(u - r, v - r), cv::Point(u + r, v + r), cv::Scalar(255), cv::FILLED);
         }
         const cv::Mat decided = m > 0.0f;
-        inter[i] += cv::countNonZero(painted & decided);
+        const long both = cv::countNonZero(painted & decided);
+        inter[i] += both;
         uni[i] += cv::countNonZero(painted | decided);
+        ViewPixelAgreement& a = agreement[s_i][i];
+        a.painted_foreground += both;
+        a.painted += cv::countNonZero(painted);
+        a.decided_foreground += cv::countNonZero(decided);
+        a.pixels += static_cast<long>(m.total());
       }
     }
     double score = 0.0;
@@ -370,6 +378,7 @@ ViewMissEstimate EstimateViewMiss(const std::vector<Camera>& cameras, const Volu
   for (int s_i = 0; s_i <= steps; ++s_i)
     if (out.scale_scores[s_i] > out.scale_scores[best]) best = s_i;
   out.scale = steps > 0 ? options.max_scale * best / steps : 1.0;
+  out.agreement = agreement[best];
   for (int i = 0; i < n; ++i) {
     cell_eps[i] = cv::max(cv::min(cell_eps[i] * out.scale, options.max_p_view_miss), options.min_p_view_miss);
     out.p_view_miss[i] = std::clamp(out.p_view_miss[i] * out.scale, options.min_p_view_miss, options.max_p_view_miss);
@@ -378,6 +387,16 @@ ViewMissEstimate EstimateViewMiss(const std::vector<Camera>& cameras, const Volu
   out.p_view_miss_cells.resize(n);
   for (int i = 0; i < n; ++i) cell_eps[i].convertTo(out.p_view_miss_cells[i], CV_32FC1);
   return out;
+}
+
+double ViewPixelAgreement::DetectionRate() const {
+  return (painted_foreground + 1.0) / (painted + 2.0);
+}
+
+double ViewPixelAgreement::FalseAlarmRate() const {
+  const double free_foreground = static_cast<double>(decided_foreground - painted_foreground);
+  const double free = static_cast<double>(pixels - painted);
+  return (free_foreground + 1.0) / (free + 2.0);
 }
 
 cv::Mat ViewMissPixelMap(const cv::Mat& cells, int cell_size_px, cv::Size image_size) {

@@ -340,6 +340,38 @@ void OccluderIntegrator::PoolDynamicGridSparse(const openvdb::FloatGrid& p_objec
   }
 }
 
+void OccluderIntegrator::SetCorroborationViewMiss(std::vector<cv::Mat> p_view_miss_pixels) {
+  if (!p_view_miss_pixels.empty()) {
+    if (p_view_miss_pixels.size() != cameras_.size())
+      throw std::invalid_argument("SetCorroborationViewMiss: one map per camera");
+    for (size_t i = 0; i < cameras_.size(); ++i) {
+      const cv::Mat& m = p_view_miss_pixels[i];
+      if (m.type() != CV_32FC1 || m.cols != cameras_[i].image_width || m.rows != cameras_[i].image_height ||
+          !m.isContinuous())
+        throw std::invalid_argument("SetCorroborationViewMiss: camera " + cameras_[i].name +
+                                    ": need a continuous CV_32FC1 map of the image size");
+    }
+  }
+  corroboration_view_miss_ = std::move(p_view_miss_pixels);
+}
+
+void OccluderIntegrator::SetCorroborationOcclusion(std::vector<ViewOcclusion> occlusion) {
+  bool any = false;
+  for (const ViewOcclusion& o : occlusion) any = any || !o.Empty();
+  if (!any) occlusion.clear();
+  if (!occlusion.empty() && occlusion.size() != cameras_.size())
+    throw std::invalid_argument("SetCorroborationOcclusion: one entry per camera");
+  for (size_t i = 0; i < occlusion.size(); ++i)
+    if (!occlusion[i].Empty() &&
+        (occlusion[i].front_depth_m.type() != CV_32FC1 || occlusion[i].p_front.type() != CV_32FC1 ||
+         occlusion[i].front_depth_m.cols != cameras_[i].image_width ||
+         occlusion[i].front_depth_m.rows != cameras_[i].image_height || !occlusion[i].front_depth_m.isContinuous() ||
+         occlusion[i].p_front.size() != occlusion[i].front_depth_m.size() || !occlusion[i].p_front.isContinuous()))
+      throw std::invalid_argument("SetCorroborationOcclusion: camera " + cameras_[i].name +
+                                  ": need continuous CV_32FC1 maps of the image size");
+  corroboration_occlusion_ = std::move(occlusion);
+}
+
 OccluderUpdateSummary OccluderIntegrator::Integrate(const openvdb::FloatGrid& p_object,
                                                     const std::vector<cv::Mat>& foreground_share,
                                                     int frame, OccluderMap* map) {
@@ -420,6 +452,8 @@ OccluderUpdateSummary OccluderIntegrator::IntegrateSparse(const std::vector<cv::
     const long num_cells = static_cast<long>(s.cells.size());
     const double pd = model.p_detect, eps = options_.p_view_miss;
     const double c = std::log(pd / (1.0 - pd));
+    const bool eps_maps = !corroboration_view_miss_.empty();
+    const bool known = !corroboration_occlusion_.empty();
     s.cell_terms.resize(static_cast<size_t>(num_cells) * n);
     ForRange(num_cells, options_.threaded, [&](long c0, long c1) {
       for (long cell = c0; cell < c1; ++cell) {
@@ -434,7 +468,16 @@ OccluderUpdateSummary OccluderIntegrator::IntegrateSparse(const std::vector<cv::
           }
           const double m = std::clamp(static_cast<double>(shares[v].ptr<float>()[pix]), 0.0, 1.0);
           const double e = std::log((pd * m + (1 - pd) * (1 - m)) / ((1 - pd) * m + pd * (1 - m)));
-          term = static_cast<float>(std::log(eps + (1.0 - eps) * std::exp(e - c)));
+          // The view's miss probability where the cell projects: the hull's estimate for this view
+          // and image region when given (SetCorroborationViewMiss), else the constant.
+          const double ev = eps_maps ? static_cast<double>(corroboration_view_miss_[v].ptr<float>()[pix]) : eps;
+          // Hidden by a known (reliable) occluder with probability h: the view says nothing about
+          // the cell then (the occluder-aware view term, Sect. 3.1.6), so it cannot contradict it.
+          double h = 0.0;
+          if (known && !corroboration_occlusion_[v].Empty() &&
+              depth > corroboration_occlusion_[v].front_depth_m.ptr<float>()[pix])
+            h = std::clamp(static_cast<double>(corroboration_occlusion_[v].p_front.ptr<float>()[pix]), 0.0, 1.0);
+          term = static_cast<float>(std::log(h + (1.0 - h) * (ev + (1.0 - ev) * std::exp(e - c))));
         }
       }
     });

@@ -71,24 +71,51 @@ void OccluderStage::CheckNoOverlap(const FrameRange& frames) const {
                        "continue with frames after " + std::to_string(map_.frames().back()));
 }
 
-const std::vector<ViewOcclusion>& OccluderStage::Occlusion(double* seconds) {
+const std::vector<ViewOcclusion>& OccluderStage::KnownOcclusion(double* seconds) {
   const auto t0 = Clock::now();
-  if (options_.use_prior && occlusion_stale_) {
-    occlusion_ = BuildViewOcclusion(map_, scene_.cameras, options_.prior);
-    bool any = false;
-    for (const ViewOcclusion& v : occlusion_) any = any || !v.Empty();
-    // Nothing reliable yet: the hull is the plain eq. (24) (identical, and cheaper).
-    if (!any) occlusion_.clear();
+  if (occlusion_stale_) {
+    // Nothing reliable yet: no entry (the hull is then the plain eq. 24, identical and cheaper).
+    occlusion_.clear();
+    // The tracked count (p > thresholds.p, R > thresholds.R) bounds the prior's set when the
+    // prior's thresholds are not lower; otherwise build whenever anything is occupied.
+    const OccluderVolumeCounts counts = *map_.TrackedVolumes();
+    const bool bounded = options_.prior.reliability_min >= options_.thresholds.reliability_min &&
+                         options_.prior.p_occluder_min >= options_.thresholds.p_threshold;
+    if ((bounded ? counts.reliable : counts.occupied) > 0) {
+      occlusion_ = BuildViewOcclusion(map_, scene_.cameras, options_.prior);
+      bool any = false;
+      for (const ViewOcclusion& v : occlusion_) any = any || !v.Empty();
+      if (!any) occlusion_.clear();
+    }
     occlusion_stale_ = false;
   }
   *seconds = Since(t0);
   return occlusion_;
 }
 
+const std::vector<ViewOcclusion>& OccluderStage::Occlusion(double* seconds) {
+  static const std::vector<ViewOcclusion> kNone;
+  if (!options_.use_prior) {
+    *seconds = 0;
+    return kNone;
+  }
+  return KnownOcclusion(seconds);
+}
+
+void OccluderStage::SetViewMiss(const std::vector<cv::Mat>& p_view_miss_pixels) {
+  if (options_.corroborate_with_view_miss) integrator_.SetCorroborationViewMiss(p_view_miss_pixels);
+}
+
 OccluderFrameUpdate OccluderStage::Update(const openvdb::FloatGrid& p_dynamic, const std::vector<cv::Mat>& share,
                                           int frame) {
   const auto t0 = Clock::now();
   OccluderFrameUpdate u;
+  // The corroboration of the viewing-line modes knows what the map before this frame explains:
+  // a view hidden by a reliable occluder does not contradict a dynamic cell behind it.
+  if (options_.corroborate_with_map) {
+    double occlusion_s = 0;
+    integrator_.SetCorroborationOcclusion(KnownOcclusion(&occlusion_s));
+  }
   // Eqs. (1)-(11) in log-odds, reliability state of eq. (12), summed into the map.
   u.summary = integrator_.Integrate(p_dynamic, share, frame, &map_);
   occlusion_stale_ = true;

@@ -47,6 +47,12 @@ class OccluderStage {
   /// has a reliable occluder (then the hull is the plain eq. 24). Rebuilt only when the map
   /// changed since the last call; *seconds = time spent here.
   const std::vector<ViewOcclusion>& Occlusion(double* seconds);
+  /// What the reliable voxels of the current map hide from each view, with or without the prior
+  /// (empty while nothing is reliable); the corroboration of the next update uses it.
+  const std::vector<ViewOcclusion>& KnownOcclusion(double* seconds);
+  /// The hull's per-view, per-pixel miss probabilities (adaptive fusion) for the corroboration
+  /// (OccluderIntegrator::SetCorroborationViewMiss), when occluder.corroborate_with_view_miss.
+  void SetViewMiss(const std::vector<cv::Mat>& p_view_miss_pixels);
 
   /// Accumulates frame `frame`: p_dynamic = p(G = 1 | I) (any voxel size), share = per-view
   /// foreground share maps (foreground_share.h).

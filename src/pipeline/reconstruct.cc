@@ -96,6 +96,9 @@ struct FrameWork {
   openvdb::FloatGrid::ConstPtr occlusion_free_p_object;
   openvdb::FloatGrid::ConstPtr p_dynamic;  // p(G) the occluder update reads (3a -> 3b)
   double occlusion_free_hull_s = 0;  // added to the record's hull_s
+  // With the occluder prior: the occlusion-free hull, computed in the parallel stage; it is the
+  // frame's hull while the map hides nothing from any view (the occluder-aware hull is then the same).
+  std::optional<HullResult> free_hull;
   bool hull_done = false;
   DynamicFrameGrids grids;  // what dynamic.vdb gets
   std::vector<multiobject::TrackRecord> tracks;
@@ -262,7 +265,7 @@ ReconstructSummary RunReconstruction(const Scene& scene, const ReconstructOption
   // --occluder-map's, or none for a new map; on --resume it is reloaded, not the checkpoint's, so the
   // resumed run estimates the same ε.
   std::vector<ViewOcclusion> known_occlusion;
-  if (occluder && options.occluder.use_prior && !use_masks && options.evidence.estimate_view_miss &&
+  if (occluder && options.occluder.use_prior && options.evidence.estimate_view_miss &&
       options.evidence.sensor.fusion == ViewFusion::kRobust) {
     double occlusion_s = 0;
     if (!resumed) known_occlusion = occluder->Occlusion(&occlusion_s);
@@ -273,6 +276,7 @@ ReconstructSummary RunReconstruction(const Scene& scene, const ReconstructOption
   ViewEvidence evidence(scene, use_masks, options.models_dir, options.evidence, options.appearance, multi_object,
                         known_occlusion);
   known_occlusion.clear();
+  if (occluder) occluder->SetViewMiss(evidence.ViewMissPixels());
   std::unique_ptr<MultiObjectStage> mo_stage;
   if (multi_object) {
     // One appearance store configuration for the evidence and the stage, so both reuse the same
@@ -404,10 +408,9 @@ ReconstructSummary RunReconstruction(const Scene& scene, const ReconstructOption
                 if (!w->keep_for_report && !multi_object) w->images.clear();
                 w->record.likelihoods_s = Since(t0);
                 if (hull_in_parallel) hull_of(*w, {});
-                else if (w->update_occluder && !multi_object) {
+                else {
                   const auto th = Clock::now();
-                  w->occlusion_free_p_object =
-                      ComputeProbabilisticHull(scene.cameras, w->evidence, scene.volume, options.hull).p_object;
+                  w->free_hull = ComputeProbabilisticHull(scene.cameras, w->evidence, scene.volume, options.hull);
                   w->occlusion_free_hull_s = Since(th);
                 }
                 return w;
@@ -423,14 +426,26 @@ ReconstructSummary RunReconstruction(const Scene& scene, const ReconstructOption
                   const std::vector<ViewOcclusion>& occlusion = occluder->Occlusion(&occlusion_s);
                   w->record.occlusion_s = occlusion_s;
                   for (const ViewOcclusion& v : occlusion) w->record.occluded_views += v.Empty() ? 0 : 1;
-                  hull_of(*w, occlusion);
-                  // Sect. 3.1.6 beyond the views' terms: X itself may be a reliable occluder voxel
-                  // (p(O) p(G | O)), and a view hidden by the occluder does not see X (min_views).
-                  const auto t_prior = Clock::now();
-                  ApplyOccluderVoxelPrior(occluder->map(), options.occluder.prior, options.hull.p_object_prior,
-                                          options.hull.p_min_stored, w->hull.p_object.get());
-                  RestrictToUnoccludedViews(scene.cameras, occlusion, options.hull.min_views, w->hull.p_object.get());
-                  w->record.hull_s += Since(t_prior) + w->occlusion_free_hull_s;
+                  if (occlusion.empty()) {  // nothing reliable yet: the occlusion-free hull is the hull
+                    w->hull = std::move(*w->free_hull);
+                    w->free_hull.reset();
+                    w->hull_done = true;
+                    w->record.hull_s = w->occlusion_free_hull_s;
+                    if (!w->keep_for_report) w->evidence.clear();
+                  } else {
+                    if (w->update_occluder && !multi_object) w->occlusion_free_p_object = w->free_hull->p_object;
+                    w->free_hull.reset();
+                    for (size_t v = 0; v < n_views; ++v)  // ε and the map must not forgive the same miss
+                      evidence.ExplainKnownOcclusion(static_cast<int>(v), occlusion[v], &w->evidence[v]);
+                    hull_of(*w, occlusion);
+                    // Sect. 3.1.6 beyond the views' terms: X itself may be a reliable occluder voxel
+                    // (p(O) p(G | O)), and a view hidden by the occluder does not see X (min_views).
+                    const auto t_prior = Clock::now();
+                    ApplyOccluderVoxelPrior(occluder->map(), options.occluder.prior, options.hull.p_object_prior,
+                                            options.hull.p_min_stored, w->hull.p_object.get());
+                    RestrictToUnoccludedViews(scene.cameras, occlusion, options.hull.min_views, w->hull.p_object.get());
+                    w->record.hull_s += Since(t_prior) + w->occlusion_free_hull_s;
+                  }
                 }
                 w->grids.frame = w->frame;
                 w->grids.time_s = w->time_s;
@@ -707,7 +722,11 @@ ReconstructSummary RunReconstruction(const Scene& scene, const ReconstructOption
       views.push_back({{"camera", scene.cameras[c].name},
                        {"p_view_miss", vm->p_view_miss.at(c)},
                        {"p_view_miss_em", vm->p_view_miss_em.at(c)},
-                       {"support", vm->support.at(c)}});
+                       {"support", vm->support.at(c)},
+                       {"p_detect", vm->agreement.at(c).DetectionRate()},
+                       {"p_false_alarm", vm->agreement.at(c).FalseAlarmRate()},
+                       {"mask_sensor_p_detect", use_masks ? nlohmann::json(evidence.MaskDetect(static_cast<int>(c)))
+                                                          : nlohmann::json(nullptr)}});
     j["view_miss"] = {{"scale", vm->scale},           {"scale_scores", vm->scale_scores},
                       {"iterations", vm->iterations}, {"sample_voxels", vm->sample_voxels},
                       {"cell_size_px", vm->cell_size_px}, {"known_occluder_views", vm->known_occluder_views},

@@ -176,6 +176,8 @@ nlohmann::json ToJson(const ReconstructOptions& o) {
   const OccluderModelOptions& model = occ.map.model;
   j["occluder"] = {{"enabled", occ.enabled},
                    {"use_prior", occ.use_prior},
+                   {"corroborate_with_view_miss", occ.corroborate_with_view_miss},
+                   {"corroborate_with_map", occ.corroborate_with_map},
                    {"every", occ.every},
                    {"continue_from", occ.continue_from.string()},
                    {"map",

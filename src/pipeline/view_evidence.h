@@ -4,7 +4,10 @@
 ///        (log 𝒫_1 - log 𝒫_∅ per pixel, appearance/silhouette_sensor.h), from given masks or by
 ///        background subtraction.
 ///
-/// Masks path: EvidenceFromMask (the mask value is the foreground likelihood). Background path
+/// Masks path: EvidenceFromMask (the mask value is the foreground likelihood); with adaptive fusion
+/// (the default) the masks' per-view sensor rate and per-region miss probability ε are estimated
+/// from sample frames of the masks (EstimateViewMiss), as on the background path, and the evidence
+/// is the same robust form: a mask cut by an occluder lowers a voxel's probability, not a veto. Background path
 /// (method, "Inputs and state" and part A): per camera a BackgroundModel, learned once from the
 /// background frames or loaded from the models cache (appearance_store.h), the frame's colour gain
 /// (color_compensation.h), the uniform model U and, when the scene lists objects with appearance
@@ -58,15 +61,30 @@ class ViewEvidence {
   cv::Mat ComputeWithBackground(int camera_index, const cv::Mat& input, const cv::Mat& bgr,
                                 cv::Mat* log_background);
   const std::vector<GainStats>& Gains() const { return gains_; }
-  /// The per-view miss estimate (background path with evidence.estimate_view_miss and kRobust
-  /// fusion), else nullptr. Evidence maps then use its per-pixel ε instead of sensor.p_view_miss.
+  /// The per-view miss estimate (evidence.estimate_view_miss and kRobust fusion, masks or
+  /// background path), else nullptr. Evidence maps then use its per-pixel ε instead of sensor.p_view_miss.
   const ViewMissEstimate* ViewMiss() const { return view_miss_ ? &*view_miss_ : nullptr; }
+  /// Adaptive fusion with known occluders (the occluder prior): where a reliable occluder covers a
+  /// pixel of the view (p(Ô) >= kHiddenViewMinPFront), the misses that raised the region's ε are
+  /// the occluder's, which the hull's occlusion term now explains for the points behind it; for the
+  /// points in front of it the view is as reliable as elsewhere. So the robust evidence there is
+  /// re-made with the view's overall ε (when lower than the region's): the map and ε no longer
+  /// both forgive the same miss (docs/occluder.md: ghosts grew in front of and behind the
+  /// occluders with the prior). No-op without a view-miss estimate or occlusion.
+  void ExplainKnownOcclusion(int camera_index, const ViewOcclusion& occlusion, cv::Mat* evidence) const;
+  /// Per camera the per-pixel ε of the view-miss estimate (CV_32FC1), empty without one.
+  const std::vector<cv::Mat>& ViewMissPixels() const { return view_miss_pixels_; }
   /// The independent form log 𝒫_1 - log 𝒫_∅ of an evidence map returned by Compute for this camera,
   /// whatever fusion shaped it: inverted with the per-pixel ε of the view-miss estimate when there
   /// is one (IndependentEvidenceWithViewMiss), else with the sensor's constant p_view_miss
   /// (SilhouetteSensorOptions::IndependentEvidence). What the occluder's foreground share needs.
   cv::Mat IndependentEvidence(int camera_index, const cv::Mat& evidence) const;
   int ObjectModelCount() const { return static_cast<int>(objects_.size()); }
+  /// Masks path: the per-view sensor d(S = k) of the given masks (P_d, or 1 - P_fa when the
+  /// view's masks have more false alarms than 1 - P_d; adaptive fusion estimates it).
+  double MaskDetect(int camera_index) const { return mask_p_detect_.at(camera_index); }
+  /// Lowest per-view mask sensor rate (a view whose masks are mostly false alarms still counts a little).
+  static constexpr double kMinMaskDetect = 0.6;
 
  private:
   bool use_masks_;
@@ -77,6 +95,9 @@ class ViewEvidence {
   std::vector<GainStats> gains_;
   std::optional<ViewMissEstimate> view_miss_;
   std::vector<cv::Mat> view_miss_pixels_;  // [camera] per-pixel ε (CV_32FC1)
+  std::vector<double> mask_p_detect_;      // [camera] the masks' sensor rate (masks path)
+  /// Masks path: the evidence of one mask, with the adaptive estimates when there are.
+  cv::Mat MaskEvidence(int camera_index, const cv::Mat& mask) const;
   void CountGain(int camera_index, const ColorCompensation& compensation);
   void EstimateViewMissFromScene(const Scene& scene, const std::vector<ViewOcclusion>& known_occlusion);
   std::mutex mutex_;

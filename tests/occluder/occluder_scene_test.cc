@@ -19,6 +19,7 @@
 #include <cstdio>
 
 #include "obscura/appearance/silhouette_sensor.h"
+#include "obscura/appearance/view_miss_estimation.h"
 #include "obscura/occluder/occluder_integrator.h"
 #include "obscura/occluder/occluder_map.h"
 #include "obscura/occluder/occlusion_prior.h"
@@ -331,6 +332,79 @@ TEST(OcclusionAwareHull, SoftReliabilityWeightsTheFrontOccluderAndKeepsThePerson
   std::printf("[occlusion-aware hull, soft reliability] person volume %.1f%% of unoccluded; p_front < 0.9 hard on "
               "%ld of %ld covered pixels\n", 100 * v_soft / v_clear, smaller, covered);
   EXPECT_NEAR(v_soft, v_clear, 0.15 * v_clear);
+}
+
+/// One orbit with the visible masks as the pipeline sees them: the hull of the masks under `fusion`
+/// (adaptive: the masks' miss probabilities per view and region estimated from the walk, robust
+/// fusion; consistent: the masks' visual hull), each frame integrated into a new map with the
+/// corroboration of the pipeline (adaptive: the hull's ε and the reliable map before the frame).
+/// Returns the map and the reliable voxel counts after every frame.
+struct MaskWalkMap {
+  OccluderMap map;
+  std::vector<long> reliable_after;
+};
+
+MaskWalkMap AccumulateMaskWalk(bool adaptive) {
+  const PillarWalk& walk = SharedPillarWalk();
+  const testing::PillarScene& scene = walk.scene;
+  const int frames = static_cast<int>(walk.person.size());
+  SilhouetteSensorOptions independent;
+  independent.fusion = ViewFusion::kIndependent;
+  std::vector<std::vector<cv::Mat>> evidence(frames);
+  for (int f = 0; f < frames; ++f)
+    for (int i = 0; i < scene.num_cameras; ++i)
+      evidence[f].push_back(EvidenceFromMask(scene.RenderMask(i, walk.person[f], /*with_pillar=*/true), independent));
+  SilhouetteSensorOptions sensor;
+  sensor.fusion = adaptive ? ViewFusion::kRobust : ViewFusion::kConsistent;
+  OccluderIntegrator integrator(scene.cameras, scene.volume, scene.volume.voxel_size_m);
+  if (adaptive) {
+    const ViewMissEstimate est = EstimateViewMiss(scene.cameras, scene.volume, evidence, sensor);
+    std::vector<cv::Mat> eps;
+    for (int i = 0; i < scene.num_cameras; ++i)
+      eps.push_back(ViewMissPixelMap(est.p_view_miss_cells[i], est.cell_size_px,
+                                     cv::Size(scene.cameras[i].image_width, scene.cameras[i].image_height)));
+    for (int f = 0; f < frames; ++f)
+      for (int i = 0; i < scene.num_cameras; ++i) evidence[f][i] = RobustEvidenceWithViewMiss(evidence[f][i], eps[i], 0.9);
+    integrator.SetCorroborationViewMiss(eps);
+  } else {
+    for (auto& views : evidence)
+      for (cv::Mat& e : views) e = e - static_cast<float>(sensor.ViewEvidenceOffset());
+  }
+  HullOptions hull;
+  hull.coarsest_voxel_size_m = 0.32;
+  hull.logit_offset = sensor.PriorLogitOffset();
+  OccluderMapOptions options;
+  options.resolution_m = scene.volume.voxel_size_m;
+  MaskWalkMap out{OccluderMap(options, scene.num_cameras), {}};
+  for (int f = 0; f < frames; ++f) {
+    const HullResult h = ComputeProbabilisticHull(scene.cameras, evidence[f], scene.volume, hull);
+    if (adaptive) integrator.SetCorroborationOcclusion(BuildViewOcclusion(out.map, scene.cameras));
+    integrator.Integrate(*h.p_object, walk.foreground_share[f], f, &out.map);
+    out.reliable_after.push_back(out.map.CountVolumes(OccluderThresholds{}).reliable);
+  }
+  return out;
+}
+
+// Issue #20: with the masks cut by the pillar as a sensor (adaptive fusion), the person behind the
+// pillar stays in the hull, its vanishing is occlusion evidence, and the reliable occluder grows
+// over the walk as the person passes behind the pillar from more views; with the masks' visual
+// hull (a veto) the person vanishes wherever the pillar cuts a mask and no reliable occluder arises.
+TEST(OccluderGrowth, MasksCutByThePillarGrowAReliableOccluderAsThePersonWalksBehindIt) {
+  const PillarWalk& walk = SharedPillarWalk();
+  const MaskWalkMap adaptive = AccumulateMaskWalk(/*adaptive=*/true);
+  const MaskWalkMap veto = AccumulateMaskWalk(/*adaptive=*/false);
+  const RecoveryScore s = ScoreReliableOccluder(walk, Lattice(), adaptive.map);
+  const RecoveryScore v = ScoreReliableOccluder(walk, Lattice(), veto.map);
+  const size_t n = adaptive.reliable_after.size();
+  std::printf("[occluder growth, masks] reliable voxels after 1/3, 2/3, all of the walk: %ld, %ld, %ld; "
+              "precision %.3f strict, recall %.3f (masks' visual hull: %ld voxels, recall %.3f)\n",
+              adaptive.reliable_after[n / 3 - 1], adaptive.reliable_after[2 * n / 3 - 1], adaptive.reliable_after[n - 1],
+              s.precision_strict, s.recall, veto.reliable_after[n - 1], v.recall);
+  EXPECT_LT(adaptive.reliable_after[n / 3 - 1], adaptive.reliable_after[2 * n / 3 - 1]);
+  EXPECT_LT(adaptive.reliable_after[2 * n / 3 - 1], adaptive.reliable_after[n - 1]);
+  EXPECT_GE(s.recall, 0.6);
+  EXPECT_GE(s.precision_strict, 0.95);
+  EXPECT_LT(v.recall, 0.5 * s.recall);
 }
 
 TEST(OcclusionAwareEvidence, ReliableOccluderInFrontSilencesTheView) {

@@ -73,6 +73,21 @@ struct ViewMissEstimationOptions {
   bool Check(std::string* error) const;
 };
 
+/// How one view's pixel decisions (evidence > 0) agree with the fused hull of the sample voxels
+/// reprojected into it (the λ check's painting, summed over the sample frames): the per-view
+/// silhouette sensor rates of method part A, measured against what all views together explain.
+struct ViewPixelAgreement {
+  long painted = 0;             ///< pixels the fused hull covers
+  long painted_foreground = 0;  ///< of those, decided foreground
+  long decided_foreground = 0;  ///< pixels decided foreground
+  long pixels = 0;              ///< all pixels
+  /// P_d of the view: foreground among the pixels the fused hull covers (Laplace-smoothed). It
+  /// includes the view's misses that ε forgives (occluders), so it is a rate, not a veto.
+  double DetectionRate() const;
+  /// P_fa of the view: foreground among the pixels the fused hull leaves free (Laplace-smoothed).
+  double FalseAlarmRate() const;
+};
+
 struct ViewMissEstimate {
   std::vector<double> p_view_miss;   // ε_i per view (over all its cells), times `scale`
   std::vector<double> p_view_miss_em;  // ε_i per view as EM estimated it (before the scale)
@@ -84,6 +99,7 @@ struct ViewMissEstimate {
   int iterations = 0;
   long sample_voxels = 0;            // voxels kept for EM (candidates), over all frames
   int known_occluder_views = 0;      // views with a non-empty KnownOcclusionMaps entry (0: none known)
+  std::vector<ViewPixelAgreement> agreement;  // per view, at the λ kept
 };
 
 /// What known static occluders hide from one view, an optional input of EstimateViewMiss: the maps

@@ -43,6 +43,7 @@
 #include "obscura/core/camera.h"
 #include "obscura/core/volume_spec.h"
 #include "obscura/occluder/occluder_map.h"
+#include "obscura/volume/view_occlusion.h"
 
 namespace obscura {
 
@@ -119,6 +120,20 @@ class OccluderIntegrator {
                                          const std::vector<cv::Mat>& foreground_share, int frame,
                                          OccluderMap* map);
 
+  /// Corroboration with the hull's own per-view, per-region miss probabilities (adaptive fusion,
+  /// view_miss_estimation.h): q_-i uses, for each other view j, ε_j at the cell's pixel instead of
+  /// the constant `p_view_miss`. A person hidden from several views by the same occluder is then
+  /// not contradicted by the other hidden views where their ε is high (their occluded image
+  /// regions), so P_Ǧ and the reliability term reach P_d there (issue #20). One CV_32FC1 map of
+  /// the image size per camera; empty: the constant. Kept for every later frame.
+  void SetCorroborationViewMiss(std::vector<cv::Mat> p_view_miss_pixels);
+  /// Corroboration with the known (reliable) occluders of the map before this frame (e.g.
+  /// BuildViewOcclusion): a view that a known occluder hides from a cell with probability h says
+  /// nothing about it (view term log(h + (1 - h)(ε + (1 - ε) e^{E - c})), Sect. 3.1.6), so the
+  /// reliable map lets the occluder grow behind itself. Empty (or all entries empty): none.
+  /// Kept until the next call.
+  void SetCorroborationOcclusion(std::vector<ViewOcclusion> occlusion);
+
   /// Max-pools p_object onto the occluder lattice (values below p_dynamic_min dropped), dense.
   void PoolDynamicGrid(const openvdb::FloatGrid& p_object, std::vector<float>* p_dynamic) const;
   /// The same, sparse: ascending lattice indices of the cells with p >= p_dynamic_min and their p.
@@ -163,6 +178,8 @@ class OccluderIntegrator {
   Eigen::Vector3i blocks_ = Eigen::Vector3i::Zero();  // block grid dims
   std::vector<PixelBox> block_boxes_;                 // block * cameras + view
   std::unique_ptr<Scratch> scratch_;
+  std::vector<cv::Mat> corroboration_view_miss_;       // per view: ε per pixel (empty: options_.p_view_miss)
+  std::vector<ViewOcclusion> corroboration_occlusion_;  // per view: known occluders (empty: none)
 };
 
 }  // namespace obscura

@@ -50,11 +50,13 @@ inline constexpr const char* kOutputContractVersion = "0.3.0";
 struct ReconstructOccluderOptions {
   /// Accumulate the occluder map (`--no-occluder`: false).
   bool enabled = true;
-  /// Occluder-aware hull (Sect. 3.1.6) with the map after the previous frame (`--occluder-prior`).
-  /// Off by default: with background-subtraction evidence the map's reliable voxels are still
-  /// mostly false (plaza-s1: reliable precision 0.013) and silencing views through them lowered
-  /// foreground IoU from 0.375 to 0.227 (docs/reconstruct.md). The map is accumulated either way.
-  bool use_prior = false;
+  /// Occluder-aware hull (Sect. 3.1.6) with the map after the previous frame. On by default in
+  /// every mode (masks, background subtraction, multi-object; `--no-occluder-prior` turns it off):
+  /// it acts once the map holds reliable voxels (until then the hull is the occlusion-free one,
+  /// computed once). Session 10 (issue #20): with the masks as a sensor and the corroboration by
+  /// the hull's own miss rates the reliable map is precise (plaza >= 0.95), and the prior brings
+  /// back the people behind the occluders (docs/reconstruct.md). The map is accumulated either way.
+  bool use_prior = true;
   /// `--occluder-every K`: the map is updated with frame t iff t % K == 0 (absolute frame numbers,
   /// so a continued run updates the same frames as one run over the whole range). >= 1.
   int every = 1;
@@ -64,6 +66,11 @@ struct ReconstructOccluderOptions {
   /// A new map: resolution (`--occluder-resolution`, default 0.04 m) and model constants.
   OccluderMapOptions map;
   OccluderIntegratorOptions integrator;
+  /// Corroboration of the viewing-line modes (OccluderIntegrator, issue #20) with the hull's own
+  /// per-view, per-region miss probabilities (adaptive fusion) instead of the constant
+  /// integrator.p_view_miss, and with the reliable occluders of the map before each frame.
+  bool corroborate_with_view_miss = true;
+  bool corroborate_with_map = true;
   /// Which voxels act as occluders in the hull (reliable, R > 0.8, p(O) >= 0.5).
   OcclusionPriorOptions prior;
   /// The conservative occluder of the volume series and run.json (p > 0.5, R > 0.8).
