@@ -7,6 +7,7 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <limits>
 #include <atomic>
 #include <mutex>
 #include <cmath>
@@ -333,6 +334,18 @@ void OccluderMap::ForEachVoxel(
   const double prior_logit = Logit(options_.model.p_occluder_prior);
   tree_->ForEachLeaf([&](const octomap::OcTreeKey& key, const OccluderVoxelData& d) {
     if (d.frames_with_evidence == 0) return;
+    fn(IjkOf(key), StateOf(d, prior_logit, options_.model.p_detect));
+  });
+}
+
+void OccluderMap::ForEachVoxelAbove(
+    double p_min, const std::function<void(const Eigen::Vector3i&, const OccluderVoxelState&)>& fn) const {
+  const double prior_logit = Logit(options_.model.p_occluder_prior);
+  // p(O) >= p_min <=> logit p(O) >= logit p_min: the full state (R over the views) only for those.
+  const double logit_min = p_min <= 0 ? -std::numeric_limits<double>::infinity() : Logit(p_min);
+  tree_->ForEachLeaf([&](const octomap::OcTreeKey& key, const OccluderVoxelData& d) {
+    if (d.frames_with_evidence == 0) return;
+    if (prior_logit + DequantizeLogOdds(d.log_odds_q) < logit_min - 1e-12) return;
     fn(IjkOf(key), StateOf(d, prior_logit, options_.model.p_detect));
   });
 }

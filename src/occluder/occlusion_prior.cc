@@ -34,7 +34,8 @@ ProbabilityCells ReliableOccluderCells(const OccluderMap& map, const OcclusionPr
   if (!options.Check(&error)) throw InputError("occlusion prior options: " + error);
   ProbabilityCells cells;
   cells.cell_size_m = map.resolution_m();
-  map.ForEachVoxel([&](const Eigen::Vector3i& ijk, const OccluderVoxelState& s) {
+  // Only occupied voxels can be reliable occluders: R (a pass over the views) only for them.
+  map.ForEachVoxelAbove(options.p_occluder_min * (1 - 1e-9), [&](const Eigen::Vector3i& ijk, const OccluderVoxelState& s) {
     if (s.reliability > options.reliability_min && s.p_occluder >= options.p_occluder_min) {
       cells.centers_in_world.push_back((ijk.cast<double>() * map.resolution_m()).cast<float>());
       // p(Ô) of Sect. 3.1.6; with soft_reliability weighted by how far R is past the cut (eq. 12).

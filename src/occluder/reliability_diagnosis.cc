@@ -88,10 +88,26 @@ ReliabilityDiagnosis DiagnoseReliability(const OccluderMap& map, const openvdb::
               for (int dx = -r; dx <= r && dist == 99; ++dx)
                 if (TrueAt(truth, centre + res * Eigen::Vector3d(dx, dy, dz), truth_voxel_m)) dist = r;
       }
+      // Strong-view variant: only views with o_i >= t count (t = 0.3, 0.5, 0.7 for e = 0, 1, 2).
+      const char* mode = std::getenv("OBSCURA_DIAG_VARIANTS");
+      const bool strong_mode = mode && mode[0] == 's';
       for (int k = 3; k <= 6; ++k)
         for (int e = 0; e < 3; ++e) {
           const double evidence_min = e == 0 ? 0.0 : e == 1 ? 4.0 : 8.0;
-          if (num / std::max(den, double(k)) > thresholds.reliability_min && s.evidence_log_odds > evidence_min) {
+          bool ok = num / std::max(den, double(k)) > thresholds.reliability_min && s.evidence_log_odds > evidence_min;
+          if (strong_mode) {
+            const double t = e == 0 ? 0.3 : e == 1 ? 0.5 : 0.7;
+            double sn = 0;
+            int sc = 0;
+            for (int i = 0; i < n; ++i) {
+              const double o = std::min(1.0, rho[i] / (255.0 * pd)), st = std::min(1.0, sigma[i] / (255.0 * pd));
+              if (rho[i] == 0 || o < t) continue;
+              ++sc;
+              sn += 1.0 - st;
+            }
+            ok = sn / std::max(sc, k) > thresholds.reliability_min;
+          }
+          if (ok) {
             auto& v = d.variants[(k - 3) * 3 + e];
             (on ? v[0] : near ? v[1] : v[2]) += 1;
             if (!near) v[std::min(dist, 6) + 1] += 1;

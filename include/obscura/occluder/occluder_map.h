@@ -182,6 +182,10 @@ class OccluderMap {
   /// Calls fn for every voxel with evidence, in tree order.
   void ForEachVoxel(const std::function<void(const Eigen::Vector3i& ijk,
                                              const OccluderVoxelState& state)>& fn) const;
+  /// The same for the voxels with p(O) >= p_min only (a cheap log-odds test first; the full
+  /// state with R only for those): what the occlusion prior's per-frame walk needs.
+  void ForEachVoxelAbove(double p_min,
+                         const std::function<void(const Eigen::Vector3i& ijk, const OccluderVoxelState& state)>& fn) const;
   /// The same with the per-view maxima of the voxel (kMaxViews values each, first num_views()
   /// used): round(255 ρ_i), ρ_i = max_t (1 - P_Ĝ) P_Ǧ, and round(255 σ_i), the see-through maxima.
   void ForEachVoxelWithViews(const std::function<void(const Eigen::Vector3i& ijk, const OccluderVoxelState& state,
