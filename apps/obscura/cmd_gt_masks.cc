@@ -17,11 +17,16 @@ void SetupGtMasks(CLI::App& root) {
   auto dataset = std::make_shared<std::string>();
   auto out = std::make_shared<std::string>();
   auto json = std::make_shared<bool>(false);
+  auto visible = std::make_shared<bool>(false);
   cmd->add_option("dataset", *dataset, "Dataset folder (or its scene.yaml) with gt/silhouettes/")->required();
   cmd->add_option("--out", *out, "Folder of the masks (default: <dataset>/gt_masks)");
   cmd->add_flag("--json", *json, "Print the summary as JSON");
+  cmd->add_flag("--visible", *visible,
+                "Convert the true visible masks (gt/masks: static occluders cut people) into gt_visible_masks/ "
+                "and scene_visible.yaml instead (a perfect segmentation of the images)");
   cmd->callback([=] {
     obscura::GtMasksOptions options;
+    options.visible = *visible;
     options.out_dir = *out;
     const obscura::GtMasksSummary s = obscura::WriteGtMasks(*dataset, options);
     if (*json) {

@@ -8,6 +8,7 @@ obscura_add_library(occluder
     occluder_octree.cc
     occlusion_prior.cc
     options_fields.cc
+    reliability_diagnosis.cc
     view_depth_buffer.cc
     viewing_line_modes.cc
   DEPS

@@ -13,6 +13,8 @@ namespace obscura {
 void VisitOptions(OptionsVisitor& v, ReconstructOccluderOptions& o) {
   v.Value("enabled", o.enabled);
   v.Value("use_prior", o.use_prior);
+  v.Value("corroborate_with_view_miss", o.corroborate_with_view_miss);
+  v.Value("corroborate_with_map", o.corroborate_with_map);
   v.Value("every", o.every);
   v.Value("continue_from", o.continue_from);
   Section(v, "map", o.map);

@@ -63,6 +63,9 @@ struct FrameWork {
   openvdb::FloatGrid::ConstPtr occlusion_free_p_object;
   openvdb::FloatGrid::ConstPtr p_dynamic;  // p(G) the occluder update reads (3a -> 3b)
   double occlusion_free_hull_s = 0;  // added to the record's hull_s
+  // With the occluder prior: the occlusion-free hull, computed in the parallel stage; it is the
+  // frame's hull while the map hides nothing from any view (the occluder-aware hull is then the same).
+  std::optional<HullResult> free_hull;
   bool hull_done = false;
   DynamicFrameGrids grids;  // what dynamic.vdb gets
   std::vector<multiobject::TrackRecord> tracks;

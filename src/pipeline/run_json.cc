@@ -150,7 +150,11 @@ nlohmann::json ViewMissJson(const RunContext& ctx) {
     views.push_back({{"camera", ctx.scene.cameras[c].name},
                      {"p_view_miss", vm->p_view_miss.at(c)},
                      {"p_view_miss_em", vm->p_view_miss_em.at(c)},
-                     {"support", vm->support.at(c)}});
+                     {"support", vm->support.at(c)},
+                     {"p_detect", vm->agreement.at(c).DetectionRate()},
+                     {"p_false_alarm", vm->agreement.at(c).FalseAlarmRate()},
+                     {"mask_sensor_p_detect", ctx.use_masks ? nlohmann::json(ctx.evidence->MaskDetect(static_cast<int>(c)))
+                                                            : nlohmann::json(nullptr)}});
   return {{"scale", vm->scale},           {"scale_scores", vm->scale_scores},
           {"iterations", vm->iterations}, {"sample_voxels", vm->sample_voxels},
           {"cell_size_px", vm->cell_size_px}, {"known_occluder_views", vm->known_occluder_views},

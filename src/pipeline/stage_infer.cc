@@ -34,6 +34,18 @@ void OccluderAwareHull(RunContext& ctx, FrameWork& w) {
   const std::vector<ViewOcclusion>& occlusion = ctx.occluder->Occlusion(&occlusion_s);
   w.record.occlusion_s = occlusion_s;
   for (const ViewOcclusion& v : occlusion) w.record.occluded_views += v.Empty() ? 0 : 1;
+  if (occlusion.empty()) {  // nothing reliable yet: the occlusion-free hull is the hull
+    w.hull = std::move(*w.free_hull);
+    w.free_hull.reset();
+    w.hull_done = true;
+    w.record.hull_s = w.occlusion_free_hull_s;
+    if (!w.keep_for_report) w.evidence.clear();
+    return;
+  }
+  if (w.update_occluder && !ctx.mo_stage) w.occlusion_free_p_object = w.free_hull->p_object;
+  w.free_hull.reset();
+  for (size_t v = 0; v < ctx.n_views; ++v)  // ε and the map must not forgive the same miss
+    ctx.evidence->ExplainKnownOcclusion(static_cast<int>(v), occlusion[v], &w.evidence[v]);
   ComputeHull(ctx, w, occlusion);
   // Sect. 3.1.6 beyond the views' terms: X itself may be a reliable occluder voxel
   // (p(O) p(G | O)), and a view hidden by the occluder does not see X (min_views).

@@ -47,10 +47,9 @@ void ComputeLikelihoods(const RunContext& ctx, FrameWork& w) {
   w.record.likelihoods_s = Since(t0);
   if (ctx.hull_in_parallel) {
     ComputeHull(ctx, w, {});
-  } else if (w.update_occluder && !multi_object) {
+  } else {
     const auto th = Clock::now();
-    w.occlusion_free_p_object =
-        ComputeProbabilisticHull(ctx.scene.cameras, w.evidence, ctx.scene.volume, options.hull).p_object;
+    w.free_hull = ComputeProbabilisticHull(ctx.scene.cameras, w.evidence, ctx.scene.volume, options.hull);
     w.occlusion_free_hull_s = Since(th);
   }
 }

@@ -129,7 +129,7 @@ void LoadModels(RunContext& ctx) {
   // --occluder-map's, or none for a new map; on --resume it is reloaded, not the checkpoint's, so the
   // resumed run estimates the same ε.
   std::vector<ViewOcclusion> known_occlusion;
-  if (ctx.occluder && options.occluder.use_prior && !ctx.use_masks && options.evidence.estimate_view_miss &&
+  if (ctx.occluder && options.occluder.use_prior && options.evidence.estimate_view_miss &&
       options.evidence.sensor.fusion == ViewFusion::kRobust) {
     double occlusion_s = 0;
     if (!ctx.resumed) known_occlusion = ctx.occluder->Occlusion(&occlusion_s);
@@ -140,6 +140,7 @@ void LoadModels(RunContext& ctx) {
   ctx.evidence = std::make_unique<ViewEvidence>(scene, ctx.use_masks, options.models_dir, options.evidence,
                                                 options.appearance, ctx.multi_object, known_occlusion);
   known_occlusion.clear();
+  if (ctx.occluder) ctx.occluder->SetViewMiss(ctx.evidence->ViewMissPixels());
   if (ctx.multi_object) {
     // One appearance store configuration for the evidence and the stage, so both reuse the same
     // cached colour models instead of relearning them under other options.
