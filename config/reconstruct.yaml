@@ -124,7 +124,9 @@ multi_object:                # MultiObjectStageOptions (pipeline/multi_object_st
   refined: {dominant_p_max: 0.95, exclusion_m: 0, p_min: 0.01, passes: 3}
   localization: {window_m: 0.5, p_label: 0.5, min_volume_m3: 0.01, column_sum: true}
   discovery: {min_volume_m3: 0.02, track_min_volume_m3: 0.005, boundary_margin_m: 0.3, inside_margin_m: 0.1,
-              min_track_frames: 3, max_step_m: 0.4, p_label: 0.5}
+              min_track_frames: 3, max_step_m: 0.4, p_label: 0.5,
+              start_window_frames: 5, start_min_volume_m3: 0.01, start_min_height_m: 0.3, start_min_top_m: 1.0,
+              start_max_width_m: 1.2, start_max_color_change: 30.0, start_min_view_pixels: 20}  # docs/multiobject.md "Start window"
   appearance:
     p_occluder: 0.5
     min_pixels_per_view: 50

@@ -48,6 +48,13 @@ void VisitOptions(OptionsVisitor& v, DiscoveryOptions& o) {
   v.Value("min_track_frames", o.min_track_frames);
   v.Value("max_step_m", o.max_step_m);
   v.Value("p_label", o.p_label);
+  v.Value("start_window_frames", o.start_window_frames);
+  v.Value("start_min_volume_m3", o.start_min_volume_m3);
+  v.Value("start_min_height_m", o.start_min_height_m);
+  v.Value("start_min_top_m", o.start_min_top_m);
+  v.Value("start_max_width_m", o.start_max_width_m);
+  v.Value("start_max_color_change", o.start_max_color_change);
+  v.Value("start_min_view_pixels", o.start_min_view_pixels);
 }
 
 void VisitOptions(OptionsVisitor& v, AppearanceLearningOptions& o) {
