@@ -5,6 +5,7 @@
 #include <iostream>
 
 #include "command_registry.h"
+#include "obscura/core/atomic_file.h"
 #include "obscura/core/error.h"
 #include "obscura/core/logging.h"
 
@@ -29,6 +30,9 @@ int main(int argc, char** argv) {
   } catch (const obscura::InputError& e) {
     std::cerr << "obscura: bad input: " << e.what() << "\n";
     return obscura::kExitBadInput;
+  } catch (const obscura::OutputError& e) {
+    std::cerr << "obscura: cannot write output: " << e.what() << "\n";
+    return obscura::kExitOutput;
   } catch (const std::exception& e) {
     std::cerr << "obscura: internal error: " << e.what() << "\n";
     return obscura::kExitInternal;

@@ -257,11 +257,8 @@ void BackgroundModel::Save(const fs::path& path) const {
   const cv::Mat mean = mean_.isContinuous() ? mean_ : mean_.clone();
   const cv::Mat variance = variance_.isContinuous() ? variance_ : variance_.clone();
   auto write_image = [](const fs::path& target, const cv::Mat& image) {
-    WriteFileAtomically(target, [&](const fs::path& tmp) {
-      // LZW (5), lossless: OpenCV's default for 3-channel float TIFF is lossy SGILOG.
-      if (!cv::imwrite(tmp.string(), image, {cv::IMWRITE_TIFF_COMPRESSION, 5}))
-        throw std::runtime_error("cannot write " + tmp.string());
-    });
+    // LZW (5), lossless: OpenCV's default for 3-channel float TIFF is lossy SGILOG.
+    WriteImageAtomically(target, image, {cv::IMWRITE_TIFF_COMPRESSION, 5});
   };
   // Images first, metadata (with their checksums) last: a reader trusts only a complete set.
   write_image(MeanImagePath(path), mean);

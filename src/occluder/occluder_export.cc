@@ -37,7 +37,7 @@ void ExportOccluderBt(const OccluderMap& map, const std::filesystem::path& path,
   });
   tree.updateInnerOccupancy();
   WriteFileAtomically(path, [&](const std::filesystem::path& tmp) {
-    if (!tree.writeBinary(tmp.string())) throw InputError(tmp.string() + ": cannot write .bt");
+    if (!tree.writeBinary(tmp.string())) throw OutputError(path.string() + ": cannot write the .bt file");
   });
 }
 

@@ -149,13 +149,7 @@ void OccluderMap::Save(const std::filesystem::path& path) const {
   tree_->metadata.num_views = num_views_;
   tree_->metadata.frames.assign(frames_.begin(), frames_.end());
   tree_->EnsureRoot();
-  WriteFileAtomically(path, [&](const std::filesystem::path& tmp) {
-    std::ofstream out(tmp, std::ios::binary);
-    if (!out) throw InputError(tmp.string() + ": cannot write occluder map");
-    tree_->write(out);
-    out.flush();
-    if (!out) throw InputError(tmp.string() + ": write failed");
-  });
+  WriteStreamAtomically(path, [&](std::ostream& out) { tree_->write(out); });
 }
 
 bool OccluderMap::HasFrame(int frame) const {

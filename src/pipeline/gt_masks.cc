@@ -133,9 +133,7 @@ GtMasksSummary WriteGtMasks(const fs::path& dataset, const GtMasksOptions& optio
                        std::to_string(cam.image_height));
     const cv::Mat mask = labels > 0;  // 255 where any object is the front-most (occluders ignored)
     const fs::path dst = summary.masks_dir / cam.name / FrameFile(frame);
-    WriteFileAtomically(dst, [&](const fs::path& tmp) {
-      if (!cv::imwrite(tmp.string(), mask)) throw std::runtime_error("cannot write " + tmp.string());
-    });
+    WriteImageAtomically(dst, mask);
     {
       std::lock_guard<std::mutex> lock(sum_mutex);
       fg_sum += static_cast<double>(cv::countNonZero(mask)) / mask.total();

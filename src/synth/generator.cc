@@ -70,10 +70,7 @@ std::string Frame6(int n) {
 }
 
 void WritePng(const fs::path& path, const cv::Mat& image) {
-  WriteFileAtomically(path, [&](const fs::path& tmp) {
-    if (!cv::imwrite(tmp.string(), image, {cv::IMWRITE_PNG_COMPRESSION, 1}))
-      throw std::runtime_error("cannot write image " + path.string());
-  });
+  WriteImageAtomically(path, image, {cv::IMWRITE_PNG_COMPRESSION, 1});
 }
 
 Lighting LightAt(const LightSpec& l, double t) {

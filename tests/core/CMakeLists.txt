@@ -5,3 +5,4 @@ obscura_add_test(core/volume_spec SOURCES volume_spec_test.cc DEPS Obscura::core
 obscura_add_test(core/coverage SOURCES coverage_test.cc DEPS Obscura::core)
 obscura_add_test(core/frame_source SOURCES frame_source_test.cc DEPS Obscura::core)
 obscura_add_test(core/scene SOURCES scene_test.cc DEPS Obscura::core)
+obscura_add_test(core/atomic_file SOURCES atomic_file_test.cc DEPS Obscura::core)

@@ -16,3 +16,4 @@ obscura_add_test(occluder/view_occlusion_test SOURCES view_occlusion_test.cc
   DEPS obscura_occluder occluder_test_scene)
 obscura_add_test(occluder/occluder_culling_test SOURCES occluder_culling_test.cc
   DEPS obscura_occluder occluder_test_scene)
+obscura_add_test(occluder/occluder_map_kill_test SOURCES occluder_map_kill_test.cc DEPS obscura_occluder)
