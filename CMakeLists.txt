@@ -15,6 +15,26 @@ set(CMAKE_INSTALL_RPATH "${CMAKE_INSTALL_PREFIX}/lib")
 option(OBSCURA_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(OBSCURA_BUILD_BENCHMARKS "Build the Google Benchmark micro-benchmarks" ON)
 
+# Robustness builds (docs/robustness.md), each in its own build folder:
+#  OBSCURA_SANITIZE=ON  ASan + UBSan for every target (gcc or clang): build-asan, tools/test.sh's
+#                       OBSCURA_ASAN=1 subset;
+#  OBSCURA_FUZZ=ON      libFuzzer targets in fuzz/ (clang only: CC=clang CXX=clang++), build-fuzz;
+#                       the libraries are instrumented too; apps, tests and benchmarks are skipped.
+option(OBSCURA_SANITIZE "Build everything with -fsanitize=address,undefined" OFF)
+option(OBSCURA_FUZZ "Build the libFuzzer targets (clang)" OFF)
+if(OBSCURA_SANITIZE OR OBSCURA_FUZZ)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined -g)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(OBSCURA_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "OBSCURA_FUZZ needs clang (configure with CC=clang CXX=clang++)")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)
+  set(OBSCURA_BUILD_TESTS OFF CACHE BOOL "" FORCE)
+  set(OBSCURA_BUILD_BENCHMARKS OFF CACHE BOOL "" FORCE)
+endif()
+
 find_program(CCACHE_PROGRAM ccache)
 if(CCACHE_PROGRAM)
   set(CMAKE_CXX_COMPILER_LAUNCHER "${CCACHE_PROGRAM}")
@@ -36,7 +56,11 @@ find_package(Threads REQUIRED)
 include(cmake/ObscuraHelpers.cmake)
 
 add_subdirectory(src)
-add_subdirectory(apps)
+if(OBSCURA_FUZZ)
+  add_subdirectory(fuzz)
+else()
+  add_subdirectory(apps)
+endif()
 
 if(OBSCURA_BUILD_TESTS)
   enable_testing()

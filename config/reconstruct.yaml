@@ -84,7 +84,7 @@ occluder:                    # ReconstructOccluderOptions (pipeline/reconstruct.
   enabled: true              # --no-occluder: no occluder map (part A only)
   use_prior: false           # --occluder-prior: the hull uses the map (Sect. 3.1.6); off by default, see docs/reconstruct.md
   every: 1                   # --occluder-every K: update on frames t with t % K == 0 (absolute frame numbers)
-  continue_from: ""          # --occluder-map FILE: continue a saved occluder.ot (its resolution and model win)
+  continue_from: ""          # --occluder-map FILE: continue a saved occluder.ot (its model wins; same scene, volume, integrator and resolution, else exit 3)
   map:                       # OccluderMapOptions of a new map (config/occluder.yaml)
     resolution_m: 0.04       # --occluder-resolution
     model: {p_occluder_prior: 0.1, p_detect: 0.9, p_false_alarm: 0.05, p_correlation: 0.9, p_dynamic_given_occluder: 0.01}
@@ -96,3 +96,6 @@ multi_object:                # MultiObjectStageOptions (pipeline/multi_object_st
   label_threshold: 0.5       # derived: = label_threshold
 checkpoint_every: 25         # --checkpoint-every N: checkpoint/ after frames t with (t + 1) % N == 0; 0: never
 resume: false                # --resume: continue after the last checkpoint (same options; not with multi_object)
+budget:                      # ResourceBudgetOptions (pipeline/resource_budget.h; docs/robustness.md)
+  memory_budget_gib: 0       # --memory-budget GIB: refuse a job whose worst-case estimate exceeds it; 0: the physical memory
+  max_voxels: 4294967296     # --max-voxels N: refuse a finest lattice with more voxels (2^32); 0: no limit

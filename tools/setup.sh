@@ -7,6 +7,7 @@ PACKAGES=(
   libopenvdb-dev libboost-iostreams-dev liboctomap-dev libeigen3-dev libopencv-dev libtbb-dev
   libceres-dev libgtest-dev libgmock-dev libbenchmark-dev libyaml-cpp-dev libcli11-dev
   nlohmann-json3-dev libspdlog-dev
+  clang-14 libclang-rt-14-dev  # the libFuzzer targets (tools/fuzz.sh, docs/robustness.md)
 )
 missing=()
 for p in "${PACKAGES[@]}"; do

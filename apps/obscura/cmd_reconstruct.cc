@@ -72,6 +72,8 @@ struct ReconstructArgs {
   bool multi_object = false;
   int checkpoint_every = 25;
   bool resume = false;
+  double memory_budget_gib = 0;
+  double max_voxels = 0;
 };
 
 void SetupReconstruct(CLI::App& root) {
@@ -89,6 +91,8 @@ void SetupReconstruct(CLI::App& root) {
   a->occluder_every = defaults.occluder.every;
   a->occluder_resolution = defaults.occluder.map.resolution_m;
   a->checkpoint_every = defaults.checkpoint_every;
+  a->memory_budget_gib = defaults.budget.memory_budget_gib;
+  a->max_voxels = defaults.budget.max_voxels;
   cmd->add_option("scene", a->scene, "scene.yaml of a dataset")->required();
   cmd->add_option("--out,-o", a->out, "Output folder")->required();
   cmd->add_option("--frames", a->frames, "Frames a:b (inclusive) or a; default: the scene's frame_range");
@@ -140,6 +144,11 @@ void SetupReconstruct(CLI::App& root) {
                 "Labels 1..m and U, tracking, discovery (Algorithm 1); needs the scene's background");
   cmd->add_option("--checkpoint-every", a->checkpoint_every,
                   "Write checkpoint/ every N frames (0: never)")->capture_default_str();
+  cmd->add_option("--memory-budget", a->memory_budget_gib,
+                  "Refuse a job whose worst-case memory estimate exceeds this many GiB (0: the physical memory)")
+      ->capture_default_str();
+  cmd->add_option("--max-voxels", a->max_voxels, "Refuse a finest lattice with more voxels (0: no limit)")
+      ->capture_default_str();
   cmd->add_flag("--resume", a->resume, "Continue after the last checkpoint in <out>/checkpoint (same options)");
   cmd->callback([a] {
     const obscura::Scene scene = obscura::LoadScene(a->scene);
@@ -183,6 +192,8 @@ void SetupReconstruct(CLI::App& root) {
     o.multi_object.enabled = a->multi_object;
     o.checkpoint_every = a->checkpoint_every;
     o.resume = a->resume;
+    o.budget.memory_budget_gib = a->memory_budget_gib;
+    o.budget.max_voxels = a->max_voxels;
     KeepFreedFrameBuffersInTheHeap();
     const obscura::ReconstructSummary s = obscura::RunReconstruction(scene, o, CommandLine());
     std::cout << "reconstructed frames " << s.frames.first << ".." << s.frames.last << " ("

@@ -6,6 +6,8 @@
 
 #include <algorithm>
 
+#include "obscura/core/error.h"
+
 namespace obscura {
 
 CoverageSummary ComputeCoverage(const std::vector<Camera>& cameras, const VolumeSpec& volume,
@@ -56,6 +58,28 @@ CoverageSummary ComputeCoverage(const std::vector<Camera>& cameras, const Volume
   s.fraction_seen_by_at_least_3 = total[nc + 1] * inv;
   s.fraction_seen_by_all = total[nc + 2] * inv;
   return s;
+}
+
+void CheckEveryCameraSeesTheVolume(const std::vector<Camera>& cameras, const VolumeSpec& volume,
+                                   const std::string& where) {
+  const CoverageSummary s = ComputeCoverage(cameras, volume);
+  for (size_t c = 0; c < cameras.size(); ++c) {
+    if (s.fraction_seen_by_camera[c] > 0) continue;
+    const Camera& cam = cameras[c];
+    bool any_in_front = false;
+    for (int corner = 0; corner < 8; ++corner) {
+      const Eigen::Vector3d p(corner & 1 ? volume.max_m.x() : volume.min_m.x(),
+                              corner & 2 ? volume.max_m.y() : volume.min_m.y(),
+                              corner & 4 ? volume.max_m.z() : volume.min_m.z());
+      any_in_front = any_in_front || (cam.cam_from_world_R * p + cam.cam_from_world_t).z() > 0;
+    }
+    throw InputError(where + ": camera '" + cam.name + "' " +
+                     (any_in_front ? "sees none of the volume (every sampled voxel projects outside its " +
+                                         std::to_string(cam.image_width) + "x" + std::to_string(cam.image_height) +
+                                         " image)"
+                                   : std::string("faces away from the volume (all of it is behind the camera)")) +
+                     ": check its calibration (R, t, K) and the scene's 'volume'");
+  }
 }
 
 }  // namespace obscura

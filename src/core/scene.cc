@@ -84,9 +84,12 @@ Scene LoadScene(const fs::path& scene_file_in, const SceneLoadOptions& options) 
   }
   if (!root.IsMap()) throw InputError(scene_file.string() + ": expected a YAML map at the top level");
   Parser p(scene_file);
+  std::set<std::string> given;  // yaml-cpp keeps the first of two equal keys silently
   for (const auto& kv : root) {
+    if (!kv.first.IsScalar()) p.Fail("?", "expected a plain key");
     const std::string key = kv.first.as<std::string>();
     if (!kSceneKeys.count(key)) p.Fail(key, "unknown key (see docs/scene.md for the keys)");
+    if (!given.insert(key).second) p.Fail(key, "given twice");
   }
 
   Scene s;
@@ -131,9 +134,12 @@ Scene LoadScene(const fs::path& scene_file_in, const SceneLoadOptions& options) 
   if (!root["volume"]) p.Fail("volume", "missing: expected volume: {min: [x, y, z], max: [x, y, z]} in metres");
   const YAML::Node vol = root["volume"];
   if (!vol.IsMap()) p.Fail("volume", "expected a map with keys min and max");
+  std::set<std::string> given_in_volume;
   for (const auto& kv : vol) {
+    if (!kv.first.IsScalar()) p.Fail("volume", "expected plain keys min and max");
     const std::string key = kv.first.as<std::string>();
     if (key != "min" && key != "max") p.Fail("volume." + key, "unknown key (expected min, max)");
+    if (!given_in_volume.insert(key).second) p.Fail("volume." + key, "given twice");
   }
   if (!vol["min"] || !vol["max"]) p.Fail("volume", "expected both min and max");
   s.volume.min_m = p.Vec3(vol["min"], "volume.min");
@@ -142,6 +148,14 @@ Scene LoadScene(const fs::path& scene_file_in, const SceneLoadOptions& options) 
   if (root["voxel_size"]) {
     s.volume.voxel_size_m = p.Finite(root["voxel_size"], "voxel_size");
     if (s.volume.voxel_size_m <= 0) p.Fail("voxel_size", "expected a positive size in metres");
+  }
+  // The lattice indices are int (VolumeSpec::Dims): check each axis in double precision first.
+  for (int a = 0; a < 3; ++a) {
+    const double cells = (s.volume.max_m[a] - s.volume.min_m[a]) / s.volume.voxel_size_m;
+    const double index = std::max(std::abs(s.volume.min_m[a]), std::abs(s.volume.max_m[a])) / s.volume.voxel_size_m;
+    if (!(cells < (1 << 30) && index < (1 << 30)))
+      p.Fail("voxel_size", std::to_string(s.volume.voxel_size_m) + " m gives " + std::to_string(cells) +
+                               " voxels along axis " + std::string(1, "xyz"[a]) + " (at most 2^30 per axis): use a larger voxel_size");
   }
   if (s.volume.VoxelCount() <= 0) p.Fail("voxel_size", "the volume contains no voxel centre at this size");
 

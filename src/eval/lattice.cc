@@ -8,6 +8,7 @@
 #include <cmath>
 
 #include "obscura/core/error.h"
+#include "obscura/volume/vdb_header.h"
 
 namespace obscura::eval {
 namespace fs = std::filesystem;
@@ -46,6 +47,8 @@ double LatticeVoxelSize(const openvdb::GridBase& grid, const std::string& contex
 openvdb::FloatGrid::Ptr ReadFloatGrid(const fs::path& file, const std::string& grid_name) {
   openvdb::initialize();
   if (!fs::is_regular_file(file)) throw InputError(file.string() + ": file not found");
+  if (const std::string problem = VdbHeaderProblem(file); !problem.empty())
+    throw InputError(file.string() + ": cannot read OpenVDB file: " + problem);
   openvdb::GridBase::Ptr base;
   try {
     openvdb::io::File vdb(file.string());

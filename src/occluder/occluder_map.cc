@@ -80,6 +80,26 @@ bool SameModel(const OccluderMapOptions& a, const OccluderMapOptions& b) {
 
 }  // namespace
 
+std::string OccluderMapProvenance::Differences(const OccluderMapProvenance& o) const {
+  if (!known || !o.known) return "";
+  std::ostringstream d;
+  auto num = [&](const char* what, double a, double b) {
+    if (a != b) d << (d.tellp() > 0 ? "; " : "") << what << " " << a << " (map) vs " << b << " (this run)";
+  };
+  num("occluder.integrator.p_dynamic_min", p_dynamic_min, o.p_dynamic_min);
+  num("occluder.integrator.min_views", min_views, o.min_views);
+  num("occluder.integrator.corroborate", corroborate, o.corroborate);
+  num("occluder.integrator.p_view_miss", p_view_miss, o.p_view_miss);
+  const char* axes[] = {"x", "y", "z"};
+  for (int a = 0; a < 3; ++a) {
+    num((std::string("volume.min ") + axes[a]).c_str(), volume_min_m[a], o.volume_min_m[a]);
+    num((std::string("volume.max ") + axes[a]).c_str(), volume_max_m[a], o.volume_max_m[a]);
+  }
+  if (rig_fingerprint != o.rig_fingerprint)
+    d << (d.tellp() > 0 ? "; " : "") << "the cameras (names or calibration) differ: another scene or rig";
+  return d.str();
+}
+
 bool OccluderMapOptions::Check(std::string* error) const {
   std::string model_error;
   std::ostringstream msg;
@@ -135,6 +155,7 @@ OccluderMap OccluderMap::Load(const std::filesystem::path& path) {
   map.options_ = meta.options;
   map.num_views_ = meta.num_views;
   map.frames_.assign(meta.frames.begin(), meta.frames.end());
+  map.provenance_ = meta.provenance;
   if (!std::is_sorted(map.frames_.begin(), map.frames_.end()))
     throw InputError(path.string() + ": stored frame list is not sorted");
   tree.release();
@@ -148,6 +169,7 @@ void OccluderMap::Save(const std::filesystem::path& path) const {
   tree_->metadata.options = options_;
   tree_->metadata.num_views = num_views_;
   tree_->metadata.frames.assign(frames_.begin(), frames_.end());
+  tree_->metadata.provenance = provenance_;
   tree_->EnsureRoot();
   WriteStreamAtomically(path, [&](std::ostream& out) { tree_->write(out); });
 }
@@ -374,6 +396,9 @@ void OccluderMap::Merge(const OccluderMap& other) {
     throw InputError("cannot merge occluder maps: frame " + std::to_string(common.front()) +
                      " (and " + std::to_string(common.size() - 1) +
                      " more) accumulated in both; merge needs disjoint frame ranges");
+  const std::string differences = provenance_.Differences(other.provenance_);
+  if (!differences.empty()) throw InputError("cannot merge occluder maps of different runs: " + differences);
+  if (!provenance_.known) provenance_ = other.provenance_;
   const double prior_logit = Logit(options_.model.p_occluder_prior);
   const double p_free = 0.5 * options_.model.p_occluder_prior;
   other.tree_->ForEachLeaf([&](const octomap::OcTreeKey& key, const OccluderVoxelData& src) {

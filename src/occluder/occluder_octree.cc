@@ -9,8 +9,9 @@ namespace obscura {
 namespace {
 
 constexpr char kMagic[16] = {'O', 'B', 'S', 'C', 'U', 'R', 'A', '-', 'O', 'C', 'C', 'L', 'U', 'D', 'E', 'R'};
-/// 1: payload without see-through maxima (sessions <= 6); 2: with them (written now).
-constexpr uint32_t kFormatVersion = 2;
+/// 1: payload without see-through maxima (sessions <= 6); 2: with them; 3: the provenance block
+/// (integrator options, volume, rig fingerprint) after the frame list (written now).
+constexpr uint32_t kFormatVersion = 3;
 constexpr uint32_t kOldestReadableVersion = 1;
 
 template <typename T>
@@ -92,6 +93,15 @@ std::ostream& OccluderOcTree::writeData(std::ostream& s) const {
   if (num_frames)
     s.write(reinterpret_cast<const char*>(metadata.frames.data()),
             static_cast<std::streamsize>(num_frames * sizeof(int32_t)));
+  const OccluderMapProvenance& p = metadata.provenance;
+  WritePod(s, static_cast<uint8_t>(p.known));
+  WritePod(s, p.p_dynamic_min);
+  WritePod(s, p.min_views);
+  WritePod(s, static_cast<uint8_t>(p.corroborate));
+  WritePod(s, p.p_view_miss);
+  for (int a = 0; a < 3; ++a) WritePod(s, p.volume_min_m[a]);
+  for (int a = 0; a < 3; ++a) WritePod(s, p.volume_max_m[a]);
+  WritePod(s, p.rig_fingerprint);
   return OcTreeBaseImpl::writeData(s);
 }
 
@@ -128,6 +138,22 @@ std::istream& OccluderOcTree::readData(std::istream& s) {
   if (!s) {
     read_error = "truncated frame list";
     return s;
+  }
+  metadata.provenance = OccluderMapProvenance{};
+  if (version >= 3) {
+    OccluderMapProvenance& p = metadata.provenance;
+    uint8_t known = 0, corroborate = 0;
+    bool ok3 = ReadPod(s, &known) && ReadPod(s, &p.p_dynamic_min) && ReadPod(s, &p.min_views) &&
+               ReadPod(s, &corroborate) && ReadPod(s, &p.p_view_miss);
+    for (int a = 0; a < 3 && ok3; ++a) ok3 = ReadPod(s, &p.volume_min_m[a]);
+    for (int a = 0; a < 3 && ok3; ++a) ok3 = ReadPod(s, &p.volume_max_m[a]);
+    ok3 = ok3 && ReadPod(s, &p.rig_fingerprint);
+    if (!ok3 || known > 1 || corroborate > 1) {
+      read_error = "truncated or corrupt provenance block";
+      return s;
+    }
+    p.known = known != 0;
+    p.corroborate = corroborate != 0;
   }
   if (root) {
     read_error = "reading into a non-empty tree";

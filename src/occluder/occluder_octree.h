@@ -68,6 +68,7 @@ struct OccluderTreeMetadata {
   OccluderMapOptions options;
   int32_t num_views = 0;
   std::vector<int32_t> frames;
+  OccluderMapProvenance provenance;  // format version 3
 };
 
 class OccluderOcTree : public octomap::OcTreeBaseImpl<OccluderOcTreeNode, octomap::AbstractOcTree> {

@@ -5,6 +5,7 @@ obscura_add_library(pipeline
   SOURCES
     bench.cc
     checkpoint.cc
+    checkpoint_file.cc
     contact_sheet.cc
     frame_selection.cc
     gt_masks.cc
@@ -15,6 +16,7 @@ obscura_add_library(pipeline
     reconstruct_options.cc
     report.cc
     reprojection.cc
+    resource_budget.cc
     unoccluded_views.cc
     view_evidence.cc
     ${OBSCURA_PIPELINE_PLOT_SOURCES}

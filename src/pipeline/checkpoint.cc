@@ -1,22 +1,16 @@
 // SPDX-License-Identifier: Apache-2.0
 /// @file checkpoint.cc
-/// @brief checkpoint/ of `obscura reconstruct` (see checkpoint.h).
+/// @brief checkpoint/ of `obscura reconstruct`: the resume parameters and the resume check (see
+///        checkpoint.h; the file itself is checkpoint_file.cc).
 #include "checkpoint.h"
 
 #include <cstdint>
 #include <cstdio>
-#include <fstream>
-#include <sstream>
 
-#include "obscura/core/atomic_file.h"
 #include "obscura/core/error.h"
 
 namespace obscura::pipeline_internal {
 namespace fs = std::filesystem;
-
-namespace {
-constexpr int kCheckpointVersion = 1;
-}
 
 nlohmann::json ResumeRelevantParameters(const ReconstructOptions& options, const Scene& scene,
                                         const FrameRange& frames) {
@@ -24,7 +18,7 @@ nlohmann::json ResumeRelevantParameters(const ReconstructOptions& options, const
   // Proven not to change any output value (tests: frames in flight, resume) or not an output of the
   // frame loop (report, checkpoint cadence).
   for (const char* key : {"resume", "max_frames_in_flight", "report", "report_frames",
-                          "report_thumbnail_width", "checkpoint_every"})
+                          "report_thumbnail_width", "checkpoint_every", "budget"})
     p.erase(key);
   p["frames"] = {frames.first, frames.last};
   p["scene"] = fs::absolute(scene.scene_file).lexically_normal().string();
@@ -64,68 +58,22 @@ std::string DifferingKeys(const nlohmann::json& a, const nlohmann::json& b) {
   return out;
 }
 
-std::string CheckpointMapName(int frame) {
-  char buf[32];
-  std::snprintf(buf, sizeof(buf), "occluder_%06d.ot", frame);
-  return buf;
-}
-
-std::string CheckpointMultiObjectStateName(int frame) {
-  char buf[32];
-  std::snprintf(buf, sizeof(buf), "multiobject_%06d", frame);
-  return buf;
-}
-
-void WriteCheckpoint(const fs::path& dir, const Checkpoint& c) {
-  nlohmann::json series = nlohmann::json::array();
-  for (const auto& s : c.occluder_volume)
-    series.push_back({{"frame", s.frame}, {"volume_m3", s.volume_m3}, {"reliable_volume_m3", s.reliable_volume_m3}});
-  const nlohmann::json j = {{"version", kCheckpointVersion},
-                            {"last_frame", c.last_frame},
-                            {"options_hash", c.options_hash},
-                            {"parameters", c.parameters},
-                            {"occluder_map", c.occluder_map},
-                            {"occluder_volume", series},
-                            {"multi_object_state", c.multi_object_state}};
-  WriteTextFileAtomically(dir / "checkpoint.json", j.dump(2) + "\n");
-  std::error_code ec;
-  for (const auto& entry : fs::directory_iterator(dir, ec)) {
-    const std::string name = entry.path().filename().string();
-    if (name.rfind("occluder_", 0) == 0 && entry.path().extension() == ".ot" && name != c.occluder_map)
-      fs::remove(entry.path(), ec);
-    if (name.rfind("multiobject_", 0) == 0 && entry.is_directory(ec) && name != c.multi_object_state)
-      fs::remove_all(entry.path(), ec);
-  }
-}
-
-std::optional<Checkpoint> ReadCheckpoint(const fs::path& dir) {
-  const fs::path file = dir / "checkpoint.json";
-  if (!fs::exists(file)) return std::nullopt;
-  std::ifstream in(file);
-  std::stringstream text;
-  text << in.rdbuf();
-  Checkpoint c;
-  try {
-    const nlohmann::json j = nlohmann::json::parse(text.str());
-    if (j.at("version").get<int>() != kCheckpointVersion)
-      throw InputError(file.string() + ": checkpoint version " + j.at("version").dump() + ", expected " +
-                       std::to_string(kCheckpointVersion));
-    c.last_frame = j.at("last_frame").get<int>();
-    c.options_hash = j.at("options_hash").get<std::string>();
-    c.parameters = j.at("parameters");
-    c.occluder_map = j.at("occluder_map").get<std::string>();
-    c.multi_object_state = j.value("multi_object_state", std::string());
-    for (const auto& s : j.at("occluder_volume"))
-      c.occluder_volume.push_back({s.at("frame").get<int>(), s.at("volume_m3").get<double>(),
-                                   s.at("reliable_volume_m3").get<double>()});
-  } catch (const nlohmann::json::exception& e) {
-    throw InputError(file.string() + ": not a valid checkpoint (" + e.what() + ")");
-  }
-  if (!c.occluder_map.empty() && !fs::exists(dir / c.occluder_map))
-    throw InputError(file.string() + ": its occluder map '" + c.occluder_map + "' is missing");
-  if (!c.multi_object_state.empty() && !fs::is_directory(dir / c.multi_object_state))
-    throw InputError(file.string() + ": its multi-object state folder '" + c.multi_object_state + "' is missing");
-  return c;
+void CheckResumable(const Checkpoint& c, const nlohmann::json& parameters, const std::string& options_hash,
+                    const FrameRange& frames, const fs::path& dir) {
+  const std::string file = (dir / "checkpoint.json").string();
+  // Another scene or another output folder: the checkpoint belongs to another run (bad input);
+  // the same run with other options: a usage error (resume with the same options).
+  for (const char* key : {"scene", "out_dir"})
+    if (c.parameters.value(key, nlohmann::json()) != parameters.value(key, nlohmann::json()))
+      throw InputError(file + ": key 'parameters." + key + "': the checkpoint is from another run (" +
+                       c.parameters.value(key, nlohmann::json()).dump() + ", this run: " +
+                       parameters.value(key, nlohmann::json()).dump() + "); run without --resume");
+  if (c.options_hash != options_hash)
+    throw UsageError("reconstruct --resume: the options differ from the checkpointed run in " + file + " (" +
+                     DifferingKeys(c.parameters, parameters) + "); resume with the same options, or run without --resume");
+  if (c.last_frame < frames.first || c.last_frame > frames.last)
+    throw InputError(file + ": key 'last_frame': " + std::to_string(c.last_frame) + " is outside the frames " +
+                     std::to_string(frames.first) + ".." + std::to_string(frames.last) + " of the checkpointed run");
 }
 
 }  // namespace obscura::pipeline_internal

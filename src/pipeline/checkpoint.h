@@ -48,10 +48,15 @@ std::string DifferingKeys(const nlohmann::json& a, const nlohmann::json& b);
 std::string CheckpointMapName(int frame);
 /// Multi-object state folder name of the checkpoint after `frame`.
 std::string CheckpointMultiObjectStateName(int frame);
-/// Writes dir/checkpoint.json atomically and removes dir/occluder_*.ot other than c.occluder_map
-/// and dir/multiobject_* folders other than c.multi_object_state.
+/// Writes dir/checkpoint.json atomically and removes dir/occluder_<frame>.ot and
+/// dir/multiobject_<frame> folders of frames before c.last_frame (later ones may already exist).
 void WriteCheckpoint(const std::filesystem::path& dir, const Checkpoint& c);
 /// Reads dir/checkpoint.json; nullopt if it does not exist; InputError naming the file if corrupt.
 std::optional<Checkpoint> ReadCheckpoint(const std::filesystem::path& dir);
+/// Whether this run (its resume `parameters`, their `options_hash`, its `frames`) may resume from
+/// `c`, read from `dir`: InputError naming checkpoint.json for a checkpoint of another run (another
+/// scene or output folder) or a last_frame outside the frames; UsageError when only options differ.
+void CheckResumable(const Checkpoint& c, const nlohmann::json& parameters, const std::string& options_hash,
+                    const FrameRange& frames, const std::filesystem::path& dir);
 
 }  // namespace obscura::pipeline_internal

@@ -19,11 +19,64 @@ using Clock = std::chrono::steady_clock;
 namespace {
 double Since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
-OccluderMap CheckedMap(OccluderMap map, const Scene& scene, const std::string& source) {
+/// FNV-1a 64 of the camera names and calibrations (9 significant digits: a re-written
+/// calibration of the same rig matches).
+uint64_t RigFingerprint(const std::vector<Camera>& cameras) {
+  uint64_t h = 1469598103934665603ull;
+  auto add = [&](const std::string& text) {
+    for (unsigned char c : text) {
+      h ^= c;
+      h *= 1099511628211ull;
+    }
+  };
+  char buf[32];
+  for (const Camera& c : cameras) {
+    add(c.name + "|");
+    for (int i = 0; i < 9; ++i) std::snprintf(buf, sizeof(buf), "%.9g,", c.K(i / 3, i % 3)), add(buf);
+    for (int i = 0; i < 9; ++i) std::snprintf(buf, sizeof(buf), "%.9g,", c.cam_from_world_R(i / 3, i % 3)), add(buf);
+    for (int i = 0; i < 3; ++i) std::snprintf(buf, sizeof(buf), "%.9g,", c.cam_from_world_t[i]), add(buf);
+  }
+  return h;
+}
+
+}  // namespace
+
+OccluderMapProvenance RunProvenance(const Scene& scene, const ReconstructOccluderOptions& options) {
+  OccluderMapProvenance p;
+  p.known = true;
+  p.p_dynamic_min = options.integrator.p_dynamic_min;
+  p.min_views = options.integrator.min_views;
+  p.corroborate = options.integrator.corroborate;
+  p.p_view_miss = options.integrator.p_view_miss;
+  p.volume_min_m = scene.volume.min_m;
+  p.volume_max_m = scene.volume.max_m;
+  p.rig_fingerprint = RigFingerprint(scene.cameras);
+  return p;
+}
+
+namespace {
+
+/// A continued (or resumed) map must come from this rig, volume and integrator, at the resolution
+/// a new map of this run would have: else its evidence does not add up with this run's.
+OccluderMap CheckedMap(OccluderMap map, const Scene& scene, const ReconstructOccluderOptions& options,
+                       const std::string& source) {
   if (map.num_views() != static_cast<int>(scene.cameras.size()))
     throw InputError(source + ": occluder map of a rig with " + std::to_string(map.num_views()) +
                      " cameras, but " + scene.scene_file.string() + " has " +
                      std::to_string(scene.cameras.size()));
+  if (map.frames().empty() && map.NumVoxels() == 0) return map;  // a new map
+  const OccluderMapProvenance run = RunProvenance(scene, options);
+  const std::string differences = map.provenance().Differences(run);
+  if (!differences.empty())
+    throw InputError(source + ": occluder map written by another run: " + differences +
+                     " (continue it with the same scene and occluder options, or start a new map)");
+  const double expected = BudgetedResolution(scene.volume, options.map.resolution_m, options.map.max_map_mb);
+  if (std::abs(map.resolution_m() - expected) > 1e-12 * expected)
+    throw InputError(source + ": occluder map of resolution " + std::to_string(map.resolution_m()) +
+                     " m, but this run's occluder resolution is " + std::to_string(expected) +
+                     " m (--occluder-resolution " + std::to_string(options.map.resolution_m) +
+                     "): continue with --occluder-resolution " + std::to_string(map.resolution_m()));
+  if (!map.provenance().known) map.SetProvenance(run);
   return map;
 }
 
@@ -53,11 +106,12 @@ OccluderStage::OccluderStage(const Scene& scene, const ReconstructOccluderOption
                              const std::string& map_source)
     : scene_(scene),
       options_(options),
-      map_(BudgetedMap(CheckedMap(std::move(map), scene, map_source), scene, options.map.max_map_mb,
+      map_(BudgetedMap(CheckedMap(std::move(map), scene, options, map_source), scene, options.map.max_map_mb,
                        &budget_warning_)),
       map_source_(map_source),
       // The occluder lattice is the reconstruction volume at the map's own resolution.
       integrator_(scene.cameras, scene.volume, map_.resolution_m(), options.integrator) {
+  if (!map_.provenance().known) map_.SetProvenance(RunProvenance(scene, options));
   // One tree walk now; afterwards each update counts the volume changes of the voxels it touches
   // (a full walk per frame cost 0.3-0.6 s on plaza).
   map_.TrackVolumes(options_.thresholds);

@@ -30,6 +30,9 @@ struct OccluderFrameUpdate {
   double seconds = 0;           ///< Integrate + volume bookkeeping
 };
 
+/// What a map accumulated by this run stores as its provenance (checked when it is continued).
+OccluderMapProvenance RunProvenance(const Scene& scene, const ReconstructOccluderOptions& options);
+
 class OccluderStage {
  public:
   /// `map`: a new map, or one loaded with --occluder-map / from a checkpoint. Throws InputError if

@@ -18,10 +18,12 @@
 #include <optional>
 
 #include "obscura/core/atomic_file.h"
+#include "obscura/core/coverage.h"
 #include "obscura/core/error.h"
 #include "obscura/core/frame_source.h"
 #include "obscura/core/progress.h"
 #include "checkpoint.h"
+#include "pipeline_errors.h"
 #include "obscura/multiobject/tracks_csv.h"
 #include "obscura/occluder/foreground_share.h"
 #include "obscura/pipeline/frame_selection.h"
@@ -44,6 +46,7 @@ using pipeline_internal::GainStats;
 using pipeline_internal::OccluderFrameUpdate;
 using pipeline_internal::OccluderStage;
 using pipeline_internal::OptionsHash;
+using pipeline_internal::PipelineErrors;
 using pipeline_internal::ReadCheckpoint;
 using pipeline_internal::ResumeRelevantParameters;
 using pipeline_internal::ViewEvidence;
@@ -184,11 +187,19 @@ ReconstructSummary RunReconstruction(const Scene& scene, const ReconstructOption
   if (!options.Check(&error)) throw UsageError("reconstruct: " + error);
   const FrameRange frames = options.frames.value_or(scene.frame_range);
   ValidateFrameRange(scene, frames);
+  CheckEveryCameraSeesTheVolume(scene.cameras, scene.volume,
+                                scene.calibration_file.string() + " (volume of " + scene.scene_file.string() + ")");
+  CheckResourceBudget(scene, {options.max_frames_in_flight + (options.report ? options.report_frames : 0) + 1,
+                              options.hull.dense, options.occluder.enabled, options.occluder.map.resolution_m,
+                              options.occluder.map.max_map_mb},
+                      options.budget);
   const bool use_masks = options.use_masks && scene.masks.has_value();
   if (!use_masks && !scene.background)
     throw InputError(scene.scene_file.string() + (scene.masks ? ": masks disabled and no 'background' key"
                                                               : ": neither 'masks' nor 'background' given") +
                      ": silhouettes need one of them");
+  FrameSource(scene, scene.frames, "frames", FrameSource::Kind::kColor).CheckPresent(frames.first, frames.last);
+  if (use_masks) FrameSource(scene, *scene.masks, "masks", FrameSource::Kind::kMask).CheckPresent(frames.first, frames.last);
   const bool multi_object = options.multi_object.enabled;
   if (multi_object && !scene.background)
     throw UsageError("reconstruct: --multi-object needs the scene's 'background' (" + scene.scene_file.string() +
@@ -222,11 +233,7 @@ ReconstructSummary RunReconstruction(const Scene& scene, const ReconstructOption
     if (!resumed)
       throw UsageError("reconstruct --resume: no checkpoint in " + checkpoint_dir.string() +
                        " (run without --resume to start from the first frame)");
-    if (resumed->options_hash != options_hash)
-      throw UsageError("reconstruct --resume: the options differ from the checkpointed run in " +
-                       (checkpoint_dir / "checkpoint.json").string() + " (" +
-                       DifferingKeys(resumed->parameters, resume_parameters) +
-                       "); resume with the same options, or run without --resume");
+    pipeline_internal::CheckResumable(*resumed, resume_parameters, options_hash, frames, checkpoint_dir);
     first_frame = resumed->last_frame + 1;
     summary.resumed_after_frame = resumed->last_frame;
   }
@@ -351,13 +358,14 @@ ReconstructSummary RunReconstruction(const Scene& scene, const ReconstructOption
       w.checkpoint_s += Since(t0);
     }
   };
+  PipelineErrors errors;  // an exception in a filter must not cancel the frames in flight
   if (run_count > 0)
   tbb::parallel_pipeline(
       static_cast<size_t>(options.max_frames_in_flight),
       // 1. read (serial, in frame order).
       tbb::make_filter<void, std::shared_ptr<FrameWork>>(
           tbb::filter_mode::serial_in_order,
-          [&](tbb::flow_control& fc) -> std::shared_ptr<FrameWork> {
+          errors.Source([&](tbb::flow_control& fc) -> std::shared_ptr<FrameWork> {
             if (next_frame > run_frames.last) {
               fc.stop();
               return nullptr;
@@ -379,12 +387,12 @@ ReconstructSummary RunReconstruction(const Scene& scene, const ReconstructOption
             });
             w->record.read_s = Since(t0);
             return w;
-          }) &
+          })) &
           // 2. likelihoods (parallel): evidence maps, log L_0 (multi-object), foreground shares
           //    (occluder update); the hull too when it needs no temporal state.
           tbb::make_filter<std::shared_ptr<FrameWork>, std::shared_ptr<FrameWork>>(
               tbb::filter_mode::parallel,
-              [&](std::shared_ptr<FrameWork> w) {
+              errors.Stage<std::shared_ptr<FrameWork>>([&](std::shared_ptr<FrameWork> w) {
                 const auto t0 = Clock::now();
                 w->evidence.resize(n_views);
                 if (multi_object) w->log_background.resize(n_views);
@@ -411,13 +419,13 @@ ReconstructSummary RunReconstruction(const Scene& scene, const ReconstructOption
                   w->occlusion_free_hull_s = Since(th);
                 }
                 return w;
-              }) &
+              })) &
           // 3a. inference (serial, in frame order): occluder-aware hull with the map after the
           //     previous frame, then the multi-object stage (Algorithm 1); with the prior also the
           //     occluder update, which 3b does otherwise.
           tbb::make_filter<std::shared_ptr<FrameWork>, std::shared_ptr<FrameWork>>(
               tbb::filter_mode::serial_in_order,
-              [&](std::shared_ptr<FrameWork> w) {
+              errors.Stage<std::shared_ptr<FrameWork>>([&](std::shared_ptr<FrameWork> w) {
                 if (!w->hull_done) {
                   double occlusion_s = 0;
                   const std::vector<ViewOcclusion>& occlusion = occluder->Occlusion(&occlusion_s);
@@ -463,19 +471,19 @@ ReconstructSummary RunReconstruction(const Scene& scene, const ReconstructOption
                   w->checkpoint_s += Since(t0);
                 }
                 return w;
-              }) &
+              })) &
           // 3b. occluder update (serial, in frame order). Without the prior no frame's hull reads
           //     the map, so frame t's update overlaps frame t + 1's inference (3a).
           tbb::make_filter<std::shared_ptr<FrameWork>, std::shared_ptr<FrameWork>>(
               tbb::filter_mode::serial_in_order,
-              [&](std::shared_ptr<FrameWork> w) {
+              errors.Stage<std::shared_ptr<FrameWork>>([&](std::shared_ptr<FrameWork> w) {
                 if (!occlusion_prior) update_occluder(*w);
                 w->p_dynamic.reset();
                 return w;
-              }) &
+              })) &
           // 4. write (serial, in frame order).
           tbb::make_filter<std::shared_ptr<FrameWork>, void>(
-              tbb::filter_mode::serial_in_order, [&](std::shared_ptr<FrameWork> w) {
+              tbb::filter_mode::serial_in_order, errors.Stage<std::shared_ptr<FrameWork>>([&](std::shared_ptr<FrameWork> w) {
                 const auto t0 = Clock::now();
                 const fs::path dir = options.out_dir / "frames" / FrameDirName(w->frame);
                 DynamicFrameGrids& grids = w->grids;
@@ -521,7 +529,8 @@ ReconstructSummary RunReconstruction(const Scene& scene, const ReconstructOption
                 if (w->keep_for_report) kept.push_back(w);
                 else w->hull = HullResult{};
                 progress.Tick();
-              }));
+              })));
+  errors.RethrowIfAny();
   const double loop_s = Since(t_loop);
   progress.Finish();
 

@@ -86,6 +86,10 @@ bool ReconstructOptions::Check(std::string* error) const {
     *error = "multi_object: " + sub;
     return false;
   }
+  if (!budget.Check(&sub)) {
+    *error = "budget: " + sub;
+    return false;
+  }
   if (checkpoint_every < 0) {
     *error = "checkpoint_every must be >= 0 (0: no checkpoints), got " + std::to_string(checkpoint_every);
     return false;
@@ -217,6 +221,7 @@ nlohmann::json ToJson(const ReconstructOptions& o) {
                          {"fine_passes", mo.blocks.fine_passes}}}};
   j["checkpoint_every"] = o.checkpoint_every;
   j["resume"] = o.resume;
+  j["budget"] = {{"memory_budget_gib", o.budget.memory_budget_gib}, {"max_voxels", o.budget.max_voxels}};
   return j;
 }
 

@@ -10,6 +10,7 @@
 #include "obscura/core/atomic_file.h"
 #include "obscura/core/error.h"
 #include "obscura/volume/label_grid.h"
+#include "obscura/volume/vdb_header.h"
 
 namespace obscura {
 namespace {
@@ -53,6 +54,8 @@ DynamicFrameGrids ReadDynamicVdb(const std::filesystem::path& path) {
   openvdb::initialize();
   DynamicFrameGrids result;
   openvdb::GridPtrVecPtr grids;
+  if (const std::string problem = VdbHeaderProblem(path); !problem.empty())
+    throw InputError(path.string() + ": cannot read OpenVDB file (" + problem + ")");
   try {
     openvdb::io::File file(path.string());
     file.open();

@@ -7,6 +7,7 @@
 /// tells whether a scene can support it. Computed on a regular subsample of the lattice.
 #pragma once
 
+#include <string>
 #include <vector>
 
 #include "obscura/core/camera.h"
@@ -29,5 +30,11 @@ struct CoverageSummary {
 
 CoverageSummary ComputeCoverage(const std::vector<Camera>& cameras, const VolumeSpec& volume,
                                 const CoverageOptions& options = {});
+
+/// Throws InputError starting with `where` (the calibration file) and naming the camera when a camera sees none of the volume's
+/// samples (ComputeCoverage): it faces away (every corner behind it) or looks past the volume. Such
+/// a camera contributes nothing and almost always means a wrong calibration or volume.
+void CheckEveryCameraSeesTheVolume(const std::vector<Camera>& cameras, const VolumeSpec& volume,
+                                   const std::string& where);
 
 }  // namespace obscura

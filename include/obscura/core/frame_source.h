@@ -41,6 +41,10 @@ class FrameSource {
   std::filesystem::path PathOf(int camera_index, int frame) const;
   /// Number of frames available from frame 0 (consecutive images, or the video's frame count).
   int CountAvailable(int camera_index) const;
+  /// Throws InputError naming the camera, the frame and the file when a frame of `frames` is
+  /// missing for some camera (image patterns: one stat per file; videos: too few frames). Run
+  /// before the frame loop, so a missing frame is refused before any output is written.
+  void CheckPresent(int first_frame, int last_frame) const;
   bool IsVideo() const { return !IsImagePattern(pattern_); }
 
  private:

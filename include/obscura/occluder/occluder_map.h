@@ -51,6 +51,24 @@ struct OccluderMapOptions {
   bool Check(std::string* error) const;
 };
 
+/// Where a map's evidence came from (format version 3): the integrator options that change the
+/// evidence, the reconstruction volume and a fingerprint of the rig. A run that continues a map
+/// checks them (a map from another scene, another volume or other integrator options would
+/// silently mix incompatible evidence). `known` is false for maps of format <= 2 and for maps
+/// built outside the pipeline (tests, merges of such maps); nothing is checked then.
+struct OccluderMapProvenance {
+  bool known = false;
+  double p_dynamic_min = 0;     ///< OccluderIntegratorOptions::p_dynamic_min
+  int32_t min_views = 0;        ///< OccluderIntegratorOptions::min_views
+  bool corroborate = false;     ///< OccluderIntegratorOptions::corroborate
+  double p_view_miss = 0;       ///< OccluderIntegratorOptions::p_view_miss
+  Eigen::Vector3d volume_min_m = Eigen::Vector3d::Zero();  ///< the scene's volume box, world metres
+  Eigen::Vector3d volume_max_m = Eigen::Vector3d::Zero();
+  uint64_t rig_fingerprint = 0;  ///< FNV-1a of the camera names, K, R, t (9 significant digits)
+  /// Empty if `other` matches; else what differs, e.g. "integrator min_views 3 (map) vs 4 (run)".
+  std::string Differences(const OccluderMapProvenance& other) const;
+};
+
 /// The occluder resolution for a new map over `volume` (its voxel_size_m is ignored): the
 /// requested `resolution_m`, doubled until lattice voxels x OccluderMap::kBytesPerVoxel <=
 /// max_map_mb MiB (unchanged when max_map_mb is 0 or it fits already).
@@ -153,6 +171,9 @@ class OccluderMap {
   /// Frames accumulated so far, ascending.
   const std::vector<int>& frames() const { return frames_; }
   bool HasFrame(int frame) const;
+  const OccluderMapProvenance& provenance() const { return provenance_; }
+  /// Stored with the map by Save (format version 3).
+  void SetProvenance(const OccluderMapProvenance& p) { provenance_ = p; }
 
   // --- accumulation (used by OccluderIntegrator) ------------------------------------------
   /// Records that `frame` is being accumulated. Throws InputError if it already is.
@@ -209,6 +230,7 @@ class OccluderMap {
   OccluderMapOptions options_;
   int num_views_ = 0;
   std::vector<int> frames_;
+  OccluderMapProvenance provenance_;
   std::unique_ptr<OccluderOcTree> tree_;
   std::optional<OccluderThresholds> tracked_thresholds_;
   OccluderVolumeCounts tracked_;

@@ -38,6 +38,7 @@
 #include "obscura/occluder/occluder_map.h"
 #include "obscura/occluder/occlusion_prior.h"
 #include "obscura/pipeline/multi_object_stage.h"
+#include "obscura/pipeline/resource_budget.h"
 #include "obscura/volume/mesh_export.h"
 #include "obscura/volume/probabilistic_hull.h"
 
@@ -118,6 +119,9 @@ struct ReconstructOptions {
   /// UsageError); the result equals an uninterrupted run. Not with multi_object (its tracker
   /// state is not checkpointed).
   bool resume = false;
+  /// `--memory-budget`, `--max-voxels`: a job whose worst case exceeds them is refused before it
+  /// allocates (resource_budget.h).
+  ResourceBudgetOptions budget;
 
   /// Returns false and sets *error if a value is out of range.
   bool Check(std::string* error) const;
