@@ -2,7 +2,7 @@
 # Set-up + configure + build + run every test. Usage: tools/test.sh [extra ctest args]
 # OBSCURA_ASAN=1: afterwards also build the sanitizer subset (ASan + UBSan, build-asan) and run it
 # (docs/robustness.md); OBSCURA_FUZZ_SECONDS=N: afterwards run every fuzz target for N seconds
-# (tools/fuzz.sh; needs clang).
+# (tools/fuzz.sh; needs clang; OBSCURA_FUZZ_TARGETS picks some).
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$root"
@@ -15,18 +15,19 @@ cmake --build "$build" -j "$jobs"
 (cd "$build" && ctest --output-on-failure -j "$jobs" --timeout 900 "$@")
 
 if [ "${OBSCURA_ASAN:-0}" = 1 ]; then
-  # The fast subset: the unit tests of core (scene, calibration, frames, atomic writes) and of the
-  # occluder map (loader, kill test); they need core, appearance, volume and occluder only.
-  asan_targets="test_core_atomic_file test_core_calibration_formats test_core_camera test_core_coverage
-    test_core_frame_source test_core_scene test_core_volume_spec test_occluder_occluder_map_test
-    test_occluder_occluder_map_kill_test"
+  # The fast subset: the unit tests of core (scene, calibration, frames, atomic writes and the
+  # SIGKILL / file-size-limit tests, the fuzz regressions); they need the core library only.
+  # OBSCURA_ASAN_TARGETS widens it (e.g. test_occluder_occluder_map_test, which builds 4 libraries).
+  asan_targets="${OBSCURA_ASAN_TARGETS:-test_core_atomic_file test_core_calibration_formats test_core_camera
+    test_core_coverage test_core_frame_source test_core_scene test_core_volume_spec test_core_fuzz_regression}"
   cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DOBSCURA_SANITIZE=ON -DOBSCURA_BUILD_TESTS=ON \
     -DOBSCURA_BUILD_BENCHMARKS=OFF >/dev/null
   # shellcheck disable=SC2086
   cmake --build build-asan -j "$jobs" --target $asan_targets
   (cd build-asan && ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
-     ctest --output-on-failure -j "$jobs" --timeout 900 -R '^(core|occluder/occluder_map_test|occluder/occluder_map_kill_test)\.')
+     ctest --output-on-failure -j "$jobs" --timeout 900 -R "${OBSCURA_ASAN_TESTS:-^core/}")
 fi
 if [ -n "${OBSCURA_FUZZ_SECONDS:-}" ]; then
-  tools/fuzz.sh "$OBSCURA_FUZZ_SECONDS"
+  # shellcheck disable=SC2086
+  tools/fuzz.sh "$OBSCURA_FUZZ_SECONDS" ${OBSCURA_FUZZ_TARGETS:-}
 fi

@@ -57,8 +57,9 @@ int ReadPositiveInt(const cv::FileNode& cam, const std::string& key, const std::
 
 }  // namespace
 
-std::vector<Camera> ReadCamerasOpenCv(const fs::path& path) {
-  if (!fs::exists(path)) throw InputError(path.string() + ": calibration file not found");
+namespace {
+
+std::vector<Camera> ParseCamerasOpenCv(const fs::path& path) {
   cv::FileStorage fsr;
   try {
     fsr.open(path.string(), cv::FileStorage::READ);
@@ -103,6 +104,18 @@ std::vector<Camera> ReadCamerasOpenCv(const fs::path& path) {
   }
   if (cameras.empty()) throw InputError(path.string() + ": 'cameras' is empty");
   return cameras;
+}
+
+}  // namespace
+
+std::vector<Camera> ReadCamerasOpenCv(const fs::path& path) {
+  if (!fs::exists(path)) throw InputError(path.string() + ": calibration file not found");
+  try {
+    return ParseCamerasOpenCv(path);
+  } catch (const cv::Exception& e) {
+    // FileNode accessors throw on a document of the wrong shape (fuzz: a top-level sequence).
+    throw InputError(path.string() + ": malformed calibration file (" + e.msg + ")");
+  }
 }
 
 void WriteCamerasOpenCv(const fs::path& path, const std::vector<Camera>& cameras) {

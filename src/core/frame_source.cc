@@ -32,7 +32,7 @@ std::string ExpandFramePattern(const std::string& pattern, const std::string& ca
     } else {
       static const std::regex kPadded(R"(frame:0?(\d+)d)");
       std::smatch m;
-      if (!std::regex_match(field, m, kPadded))
+      if (!std::regex_match(field, m, kPadded) || m[1].length() > 2)
         throw InputError("pattern '" + pattern + "': unknown placeholder '{" + field +
                          "}' (expected {camera}, {frame} or {frame:06d})");
       char buf[64];
@@ -96,6 +96,9 @@ fs::path FrameSource::PathOf(int camera_index, int frame) const {
 
 int FrameSource::CountAvailable(int camera_index) const {
   if (IsVideo()) {
+    // Only an existing file: OpenCV would try camera devices and image-sequence patterns for a
+    // name it cannot open (seconds each, and libusb leaks; found by fuzz/scene_fuzzer.cc).
+    if (!fs::is_regular_file(PathOf(camera_index, 0))) return 0;
     cv::VideoCapture cap(PathOf(camera_index, 0).string());
     if (!cap.isOpened()) return 0;
     return static_cast<int>(cap.get(cv::CAP_PROP_FRAME_COUNT));
@@ -148,7 +151,7 @@ cv::Mat FrameSource::Read(int camera_index, int frame) const {
     std::lock_guard<std::mutex> lock(mutex_);
     auto& state = videos_.at(camera_index);
     if (!state) {
-      if (!fs::exists(path)) throw InputError(where + ": video file not found");
+      if (!fs::is_regular_file(path)) throw InputError(where + ": video file not found");
       state = std::make_unique<VideoState>();
       state->capture.open(path.string());
       if (!state->capture.isOpened()) throw InputError(where + ": cannot open video");

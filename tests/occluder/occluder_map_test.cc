@@ -398,11 +398,16 @@ TEST(OccluderMap, LoadRejectsForeignAndCorruptFiles) {
   EXPECT_THROW(OccluderMap::Load(dir / "cut.ot"), InputError);
 }
 
-/// Rewrites an occluder.ot of format version 2 as version `version`: for version 1 every node
-/// payload loses its see-through maxima (the 48-byte layout of sessions <= 6); other versions
-/// only get the number patched. Parses the file layout of occluder_octree.cc: OctoMap's text
-/// header up to "data\n", the metadata block (magic, version, 6 doubles, 2 int32, uint64 frame
-/// count, frames), then the nodes depth first (payload, child mask byte).
+/// Bytes of the provenance block of format version 3 (known, p_dynamic_min, min_views,
+/// corroborate, p_view_miss, volume min and max, rig fingerprint).
+constexpr size_t kProvenanceBytes = 1 + 8 + 4 + 1 + 8 + 6 * 8 + 8;
+
+/// Rewrites an occluder.ot of format version 3 as version `version`: versions 1 and 2 lose the
+/// provenance block, version 1 also every node payload's see-through maxima (the 48-byte layout
+/// of sessions <= 6); other versions only get the number patched. Parses the file layout of
+/// occluder_octree.cc: OctoMap's text header up to "data\n", the metadata block (magic, version,
+/// 6 doubles, 2 int32, uint64 frame count, frames, provenance), then the nodes depth first
+/// (payload, child mask byte).
 std::string RewriteAsVersion(const std::string& v2, uint32_t version) {
   const size_t data = v2.find("data\n");
   EXPECT_NE(data, std::string::npos);
@@ -414,7 +419,9 @@ std::string RewriteAsVersion(const std::string& v2, uint32_t version) {
   pos = frames_count_at + sizeof(num_frames) + num_frames * sizeof(int32_t);
   std::string out = v2.substr(0, pos);
   std::memcpy(&out[version_at], &version, sizeof(version));
-  if (version != 1) return out + v2.substr(pos);
+  if (version > 2) return out + v2.substr(pos);
+  pos += kProvenanceBytes;
+  if (version == 2) return out + v2.substr(pos);
   std::function<void(int)> copy_node = [&](int depth) {
     out.append(v2, pos, kOccluderVoxelDataV1Bytes);
     pos += sizeof(OccluderVoxelData);
@@ -440,6 +447,10 @@ TEST(OccluderMap, MapsOfFormatVersionOneLoadWithoutSeeThroughAndUnknownVersionsA
   }
   { std::ofstream(dir / "v1.ot", std::ios::binary) << RewriteAsVersion(v2, 1); }
   { std::ofstream(dir / "v99.ot", std::ios::binary) << RewriteAsVersion(v2, 99); }
+  { std::ofstream(dir / "v2_old.ot", std::ios::binary) << RewriteAsVersion(v2, 2); }
+  const OccluderMap v2_old = OccluderMap::Load(dir / "v2_old.ot");
+  EXPECT_TRUE(v2_old.SameState(map)) << "version 2 differs from 3 only by the provenance block";
+  EXPECT_FALSE(v2_old.provenance().known);
   const OccluderMap v1 = OccluderMap::Load(dir / "v1.ot");
   EXPECT_EQ(v1.frames(), map.frames());
   // The old map is the new one with every see-through maximum unknown (0): the same log-odds and
@@ -632,6 +643,47 @@ TEST(OccluderExport, VdbHoldsPOccluderWithPriorBackgroundAndReliability) {
     EXPECT_FLOAT_EQ(ra.getValue(c), static_cast<float>(s.reliability));
   });
   EXPECT_FLOAT_EQ(pa.getValue(openvdb::Coord(5000, 5000, 5000)), p->background());
+}
+
+}  // namespace
+}  // namespace obscura
+
+namespace obscura {
+namespace {
+
+TEST(OccluderMap, ProvenanceIsSavedAndDifferencesAreNamed) {
+  const fs::path dir = TestDir();
+  OccluderMap map = NewMap();
+  OccluderMapProvenance p;
+  p.known = true;
+  p.p_dynamic_min = 0.01;
+  p.min_views = 3;
+  p.corroborate = true;
+  p.p_view_miss = 0.2;
+  p.volume_min_m = {-1, -2, 0};
+  p.volume_max_m = {1, 2, 2.5};
+  p.rig_fingerprint = 0x1234567890abcdefull;
+  map.SetProvenance(p);
+  map.Save(dir / "provenance.ot");
+  const OccluderMapProvenance back = OccluderMap::Load(dir / "provenance.ot").provenance();
+  EXPECT_TRUE(back.known);
+  EXPECT_EQ(back.Differences(p), "");
+  EXPECT_EQ(back.rig_fingerprint, p.rig_fingerprint);
+  OccluderMapProvenance other = p;
+  other.min_views = 4;
+  other.volume_max_m.z() = 3;
+  const std::string d = p.Differences(other);
+  EXPECT_NE(d.find("occluder.integrator.min_views 3 (map) vs 4 (this run)"), std::string::npos) << d;
+  EXPECT_NE(d.find("volume.max z 2.5 (map) vs 3 (this run)"), std::string::npos) << d;
+  other = p;
+  other.rig_fingerprint = 1;
+  EXPECT_NE(p.Differences(other).find("cameras"), std::string::npos);
+  EXPECT_EQ(OccluderMapProvenance{}.Differences(p), "") << "an unknown provenance is not checked";
+  // Merging maps of different known provenance is refused.
+  OccluderMap a = NewMap(), b = NewMap();
+  a.SetProvenance(p);
+  b.SetProvenance(other);
+  EXPECT_THROW(a.Merge(b), InputError);
 }
 
 }  // namespace
