@@ -98,7 +98,7 @@ occluder:                    # ReconstructOccluderOptions (pipeline/reconstruct.
   corroborate_with_view_miss: true  # corroboration of the viewing-line modes with the hull's estimated ε per view and region
   corroborate_with_map: true # ... and with the reliable occluders of the map before each frame (docs/occluder.md)
   every: 1                   # --occluder-every K: update on frames t with t % K == 0 (absolute frame numbers)
-  continue_from: ""          # --occluder-map FILE: continue a saved occluder.ot (its resolution and model win)
+  continue_from: ""          # --occluder-map FILE: continue a saved occluder.ot (its model wins; same scene, volume, integrator and resolution, else exit 3)
   map:                       # OccluderMapOptions of a new map (config/occluder.yaml)
     resolution_m: 0.04       # --occluder-resolution
     max_map_mb: 1536         # budget of a new map: resolution doubled while it does not fit (0: none)
@@ -138,3 +138,6 @@ multi_object:                # MultiObjectStageOptions (pipeline/multi_object_st
          threaded: true}     # the single-label hull of the active voxels (p_object_prior := prior.p_dynamic)
 checkpoint_every: 25         # --checkpoint-every N: checkpoint/ after frames t with (t + 1) % N == 0; 0: never
 resume: false                # --resume: continue after the last checkpoint (same options; not with multi_object)
+budget:                      # ResourceBudgetOptions (pipeline/resource_budget.h; docs/robustness.md)
+  memory_budget_gib: 0       # --memory-budget GIB: refuse a job whose worst-case estimate exceeds it; 0: the physical memory
+  max_voxels: 4294967296     # --max-voxels N: refuse a finest lattice with more voxels (2^32); 0: no limit

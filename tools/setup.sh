@@ -9,6 +9,7 @@ PACKAGES=(
   nlohmann-json3-dev libspdlog-dev
   nodejs chromium
   openmpi-bin libopenmpi-dev
+  clang-14 libclang-rt-14-dev  # the libFuzzer targets (tools/fuzz.sh, docs/robustness.md)
 )
 missing=()
 for p in "${PACKAGES[@]}"; do

@@ -81,6 +81,8 @@ struct ReconstructArgs {
   int checkpoint_every = 25;
   bool resume = false;
   bool json = false;
+  double memory_budget_gib = 0;
+  double max_voxels = 0;
 };
 
 const std::string& SceneArg(const ReconstructArgs& a) { return a.scene; }
@@ -101,6 +103,8 @@ std::shared_ptr<ReconstructArgs> AddReconstructOptions(CLI::App* cmd, bool with_
   a->occluder_every = defaults.occluder.every;
   a->occluder_resolution = defaults.occluder.map.resolution_m;
   a->checkpoint_every = defaults.checkpoint_every;
+  a->memory_budget_gib = defaults.budget.memory_budget_gib;
+  a->max_voxels = defaults.budget.max_voxels;
   cmd->add_option("scene", a->scene, "scene.yaml of a dataset")->required();
   cmd->add_option("--out,-o", a->out, "Output folder")->required();
   cmd->add_option("--config", a->config,
@@ -163,6 +167,11 @@ std::shared_ptr<ReconstructArgs> AddReconstructOptions(CLI::App* cmd, bool with_
                 "Labels 1..m and U, tracking, discovery (Algorithm 1); needs the scene's background");
   cmd->add_option("--checkpoint-every", a->checkpoint_every,
                   "Write checkpoint/ every N frames (0: never)")->capture_default_str();
+  cmd->add_option("--memory-budget", a->memory_budget_gib,
+                  "Refuse a job whose worst-case memory estimate exceeds this many GiB (0: the physical memory)")
+      ->capture_default_str();
+  cmd->add_option("--max-voxels", a->max_voxels, "Refuse a finest lattice with more voxels (0: no limit)")
+      ->capture_default_str();
   if (with_resume)
     cmd->add_flag("--resume", a->resume, "Continue after the last checkpoint in <out>/checkpoint (same options)");
   cmd->add_flag("--json", a->json, "Print the run.json document instead of the text summary");
@@ -235,6 +244,8 @@ obscura::ReconstructOptions ToReconstructOptions(const ReconstructArgs& args, co
   if (given("--multi-object")) o.multi_object.enabled = a->multi_object;
   if (given("--checkpoint-every")) o.checkpoint_every = a->checkpoint_every;
   if (given("--resume")) o.resume = a->resume;
+  if (given("--memory-budget")) o.budget.memory_budget_gib = a->memory_budget_gib;
+  if (given("--max-voxels")) o.budget.max_voxels = a->max_voxels;
   return o;
 }
 

@@ -5,6 +5,7 @@ obscura_add_library(pipeline
     batch.cc
     batch_split.cc
     checkpoint.cc
+    checkpoint_file.cc
     frame_selection.cc
     multi_object_stage.cc
     occluder_stage.cc
@@ -20,6 +21,7 @@ obscura_add_library(pipeline
     stage_read.cc
     stage_report.cc
     stage_write.cc
+    resource_budget.cc
     unoccluded_views.cc
     view_evidence.cc
   DEPS

@@ -10,6 +10,11 @@
 
 namespace obscura {
 
+void VisitOptions(OptionsVisitor& v, ResourceBudgetOptions& o) {
+  v.Value("memory_budget_gib", o.memory_budget_gib);
+  v.Value("max_voxels", o.max_voxels);
+}
+
 void VisitOptions(OptionsVisitor& v, ReconstructOccluderOptions& o) {
   v.Value("enabled", o.enabled);
   v.Value("use_prior", o.use_prior);
@@ -48,6 +53,7 @@ void VisitOptions(OptionsVisitor& v, ReconstructOptions& o) {
   Section(v, "multi_object", o.multi_object);
   v.Value("checkpoint_every", o.checkpoint_every);
   v.Value("resume", o.resume);
+  Section(v, "budget", o.budget);
 }
 
 nlohmann::json ToJson(const ReconstructOptions& options) { return OptionsTree(options); }

@@ -12,6 +12,7 @@
 #include "obscura/core/atomic_file.h"
 #include "obscura/core/progress.h"
 #include "obscura/report/plot_run_summary.h"
+#include "pipeline_errors.h"
 #include "stages.h"
 
 namespace obscura {
@@ -37,43 +38,47 @@ void RunFrameLoop(RunContext& ctx) {
   int next_frame = ctx.run_frames.first;
   const auto t_loop = Clock::now();
   using Work = std::shared_ptr<FrameWork>;
+  // An exception in a filter must not cancel the frames in flight (their nested parallel loops
+  // would stop half done): it is held until the pipeline drains, then rethrown.
+  pipeline_internal::PipelineErrors errors;
   if (ctx.run_count > 0)
     tbb::parallel_pipeline(
         static_cast<size_t>(ctx.options.max_frames_in_flight),
         // 1. read (serial, in frame order).
         tbb::make_filter<void, Work>(tbb::filter_mode::serial_in_order,
-                                     [&](tbb::flow_control& fc) -> Work {
+                                     errors.Source([&](tbb::flow_control& fc) -> Work {
                                        if (next_frame > ctx.run_frames.last) {
                                          fc.stop();
                                          return nullptr;
                                        }
                                        return pipeline_internal::ReadFrame(ctx, next_frame++);
-                                     }) &
+                                     })) &
             // 2. likelihoods (parallel), the hull too when it needs no temporal state.
             tbb::make_filter<Work, Work>(tbb::filter_mode::parallel,
-                                         [&](Work w) {
+                                         errors.Stage<Work>([&](Work w) {
                                            pipeline_internal::ComputeLikelihoods(ctx, *w);
                                            return w;
-                                         }) &
+                                         })) &
             // 3a. inference (serial, in frame order); with the prior also the occluder update.
             tbb::make_filter<Work, Work>(tbb::filter_mode::serial_in_order,
-                                         [&](Work w) {
+                                         errors.Stage<Work>([&](Work w) {
                                            pipeline_internal::InferFrame(ctx, *w);
                                            return w;
-                                         }) &
+                                         })) &
             // 3b. occluder update (serial, in frame order). Without the prior no frame's hull
             //     reads the map, so frame t's update overlaps frame t + 1's inference (3a).
             tbb::make_filter<Work, Work>(tbb::filter_mode::serial_in_order,
-                                         [&](Work w) {
+                                         errors.Stage<Work>([&](Work w) {
                                            if (!ctx.occlusion_prior) pipeline_internal::UpdateOccluder(ctx, *w);
                                            w->p_dynamic.reset();
                                            return w;
-                                         }) &
+                                         })) &
             // 4. write (serial, in frame order).
-            tbb::make_filter<Work, void>(tbb::filter_mode::serial_in_order, [&](Work w) {
+            tbb::make_filter<Work, void>(tbb::filter_mode::serial_in_order, errors.Stage<Work>([&](Work w) {
               pipeline_internal::WriteFrame(ctx, w);
               progress.Tick();
-            }));
+            })));
+  errors.RethrowIfAny();
   ctx.loop_s = Since(t_loop);
   progress.Finish();
 }

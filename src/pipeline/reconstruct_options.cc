@@ -83,6 +83,10 @@ bool ReconstructOptions::Check(std::string* error) const {
     *error = "occluder: " + sub;
     return false;
   }
+  if (!budget.Check(&sub)) {
+    *error = "budget: " + sub;
+    return false;
+  }
   if (multi_object.enabled && !multi_object.Check(&sub)) {
     *error = "multi_object: " + sub;
     return false;

@@ -6,6 +6,7 @@
 
 #include <cmath>
 
+#include "obscura/core/coverage.h"
 #include "obscura/core/error.h"
 #include "obscura/core/options_error.h"
 #include "obscura/pipeline/frame_selection.h"
@@ -38,11 +39,22 @@ void EffectiveOptions(RunContext& ctx, const ReconstructOptions& options_in) {
   CheckOptions(options, "reconstruct");
   ctx.frames = options.frames.value_or(scene.frame_range);
   ValidateFrameRange(scene, ctx.frames);
+  CheckEveryCameraSeesTheVolume(scene.cameras, scene.volume,
+                                scene.calibration_file.string() + " (volume of " + scene.scene_file.string() + ")");
+  // The job's worst case against --memory-budget / --max-voxels, before anything is allocated.
+  CheckResourceBudget(scene, {options.max_frames_in_flight + (options.report ? options.report_frames : 0) + 1,
+                              options.hull.dense, options.occluder.enabled, options.occluder.map.resolution_m,
+                              options.occluder.map.max_map_mb},
+                      options.budget);
   ctx.use_masks = options.use_masks && scene.masks.has_value();
   if (!ctx.use_masks && !scene.background)
     throw InputError(scene.scene_file.string() + (scene.masks ? ": masks disabled and no 'background' key"
                                                               : ": neither 'masks' nor 'background' given") +
                      ": silhouettes need one of them");
+  // Every frame of the range exists, checked before the first output is written.
+  FrameSource(scene, scene.frames, "frames", FrameSource::Kind::kColor).CheckPresent(ctx.frames.first, ctx.frames.last);
+  if (ctx.use_masks)
+    FrameSource(scene, *scene.masks, "masks", FrameSource::Kind::kMask).CheckPresent(ctx.frames.first, ctx.frames.last);
   ctx.multi_object = options.multi_object.enabled;
   if (ctx.multi_object && !scene.background)
     throw UsageError("reconstruct: --multi-object needs the scene's 'background' (" + scene.scene_file.string() +
@@ -75,11 +87,7 @@ void Resume(RunContext& ctx) {
     if (!ctx.resumed)
       throw UsageError("reconstruct --resume: no checkpoint in " + ctx.checkpoint_dir.string() +
                        " (run without --resume to start from the first frame)");
-    if (ctx.resumed->options_hash != ctx.options_hash)
-      throw UsageError("reconstruct --resume: the options differ from the checkpointed run in " +
-                       (ctx.checkpoint_dir / "checkpoint.json").string() + " (" +
-                       DifferingKeys(ctx.resumed->parameters, ctx.resume_parameters) +
-                       "); resume with the same options, or run without --resume");
+    CheckResumable(*ctx.resumed, ctx.resume_parameters, ctx.options_hash, ctx.frames, ctx.checkpoint_dir);
     first_frame = ctx.resumed->last_frame + 1;
     ctx.summary.resumed_after_frame = ctx.resumed->last_frame;
   }

@@ -8,3 +8,6 @@ add_test(NAME cli_docs COMMAND ${OBSCURA_PYTHON3_CLI} ${CMAKE_CURRENT_SOURCE_DIR
 # --json on every command that reports something prints one JSON document (tests/cli/cli_json_test.py).
 add_test(NAME cli_json COMMAND ${OBSCURA_PYTHON3_CLI} ${CMAKE_CURRENT_SOURCE_DIR}/cli_json_test.py $<TARGET_FILE:obscura>
          ${CMAKE_BINARY_DIR}/cli-json-test)
+obscura_add_test(cli/bad_corpus SOURCES bad_corpus_test.cc DEPS Obscura::core)
+obscura_add_test(cli/bad_state SOURCES bad_state_test.cc DEPS Obscura::core Obscura::occluder)
+obscura_add_test(cli/fault SOURCES fault_test.cc DEPS Obscura::core)
