@@ -52,8 +52,10 @@ TEST_F(CliReconstructConfig, TheFileSetsOptionsAndAGivenFlagOverridesIt) {
   EXPECT_EQ(p.at("occluder").at("every"), 2);                            // the file
   EXPECT_DOUBLE_EQ(p.at("evidence").at("sensor").at("p_detect"), 0.85);  // the flag wins
   EXPECT_EQ(p.at("max_frames_in_flight"), 2);                            // neither: the default
-  // No flag and no file key: auto fusion (consistent with masks).
-  EXPECT_EQ(p.at("evidence").at("sensor").at("fusion"), "consistent");
+  // No flag and no file key: auto fusion, adaptive for masks too (issue #20: robust fusion with the
+  // miss probability estimated per view and region).
+  EXPECT_EQ(p.at("evidence").at("sensor").at("fusion"), "robust");
+  EXPECT_EQ(p.at("evidence").at("estimate_view_miss"), true);
 }
 
 TEST_F(CliReconstructConfig, AFusionRuleInTheFileReplacesAuto) {
