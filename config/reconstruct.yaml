@@ -95,7 +95,7 @@ hull:                        # HullOptions (volume/probabilistic_hull.h)
 occluder:                    # ReconstructOccluderOptions (pipeline/reconstruct.h; method part B, docs/occluder.md)
   enabled: true              # --no-occluder: no occluder map (part A only)
   use_prior: true            # the hull uses the map's reliable voxels (Sect. 3.1.6; --no-occluder-prior: off), see docs/reconstruct.md
-  corroborate_with_view_miss: true  # corroboration of the viewing-line modes with the hull's estimated ε per view and region
+  corroborate_with_view_miss: false  # off: demo reliable recall 0.665 -> 0.101 with it; corroboration of the viewing-line modes with the hull's estimated ε per view and region
   corroborate_with_map: true # ... and with the reliable occluders of the map before each frame (docs/occluder.md)
   every: 1                   # --occluder-every K: update on frames t with t % K == 0 (absolute frame numbers)
   continue_from: ""          # --occluder-map FILE: continue a saved occluder.ot (its model wins; same scene, volume, integrator and resolution, else exit 3)

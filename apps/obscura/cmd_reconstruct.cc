@@ -188,7 +188,10 @@ obscura::ReconstructOptions ToReconstructOptions(const ReconstructArgs& args, co
     obscura::ApplyOptionsTree(file_tree, &o, a->config);
   }
   // A flag overrides the file only when it is given.
-  auto given = [&cmd](const char* flag) { return cmd.count(flag) > 0; };
+  auto given = [&cmd](const char* flag) {  // `batch` has no --resume
+    const CLI::Option* option = cmd.get_option_no_throw(flag);
+    return option != nullptr && option->count() > 0;
+  };
   o.out_dir = a->out;
   if (given("--frames")) o.frames = obscura::ParseFrameRange(a->frames);
   if (given("--models")) o.models_dir = a->models;

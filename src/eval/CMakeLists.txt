@@ -16,5 +16,5 @@ obscura_add_library(eval
     tracks_csv.cc
     truth_positions.cc
   DEPS
-    PUBLIC obscura_core OpenVDB::openvdb nlohmann_json::nlohmann_json
+    PUBLIC obscura_core obscura_volume OpenVDB::openvdb nlohmann_json::nlohmann_json
     PRIVATE TBB::tbb)

@@ -11,7 +11,7 @@
 
 #include "obscura/core/atomic_file.h"
 #include "obscura/core/progress.h"
-#include "obscura/report/plot_run_summary.h"
+#include "obscura/report/report.h"  // WriteRunSummary
 #include "pipeline_errors.h"
 #include "stages.h"
 

@@ -27,7 +27,7 @@
 #include "obscura/occluder/occluder_volume_sample.h"
 #include "obscura/pipeline/multi_object_stage.h"
 #include "obscura/pipeline/reconstruct.h"
-#include "obscura/report/plot_scene3d.h"
+#include "obscura/report/report.h"  // Scene3dRecorder
 #include "obscura/volume/dynamic_vdb.h"
 #include "occluder_stage.h"
 #include "view_evidence.h"

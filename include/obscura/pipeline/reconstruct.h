@@ -71,7 +71,10 @@ struct ReconstructOccluderOptions {
   /// Corroboration of the viewing-line modes (OccluderIntegrator, issue #20) with the hull's own
   /// per-view, per-region miss probabilities (adaptive fusion) instead of the constant
   /// integrator.p_view_miss, and with the reliable occluders of the map before each frame.
-  bool corroborate_with_view_miss = true;
+  /// Off by default: on the demo scene (single pillar, background subtraction, 36 frames) it cut
+  /// the reliable occluder's recall of the revealed part from 0.665 to 0.101 (precision 0.996 ->
+  /// 1.0); plaza seed 1 raw images gained only 0.195 -> 0.224 with it (session 10 merge note).
+  bool corroborate_with_view_miss = false;
   bool corroborate_with_map = true;
   /// Which voxels act as occluders in the hull (reliable, R > 0.8, p(O) >= 0.5).
   OcclusionPriorOptions prior;

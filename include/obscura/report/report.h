@@ -29,6 +29,7 @@
 #include "obscura/report/plot_label_volume.h"
 #include "obscura/report/plot_occluder_slices.h"
 #include "obscura/report/plot_occluder_volume.h"
+#include "obscura/report/plot_run_summary.h"
 #include "obscura/report/plot_scene3d.h"
 #include "obscura/report/plot_tracks.h"
 #include "obscura/report/reprojection.h"
