@@ -30,6 +30,7 @@
 #include "obscura/synth/image_formation.h"
 #include "obscura/synth/renderer.h"
 #include "obscura/synth/walker.h"
+#include "hsv_color.h"
 #include "texture.h"
 
 namespace obscura::synth {
@@ -46,23 +47,6 @@ struct PersonLook {
   Eigen::Vector3d shirt, trousers, skin, hair;
 };
 
-// HSV (all in [0, 1]) to linear RGB (display value squared-ish: ^2.2).
-Eigen::Vector3d HsvToLinear(double h, double s, double v) {
-  h = (h - std::floor(h)) * 6.0;
-  const int i = static_cast<int>(h) % 6;
-  const double f = h - std::floor(h);
-  const double p = v * (1 - s), q = v * (1 - s * f), t = v * (1 - s * (1 - f));
-  Eigen::Vector3d rgb;
-  switch (i) {
-    case 0: rgb = {v, t, p}; break;
-    case 1: rgb = {q, v, p}; break;
-    case 2: rgb = {p, v, t}; break;
-    case 3: rgb = {p, q, v}; break;
-    case 4: rgb = {t, p, v}; break;
-    default: rgb = {v, p, q}; break;
-  }
-  return rgb.array().pow(2.2);
-}
 
 std::string Frame6(int n) {
   char buf[16];

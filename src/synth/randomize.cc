@@ -13,6 +13,7 @@
 #include <string>
 
 #include "obscura/core/error.h"
+#include "hsv_color.h"
 
 namespace obscura::synth {
 namespace {
@@ -32,23 +33,6 @@ class Draw {
   std::uniform_real_distribution<double> unit_{0.0, 1.0};
 };
 
-// HSV in [0, 1] to linear RGB (the generator's convention: display value ^ 2.2).
-Eigen::Vector3d HsvToLinear(double h, double s, double v) {
-  h = (h - std::floor(h)) * 6.0;
-  const int i = static_cast<int>(h) % 6;
-  const double f = h - std::floor(h);
-  const double p = v * (1 - s), q = v * (1 - s * f), t = v * (1 - s * (1 - f));
-  Eigen::Vector3d rgb;
-  switch (i) {
-    case 0: rgb = {v, t, p}; break;
-    case 1: rgb = {q, v, p}; break;
-    case 2: rgb = {p, v, t}; break;
-    case 3: rgb = {p, q, v}; break;
-    case 4: rgb = {t, p, v}; break;
-    default: rgb = {v, p, q}; break;
-  }
-  return rgb.array().pow(2.2);
-}
 
 void RandomizeLight(Draw& d, double extent_m, LightSpec* l) {
   l->sun_azimuth_deg = d.U(0, 360);

@@ -31,8 +31,11 @@ RunResult Batch(int ranks, const fs::path& scene, const fs::path& out, const std
   std::string cmd;
   if (ranks > 0) cmd = ShellQuote(OBSCURA_MPIEXEC) + " --oversubscribe -np " + std::to_string(ranks) + " ";
   cmd += ShellQuote(OBSCURA_BINARY);
+  // Without the occluder prior (on by default since issue #20): with it, K > 1 ranks need the
+  // two-pass run (docs/cluster.md), which is not implemented and is refused.
   for (const std::string& a : std::vector<std::string>{"-q", "batch", scene.string(), "--out", out.string(),
-                                                       "--no-report", "--coarsest-voxel", "0.64"})
+                                                       "--no-report", "--coarsest-voxel", "0.64",
+                                                       "--no-occluder-prior"})
     cmd += " " + ShellQuote(a);
   for (const std::string& a : extra) cmd += " " + ShellQuote(a);
   cmd += " >" + ShellQuote((capture / "out").string()) + " 2>" + ShellQuote((capture / "err").string()) + " </dev/null";
