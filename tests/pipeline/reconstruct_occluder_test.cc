@@ -19,6 +19,7 @@
 #include "obscura/synth/synth_spec.h"
 #include "obscura/volume/dynamic_vdb.h"
 #include "pipeline/analytic_scene.h"
+#include "pipeline/same_outputs.h"
 
 namespace obscura {
 namespace {
@@ -48,36 +49,14 @@ nlohmann::json ReadJson(const fs::path& file) {
   return nlohmann::json::parse(in);
 }
 
-fs::path FrameVdb(const fs::path& out, int frame) {
-  char name[32];
-  std::snprintf(name, sizeof(name), "frames/%06d/dynamic.vdb", frame);
-  return out / name;
-}
-
-/// Exact equality of two grids: same active voxels (tiles expanded) with the same values.
-::testing::AssertionResult SameGrid(const openvdb::FloatGrid& a, const openvdb::FloatGrid& b) {
-  if (a.activeVoxelCount() != b.activeVoxelCount())
-    return ::testing::AssertionFailure() << a.getName() << ": " << a.activeVoxelCount() << " vs "
-                                         << b.activeVoxelCount() << " active voxels";
-  auto acc = b.getConstAccessor();
-  for (auto it = a.cbeginValueOn(); it; ++it) {
-    const openvdb::CoordBBox box = it.getBoundingBox();
-    for (auto c = box.begin(); c; ++c)
-      if (!acc.isValueOn(*c) || acc.getValue(*c) != *it)
-        return ::testing::AssertionFailure() << a.getName() << " differs at " << *c << ": " << *it << " vs "
-                                             << acc.getValue(*c);
-  }
-  return ::testing::AssertionSuccess();
-}
-
 ::testing::AssertionResult SameFrame(const fs::path& a, const fs::path& b) {
   const DynamicFrameGrids ga = ReadDynamicVdb(a), gb = ReadDynamicVdb(b);
   if (ga.p_object.size() != gb.p_object.size()) return ::testing::AssertionFailure() << "label count";
   for (size_t k = 0; k < ga.p_object.size(); ++k) {
-    auto r = SameGrid(*ga.p_object[k], *gb.p_object[k]);
+    auto r = testing::SameGridValues(*ga.p_object[k], *gb.p_object[k]);
     if (!r) return r << " (" << a << ")";
   }
-  return SameGrid(*ga.label, *gb.label) << " (" << a << ")";
+  return testing::SameGridValues(*ga.label, *gb.label) << " (" << a << ")";
 }
 
 class ReconstructOccluder : public ::testing::Test {
@@ -147,7 +126,7 @@ TEST_F(ReconstructOccluder, TheMapIsTheSameWithAndWithoutThePriorInTheHull) {
   EXPECT_TRUE(with_prior.SameState(without));
   int differing_frames = 0;
   for (int t = 0; t < kFrames; ++t)
-    differing_frames += SameFrame(FrameVdb(whole_->path(), t), FrameVdb(out_ / "no_prior", t)) ? 0 : 1;
+    differing_frames += SameFrame(testing::FrameVdbPath(whole_->path(), t), testing::FrameVdbPath(out_ / "no_prior", t)) ? 0 : 1;
   EXPECT_GT(differing_frames, 0) << "the prior changed the hull of some frame (the test is not vacuous)";
 }
 
@@ -162,7 +141,7 @@ TEST_F(ReconstructOccluder, TwoRunsContinuedFromTheSavedMapEqualOneRun) {
   const OccluderMap continued = OccluderMap::Load(out_ / "second/occluder/occluder.ot");
   EXPECT_TRUE(whole.SameState(continued)) << "the accumulation continues exactly";
   for (int t = split; t < kFrames; ++t)
-    EXPECT_TRUE(SameFrame(FrameVdb(whole_->path(), t), FrameVdb(out_ / "second", t))) << "frame " << t;
+    EXPECT_TRUE(SameFrame(testing::FrameVdbPath(whole_->path(), t), testing::FrameVdbPath(out_ / "second", t))) << "frame " << t;
 }
 
 TEST_F(ReconstructOccluder, ContinuingAMapThatHasTheFramesIsAnInputErrorAndWritesNothing) {
@@ -203,7 +182,7 @@ TEST_F(ReconstructOccluder, ResumeAfterACrashEqualsAnUninterruptedRun) {
   const OccluderMap resumed = OccluderMap::Load(out / "occluder/occluder.ot");
   EXPECT_TRUE(whole.SameState(resumed));
   for (int t = 6; t < kFrames; ++t)
-    EXPECT_TRUE(SameFrame(FrameVdb(whole_->path(), t), FrameVdb(out, t))) << "frame " << t;
+    EXPECT_TRUE(SameFrame(testing::FrameVdbPath(whole_->path(), t), testing::FrameVdbPath(out, t))) << "frame " << t;
   const nlohmann::json j = ReadJson(out / "run.json");
   EXPECT_EQ(j["occluder"]["volume"].size(), static_cast<size_t>(kFrames)) << "the series survives the crash";
   EXPECT_EQ(j["resume"]["resumed_after_frame"], 5);
